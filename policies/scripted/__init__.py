@@ -1,0 +1,1 @@
+"""Scripted baselines, one per scenario."""

@@ -1,0 +1,3 @@
+import sys
+from twin.cli import main
+sys.exit(main())

@@ -1,0 +1,48 @@
+"""Which CAN bus a node opens.
+
+Default: python-can's `virtual` interface, which joins buses inside one
+process. When a node lives in another process, the frames travel over Zenoh
+(interface "zenoh", see zenoh_bus.py). A python-can configuration of the
+user's own always wins: the `[twin]` section (or `[default]`) of ~/.canrc or
+can.ini, or the CAN_INTERFACE / CAN_CHANNEL / CAN_BITRATE environment
+variables, e.g. CAN_INTERFACE=socketcan CAN_CHANNEL=vcan0, or a real adapter
+for hardware in the loop.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import can
+
+from twin.errors import TwinError
+
+
+def user_config() -> dict[str, Any] | None:
+    """The user's python-can configuration for twin, or None when there is none."""
+    try:
+        config = can.util.load_config(context="twin")
+    except can.CanInterfaceNotImplementedError as error:
+        if 'interface type "None"' in str(error):
+            return None
+        raise TwinError(f"python-can configuration: {error}") from None
+    return dict(config)
+
+
+def bus_spec(twin_id: str, bus: str, across_processes: bool) -> dict[str, Any]:
+    """JSON description of the bus a twin's CAN nodes should join."""
+    config = user_config()
+    if config is not None:
+        return {key: value for key, value in config.items() if value is not None}
+    return {"interface": "zenoh" if across_processes else "virtual", "channel": f"twin/{twin_id}/can/{bus}"}
+
+
+def open_bus(spec: dict[str, Any], **extra: Any) -> can.BusABC:
+    """Opens the bus a spec describes; `extra` goes to the interface (e.g. session=... for zenoh)."""
+    options = dict(spec)
+    if options.get("interface") != "zenoh":
+        extra.pop("session", None)
+    try:
+        return can.Bus(**options, **extra)
+    except Exception as error:
+        raise TwinError(f"cannot open CAN bus {spec.get('interface')}:{spec.get('channel')}: {error}") from None

@@ -1,0 +1,60 @@
+"""The CAN database (DBC) and the checks a receiving node applies to every frame."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import cantools
+
+import robots
+from twin.errors import TwinError
+
+ARM_DBC = robots.path("arm.dbc")
+
+
+@lru_cache(maxsize=None)
+def load(path: str | Path = ARM_DBC) -> cantools.database.can.Database:
+    """Parsed DBC file (cached: a database is read-only once loaded)."""
+    try:
+        return cantools.database.load_file(str(path), strict=True)
+    except FileNotFoundError:
+        raise TwinError(f"CAN database not found: {path}") from None
+    except Exception as error:
+        raise TwinError(f"CAN database {path} is invalid: {error}") from None
+
+
+@dataclass(frozen=True)
+class Decoded:
+    """A frame that passed every check."""
+
+    message: str
+    signals: dict[str, float | int]
+
+
+class Rejected(Exception):
+    """A frame that must not be applied; `reason` says why in a few words."""
+
+    def __init__(self, reason: str, detail: str) -> None:
+        super().__init__(f"{reason}: {detail}")
+        self.reason = reason
+
+
+def decode(db: cantools.database.can.Database, arbitration_id: int, data: bytes, extended: bool = False) -> Decoded:
+    """Decodes a frame, raising Rejected for an unknown id, a wrong length or an out-of-range value."""
+    try:
+        message = db.get_message_by_frame_id(arbitration_id)
+    except KeyError:
+        raise Rejected("unknown id", f"0x{arbitration_id:X}") from None
+    if message.is_extended_frame != extended:
+        raise Rejected("unknown id", f"0x{arbitration_id:X} with the wrong id format")
+    if len(data) != message.length:
+        raise Rejected("wrong length", f"{message.name} has {len(data)} bytes, expected {message.length}")
+    signals = message.decode(bytes(data), decode_choices=False, scaling=True)
+    for signal in message.signals:
+        value = signals[signal.name]
+        if (signal.minimum is not None and value < signal.minimum) or (signal.maximum is not None and value > signal.maximum):
+            raise Rejected("out of range", f"{message.name}.{signal.name} = {value:g} outside "
+                                           f"[{signal.minimum:g}, {signal.maximum:g}]")
+    return Decoded(message.name, signals)

@@ -1,0 +1,106 @@
+"""A python-can interface that carries CAN frames over Zenoh.
+
+Registered as python-can interface "zenoh" (entry point `can.interface`), so
+`can.Bus(interface="zenoh", channel="twin/0/can/arm", ...)` works anywhere
+python-can does. Every bus on the same channel (a Zenoh key expression) sees
+every frame the others send, as on a wire; a bus does not receive its own
+frames unless asked to.
+
+Wire format of one sample: the 16 bytes of Linux SocketCAN's struct can_frame,
+little-endian: u32 can_id (bit 31 extended id, bit 30 remote, bit 29 error),
+u8 length, 3 bytes padding, 8 data bytes. Readable from any language with
+its standard library (Python: struct.unpack("<IB3x8s", payload)).
+"""
+
+from __future__ import annotations
+
+import os
+import queue
+import struct
+from typing import Any
+
+import can
+import zenoh
+
+FRAME = struct.Struct("<IB3x8s")
+EFF_FLAG, RTR_FLAG, ERR_FLAG = 0x80000000, 0x40000000, 0x20000000
+
+
+def pack(message: can.Message) -> bytes:
+    can_id = message.arbitration_id
+    if message.is_extended_id:
+        can_id |= EFF_FLAG
+    if message.is_remote_frame:
+        can_id |= RTR_FLAG
+    if message.is_error_frame:
+        can_id |= ERR_FLAG
+    data = bytes(message.data)
+    return FRAME.pack(can_id, message.dlc if message.is_remote_frame else len(data), data.ljust(8, b"\0"))
+
+
+def unpack(payload: bytes) -> can.Message:
+    can_id, length, data = FRAME.unpack(payload)
+    extended, remote = bool(can_id & EFF_FLAG), bool(can_id & RTR_FLAG)
+    length = min(length, 8)
+    return can.Message(arbitration_id=can_id & (0x1FFFFFFF if extended else 0x7FF), is_extended_id=extended,
+                       is_remote_frame=remote, is_error_frame=bool(can_id & ERR_FLAG),
+                       dlc=length, data=b"" if remote else data[:length], check=False)
+
+
+class ZenohBus(can.BusABC):
+    """CAN over Zenoh.
+
+    channel: the key expression of the bus, e.g. "twin/<twin_id>/can/arm".
+    session: an open zenoh.Session to use; else one is opened from `connect`.
+    connect: Zenoh endpoints to connect to when opening a session (e.g.
+        ["tcp/127.0.0.1:7447"]); such a session listens on nothing.
+    receive_own_messages: also deliver this bus's own frames to itself.
+    """
+
+    def __init__(self, channel: str, session: zenoh.Session | None = None, connect: list[str] | None = None,
+                 receive_own_messages: bool = False, **kwargs: Any) -> None:
+        super().__init__(channel=channel, **kwargs)
+        self.channel_info = f"Zenoh CAN bus on {channel}"
+        self._owns_session = session is None
+        if session is None:
+            from twin.transport.session import open_session
+
+            session = open_session(connect=list(connect or []))
+        self._session = session
+        self._tag = os.urandom(8)
+        self._receive_own = receive_own_messages
+        self._queue: queue.Queue[can.Message] = queue.Queue()
+        self._publisher = session.declare_publisher(channel, encoding=zenoh.Encoding.APPLICATION_OCTET_STREAM,
+                                                    congestion_control=zenoh.CongestionControl.BLOCK)
+        self._subscriber = session.declare_subscriber(channel, self._on_sample)
+
+    def _on_sample(self, sample: zenoh.Sample) -> None:
+        attachment = sample.attachment
+        if not self._receive_own and attachment is not None and attachment.to_bytes() == self._tag:
+            return
+        payload = sample.payload.to_bytes()
+        if len(payload) != FRAME.size:
+            return  # not a CAN frame; the bus carries nothing else
+        message = unpack(payload)
+        message.channel = self.channel_info
+        self._queue.put(message)
+
+    def send(self, msg: can.Message, timeout: float | None = None) -> None:
+        self._publisher.put(pack(msg), attachment=self._tag)
+
+    def _recv_internal(self, timeout: float | None) -> tuple[can.Message | None, bool]:
+        try:
+            if timeout is None:
+                return self._queue.get(), False
+            if timeout <= 0:
+                return self._queue.get_nowait(), False
+            return self._queue.get(timeout=timeout), False
+        except queue.Empty:
+            return None, False
+
+    def shutdown(self) -> None:
+        super().shutdown()
+        self._subscriber.undeclare()
+        self._publisher.undeclare()
+        if self._owns_session:
+            self._session.close()

@@ -1,0 +1,186 @@
+"""The `twin` command line. Every user mistake ends in one line on stderr and a non-zero exit."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+from pathlib import Path
+
+from twin.errors import TwinError
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (no usage dump) naming the problem."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got '{text}'") from None
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"must be positive, got {value}")
+    return value
+
+
+def _non_negative_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got '{text}'") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must not be negative, got {value}")
+    return value
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got '{text}'") from None
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
+    return value
+
+
+def _probability(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got '{text}'") from None
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"must be within [0, 1], got {text}")
+    return value
+
+
+def _port(text: str) -> int:
+    value = _positive_int(text)
+    if value > 65535:
+        raise argparse.ArgumentTypeError(f"must be a TCP port (1-65535), got {value}")
+    return value
+
+
+# ------------------------------------------------------------------ commands
+
+
+def _cmd_fmu_build(args) -> int:
+    from twin.fmu.build import build_fmu
+
+    print(build_fmu(args.model, Path(args.out) if args.out else None))
+    return 0
+
+
+def _cmd_fmu_validate(args) -> int:
+    from twin.fmu.build import built_fmu
+    from twin.fmu.validate import validate
+
+    path = Path(args.file) if args.file else built_fmu()
+    problems = validate(path)
+    for problem in problems:
+        print(problem)
+    print(f"{path}: {len(problems)} problem{'s' if len(problems) != 1 else ''}", file=sys.stderr)
+    return min(len(problems), 255)
+
+
+def _cmd_fmu_simulate(args) -> int:
+    from twin.fmu.simulate import parse_start_values, simulate
+
+    start = parse_start_values(args.file, args.start)
+    print(simulate(args.file, args.stop_time, args.step, start, args.out))
+    return 0
+
+
+def _cmd_run(args) -> int:
+    from twin.run import RunOptions, run_scenario
+
+    summary = run_scenario(RunOptions.from_args(args))
+    if args.summary_json:
+        Path(args.summary_json).write_text(json.dumps(summary, indent=2) + "\n")
+    return 0
+
+
+def _cmd_bench(args) -> int:
+    from twin.bench import bench
+
+    bench(args.scenario, args.steps, args.seed)
+    return 0
+
+
+def _add_run_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("scenario", choices=["reaching"], help="scenario to run")
+    p.add_argument("--steps", type=_positive_int, default=None, help="control steps to run (default: one episode)")
+    p.add_argument("--seed", type=_non_negative_int, default=0, help="seed of every random stream (default 0)")
+    p.add_argument("--p-right", type=_probability, default=0.5,
+                   help="reaching: P(target on the right) in the episode's second half (default 0.5)")
+    p.add_argument("--policy", choices=["scripted", "random", "external"], default="scripted",
+                   help="who controls the robot (default scripted); external waits for a Zenoh client")
+    p.add_argument("--fmu-process", action="store_true", help="run the user-behaviour FMU in its own process")
+    p.add_argument("--policy-process", action="store_true", help="run the policy in its own process")
+    p.add_argument("--fmu", default=None, help="user-behaviour FMU to use (default: the one built from fmus/)")
+    p.add_argument("--realtime", action="store_true", help="pace the run to the wall clock")
+    p.add_argument("--speed", type=_positive_float, default=1.0, help="with --realtime: simulated s per wall s")
+    p.add_argument("--viz", action="store_true", help="serve a live Meshcat view (printed URL)")
+    p.add_argument("--html", default=None, help="write a self-contained Meshcat replay of the run to FILE")
+    p.add_argument("--summary-json", default=None, help="write the run's summary as JSON to FILE")
+    p.add_argument("--zenoh-port", type=_port, default=7447, help="loopback TCP port the master listens on")
+    p.add_argument("--step-timeout", type=_positive_float, default=2.0,
+                   help="seconds a participant in another process has to answer a step (default 2)")
+    p.add_argument("--connect-timeout", type=_positive_float, default=60.0,
+                   help="seconds to wait for participants in other processes to appear (default 60)")
+    p.add_argument("--twin-id", default="0", help="twin id in Zenoh key expressions (default 0)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="twin", description="Co-simulation digital twin for service and social robots.")
+    parser.add_argument("-v", "--verbose", action="store_true", help="log more")
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    run = commands.add_parser("run", help="run a scenario")
+    _add_run_arguments(run)
+    run.set_defaults(func=_cmd_run)
+
+    fmu = commands.add_parser("fmu", help="build, validate and simulate FMUs")
+    fmu_commands = fmu.add_subparsers(dest="fmu_command", required=True, parser_class=_Parser)
+    build = fmu_commands.add_parser("build", help="compile an FMU from fmus/ and print its path")
+    build.add_argument("model", nargs="?", default="UserBehaviour", help="model folder in fmus/ (default UserBehaviour)")
+    build.add_argument("--out", default=None, help="output folder (default: twin's cache)")
+    build.set_defaults(func=_cmd_fmu_build)
+    validate = fmu_commands.add_parser("validate", help="validate an FMU; exits with the number of problems")
+    validate.add_argument("file", nargs="?", default=None, help="FMU file (default: the built UserBehaviour.fmu)")
+    validate.set_defaults(func=_cmd_fmu_validate)
+    simulate = fmu_commands.add_parser("simulate", help="co-simulate one FMU through the master, write CSV")
+    simulate.add_argument("file", help="FMI 2.0 co-simulation FMU")
+    simulate.add_argument("--stop-time", type=_positive_float, default=None, help="end time in s (default: the FMU's)")
+    simulate.add_argument("--step", type=_positive_float, default=None, help="communication step in s")
+    simulate.add_argument("--start", action="append", default=[], metavar="NAME=VALUE", help="start value")
+    simulate.add_argument("--out", default=None, help="CSV file (default <model>.csv)")
+    simulate.set_defaults(func=_cmd_fmu_simulate)
+
+    bench = commands.add_parser("bench", help="measure control steps per second")
+    bench.add_argument("scenario", choices=["reaching"])
+    bench.add_argument("--steps", type=_positive_int, default=2000, help="steps per measurement (default 2000)")
+    bench.add_argument("--seed", type=_non_negative_int, default=0)
+    bench.set_defaults(func=_cmd_bench)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="twin: %(message)s")
+    try:
+        return args.func(args)
+    except TwinError as error:
+        print(f"twin: error: {error}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("twin: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

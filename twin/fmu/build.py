@@ -1,0 +1,133 @@
+"""Builds the FMUs kept as sources in ``fmus/``.
+
+A model folder holds ``model.c``, ``config.h``, ``modelDescription.xml`` and
+``buildDescription.xml``; the FMI glue shared by all models is in
+``fmus/common`` and the FMI headers in ``fmus/include``. Building assembles a
+source FMU (every source goes into ``sources/``, so any FMI tool can compile it
+again), compiles ``binaries/linux64`` with fmpy's CMake project and the
+machine's C compiler, warnings as errors, and zips the result.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import sysconfig
+import tempfile
+import zipfile
+from pathlib import Path
+
+import fmpy
+from fmpy.build import create_cmake_settings
+
+from fmus import SOURCE_DIR
+from twin.errors import TwinError
+
+DEFAULT_MODEL = "UserBehaviour"
+_SHARED_DIRS = ("common", "include")
+# -Wall -Wextra -Wpedantic come from fmpy's FMI_ALL_WARNINGS switch.
+_CMAKE_OPTIONS = {
+    "CMAKE_C_FLAGS:STRING": "-Werror",
+    "CMAKE_C_STANDARD_LIBRARIES:STRING": "-lm",
+    "CMAKE_SHARED_LINKER_FLAGS:STRING": "-Wl,--no-undefined",
+}
+
+
+def models() -> list[str]:
+    """Names of the models that have sources in fmus/."""
+    return sorted(d.name for d in SOURCE_DIR.iterdir() if (d / "modelDescription.xml").is_file())
+
+
+def cache_dir() -> Path:
+    """Where built FMUs go: $TWIN_CACHE_DIR, else $XDG_CACHE_HOME/twin, else ~/.cache/twin."""
+    if os.environ.get("TWIN_CACHE_DIR"):
+        return Path(os.environ["TWIN_CACHE_DIR"])
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "twin"
+
+
+def _model_dir(model: str) -> Path:
+    directory = SOURCE_DIR / model
+    if not (directory / "modelDescription.xml").is_file():
+        raise TwinError(f"no FMU sources named '{model}' (known: {', '.join(models())})")
+    return directory
+
+
+def _sources(model: str) -> list[Path]:
+    """Every file that goes into sources/, the build description first."""
+    directory = _model_dir(model)
+    files = [directory / "buildDescription.xml"]
+    files += sorted(p for p in directory.iterdir() if p.suffix in (".c", ".h"))
+    for shared in _SHARED_DIRS:
+        files += sorted(p for p in (SOURCE_DIR / shared).iterdir() if p.suffix in (".c", ".h"))
+    return files
+
+
+def source_hash(model: str = DEFAULT_MODEL) -> str:
+    """SHA-256 over the model's sources and build flags: a build is current when its stamp matches."""
+    digest = hashlib.sha256(repr(sorted(_CMAKE_OPTIONS.items())).encode())
+    for path in [_model_dir(model) / "modelDescription.xml", *_sources(model)]:
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def _cmake() -> str:
+    # The cmake wheel installs next to this interpreter, which need not be on PATH.
+    search = os.pathsep.join([sysconfig.get_path("scripts"), os.path.dirname(sys.executable), os.environ.get("PATH", "")])
+    found = shutil.which("cmake", path=search)
+    if not found:
+        raise TwinError("cmake not found: install it with 'pip install cmake'")
+    return found
+
+
+def _run(command: list[str], what: str) -> None:
+    result = subprocess.run(command, capture_output=True, text=True)
+    if result.returncode != 0:
+        output = (result.stdout + result.stderr).strip().splitlines()
+        errors = [line for line in output if "error" in line.lower()] or output[-5:]
+        raise TwinError(f"{what} failed: " + " | ".join(line.strip() for line in errors[:5]))
+
+
+def build_fmu(model: str = DEFAULT_MODEL, out_dir: Path | None = None) -> Path:
+    """Compiles the model into ``<out_dir>/<model>.fmu`` and returns its path."""
+    out_dir = Path(out_dir) if out_dir else cache_dir() / "fmus"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    target = out_dir / f"{model}.fmu"
+    with tempfile.TemporaryDirectory(prefix="twin-fmu-") as tmp:
+        unzipped, build = Path(tmp) / "fmu", Path(tmp) / "build"
+        (unzipped / "sources").mkdir(parents=True)
+        build.mkdir()
+        shutil.copy(_model_dir(model) / "modelDescription.xml", unzipped)
+        for path in _sources(model):
+            shutil.copy(path, unzipped / "sources" / path.name)
+        create_cmake_settings(unzipped, build, all_warnings=True, cmake_options=dict(_CMAKE_OPTIONS))
+        cmake = _cmake()
+        cmake_project = Path(fmpy.__file__).parent / "c-code"
+        _run([cmake, "-S", str(cmake_project), "-B", str(build)], f"configuring {model}")
+        _run([cmake, "--build", str(build), "--target", "install", "--config", "Release"], f"compiling {model}")
+        partial = target.with_suffix(".fmu.part")
+        with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as archive:
+            for path in sorted(unzipped.rglob("*")):
+                if path.is_file():
+                    archive.write(path, path.relative_to(unzipped).as_posix())
+        partial.replace(target)
+    _stamp(target).write_text(source_hash(model))
+    return target
+
+
+def _stamp(fmu: Path) -> Path:
+    return fmu.with_name(fmu.name + ".sha256")
+
+
+def built_fmu(model: str = DEFAULT_MODEL) -> Path:
+    """The model's FMU in the cache, rebuilt first when its sources have changed."""
+    target = cache_dir() / "fmus" / f"{model}.fmu"
+    stamp = _stamp(target)
+    if target.is_file() and stamp.is_file() and stamp.read_text() == source_hash(model):
+        return target
+    print(f"twin: building {model}.fmu ...", file=sys.stderr)
+    return build_fmu(model)

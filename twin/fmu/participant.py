@@ -1,0 +1,204 @@
+"""Any FMI 2.0 co-simulation FMU as a co-simulation participant.
+
+Inputs and outputs are the FMU's own variable names. The loop is FMPy's
+FMU2Slave as its maintainer recommends: instantiate, setupExperiment,
+enter/exit initialisation, then set inputs, doStep, get outputs. An FMU
+error status becomes a ParticipantError carrying the FMU's own log message.
+"""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+import zipfile
+from ctypes import byref
+from pathlib import Path
+from typing import Any
+
+import fmpy
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, \
+    fmi2CallbackFreeMemoryTYPE
+from fmpy.fmi2 import calloc, free
+
+from twin.clock import Clock
+from twin.errors import TwinError
+from twin.participant import Participant, ParticipantError, ParticipantSpec, Values
+
+_CASTS = {"Real": float, "Integer": int, "Enumeration": int, "Boolean": bool}
+_STATUS = {0: "OK", 1: "Warning", 2: "Discard", 3: "Error", 4: "Fatal", 5: "Pending"}
+
+
+def read_fmu(path: str | Path):
+    """The FMU's model description, with a one-line TwinError for a missing or broken file."""
+    path = Path(path)
+    if not path.is_file():
+        raise TwinError(f"FMU not found: {path}")
+    if not zipfile.is_zipfile(path):
+        raise TwinError(f"{path} is not an FMU (not a ZIP archive)")
+    try:
+        description = fmpy.read_model_description(str(path), validate=False)
+    except Exception as error:
+        raise TwinError(f"{path}: cannot read modelDescription.xml: {error}") from None
+    if description.fmiVersion != "2.0" or description.coSimulation is None:
+        raise TwinError(f"{path}: twin runs FMI 2.0 co-simulation FMUs; this one is FMI {description.fmiVersion}"
+                        + ("" if description.coSimulation else " without co-simulation"))
+    return description
+
+
+class FmuParticipant(Participant):
+    """An FMU stepped by the master.
+
+    name: participant name in the scenario.
+    path: the .fmu file.
+    start: start values by variable name (parameters and inputs), applied before initialisation.
+    outputs: output variables to report; default all outputs.
+    """
+
+    def __init__(self, name: str, path: str | Path, start: dict[str, Any] | None = None,
+                 outputs: list[str] | None = None) -> None:
+        self.name = name
+        self.path = Path(path)
+        self.description = read_fmu(self.path)
+        self.variables = {v.name: v for v in self.description.modelVariables}
+        self.start = dict(start or {})
+        for key in self.start:
+            variable = self._variable(key, "start value for")
+            if variable.causality not in ("parameter", "input"):
+                raise TwinError(f"{self.path.name}: '{key}' is an {variable.causality} and takes no start value")
+        wanted = outputs if outputs is not None else [v.name for v in self.description.modelVariables
+                                                       if v.causality == "output"]
+        self.output_names = [self._variable(n, "output").name for n in wanted]
+        self._outputs_by_type = self._group(self.output_names)
+        self._slave: FMU2Slave | None = None
+        self._unzipped: str | None = None
+        self._messages: list[str] = []
+        self._clock: Clock | None = None
+
+    @classmethod
+    def from_spec(cls, spec: ParticipantSpec, session=None) -> "FmuParticipant":
+        c = spec.config
+        return cls(spec.name, c["path"], c.get("start"), c.get("outputs"))
+
+    @property
+    def input_names(self) -> list[str]:
+        return [v.name for v in self.description.modelVariables if v.causality == "input"]
+
+    def _variable(self, name: str, role: str):
+        try:
+            return self.variables[name]
+        except KeyError:
+            raise TwinError(f"{self.path.name} has no variable '{name}' ({role})") from None
+
+    def _group(self, names) -> dict[str, tuple[list[str], list[int]]]:
+        groups: dict[str, tuple[list[str], list[int]]] = {}
+        for n in names:
+            v = self.variables[n]
+            kind = "Integer" if v.type == "Enumeration" else v.type
+            if kind not in _CASTS:
+                raise TwinError(f"{self.path.name}: variable '{n}' has type {v.type}, which twin does not exchange")
+            groups.setdefault(kind, ([], []))
+            groups[kind][0].append(n)
+            groups[kind][1].append(v.valueReference)
+        return groups
+
+    # ------------------------------------------------------------- lifecycle
+
+    def initialize(self, clock: Clock) -> Values:
+        self._clock = clock
+        self._unzipped = tempfile.mkdtemp(prefix="twin-fmu-")
+        fmpy.extract(str(self.path), self._unzipped)
+        co = self.description.coSimulation
+        try:
+            self._slave = FMU2Slave(guid=self.description.guid, unzipDirectory=self._unzipped,
+                                    modelIdentifier=co.modelIdentifier, instanceName=self.name)
+        except Exception as error:
+            raise TwinError(f"{self.path.name}: cannot load the FMU binary for {fmpy.platform}: {error}") from None
+        self._callbacks = self._make_callbacks()
+        self._checked("fmi2Instantiate", lambda: self._slave.instantiate(callbacks=self._callbacks))
+        self._checked("fmi2SetupExperiment", lambda: self._slave.setupExperiment(startTime=0.0))
+        self._set(self.start, "start value")
+        self._checked("fmi2EnterInitializationMode", self._slave.enterInitializationMode)
+        self._checked("fmi2ExitInitializationMode", self._slave.exitInitializationMode)
+        return self._get_outputs()
+
+    def step(self, tick: int, inputs: Values) -> Values:
+        self._set(inputs, "input")
+        clock = self._clock
+        self._checked("fmi2DoStep", lambda: self._slave.doStep(clock.time(tick), clock.step), clock.time(tick))
+        return self._get_outputs()
+
+    def terminate(self) -> dict[str, Any]:
+        if self._slave is not None:
+            try:
+                self._slave.terminate()
+            except FMICallException:
+                pass  # an FMU in its error state may refuse; freeing it is what matters
+            self._slave.freeInstance()
+            self._slave = None
+        if self._unzipped:
+            shutil.rmtree(self._unzipped, ignore_errors=True)
+            self._unzipped = None
+        return {}
+
+    # ------------------------------------------------------------- values
+
+    def _set(self, values: Values, role: str) -> None:
+        by_type: dict[str, tuple[list[int], list]] = {}
+        for name, value in values.items():
+            v = self._variable(name, role)
+            kind = "Integer" if v.type == "Enumeration" else v.type
+            try:
+                cast = _CASTS[kind](value)
+            except (TypeError, ValueError):
+                raise TwinError(f"{self.path.name}: {role} '{name}' must be {kind}, got {value!r}") from None
+            vrs, vals = by_type.setdefault(kind, ([], []))
+            vrs.append(v.valueReference)
+            vals.append(cast)
+        setters = {"Real": self._slave.setReal, "Integer": self._slave.setInteger, "Boolean": self._slave.setBoolean}
+        for kind, (vrs, vals) in by_type.items():
+            self._checked(f"fmi2Set{kind}", lambda: setters[kind](vrs, vals))
+
+    def _get_outputs(self) -> Values:
+        getters = {"Real": self._slave.getReal, "Integer": self._slave.getInteger, "Boolean": self._slave.getBoolean}
+        outputs: Values = {}
+        for kind, (names, vrs) in self._outputs_by_type.items():
+            values = self._checked(f"fmi2Get{kind}", lambda: getters[kind](vrs))
+            cast = _CASTS[kind]
+            outputs.update(zip(names, (cast(x) for x in values)))
+        return outputs
+
+    # ------------------------------------------------------------- errors
+
+    def _make_callbacks(self) -> fmi2CallbackFunctions:
+        def logger(env, instance, status, category, message):
+            text = message.decode("utf-8", "replace") if message else ""
+            self._messages.append(f"[{_STATUS.get(status, status)}] {text}")
+            del self._messages[:-20]
+
+        callbacks = fmi2CallbackFunctions()
+        callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        try:  # formats the FMU's printf-style arguments before they reach Python
+            from fmpy.logging import addLoggerProxy
+            addLoggerProxy(byref(callbacks))
+        except Exception:
+            pass
+        return callbacks
+
+    def _checked(self, function: str, call, time: float | None = None):
+        self._messages.clear()
+        try:
+            result = call()
+        except FMICallException as error:
+            when = f" at t={time:g} s" if time is not None else ""
+            detail = self._messages[-1] if self._messages else "no message logged"
+            raise ParticipantError(f"FMU '{self.name}' ({self.path.name}) returned {_STATUS.get(error.status, error.status)} "
+                                   f"from {function}{when}: {detail}") from None
+        except Exception as error:
+            if function == "fmi2Instantiate":
+                detail = self._messages[-1] if self._messages else str(error)
+                raise ParticipantError(f"FMU '{self.name}' ({self.path.name}) failed to instantiate: {detail}") from None
+            raise
+        return result

@@ -1,0 +1,98 @@
+"""Observers shared by every scenario: trajectory hash, CSV recorder, progress bar."""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import json
+import sys
+from pathlib import Path
+from typing import Callable, Sequence
+
+from tqdm import tqdm
+
+from twin.master import Master, Observer
+
+
+class TrajectoryHash(Observer):
+    """SHA-256 over every participant output at every tick.
+
+    Values are hashed as canonical JSON (sorted keys, shortest round-trip
+    floats), the same text whichever process produced them, so equal hashes
+    mean bit-identical trajectories.
+    """
+
+    def __init__(self) -> None:
+        self._digest = hashlib.sha256()
+
+    def on_start(self, master: Master) -> None:
+        self._add(0, master)
+
+    def on_tick(self, master: Master, tick: int) -> None:
+        self._add(tick, master)
+
+    def _add(self, tick: int, master: Master) -> None:
+        self._digest.update(json.dumps([tick, master.outputs], sort_keys=True, separators=(",", ":")).encode())
+
+    @property
+    def hexdigest(self) -> str:
+        return self._digest.hexdigest()
+
+
+class CsvRecorder(Observer):
+    """Writes time and the named outputs of one participant as CSV, one row per tick."""
+
+    def __init__(self, path: Path, participant: str, columns: Sequence[str]) -> None:
+        self.path, self.participant, self.columns = Path(path), participant, list(columns)
+        self._file = None
+        self._writer = None
+
+    def on_start(self, master: Master) -> None:
+        self._file = self.path.open("w", newline="")
+        self._writer = csv.writer(self._file)
+        self._writer.writerow(["time", *self.columns])
+        self._row(master)
+
+    def on_tick(self, master: Master, tick: int) -> None:
+        self._row(master)
+
+    def on_stop(self, master: Master) -> None:
+        if self._file:
+            self._file.close()
+
+    def _row(self, master: Master) -> None:
+        values = master.outputs[self.participant]
+        self._writer.writerow([repr(master.time), *(_csv_value(values[c]) for c in self.columns)])
+
+
+def _csv_value(value):
+    if isinstance(value, bool):
+        return int(value)
+    if isinstance(value, float):
+        return repr(value)
+    return value
+
+
+class Progress(Observer):
+    """A progress bar over the ticks of a run, with the rolling real-time factor when a pacer reports one."""
+
+    def __init__(self, total: int, description: str, rtf: Callable[[], float | None] | None = None,
+                 enabled: bool | None = None) -> None:
+        self.total, self.description, self.rtf = total, description, rtf
+        self.enabled = sys.stderr.isatty() if enabled is None else enabled
+        self._bar = None
+
+    def on_start(self, master: Master) -> None:
+        self._bar = tqdm(total=self.total, desc=self.description, unit="step", disable=not self.enabled,
+                         mininterval=0.5, dynamic_ncols=True, leave=False)
+
+    def on_tick(self, master: Master, tick: int) -> None:
+        self._bar.update(1)
+        if self.rtf and tick % 25 == 0:
+            value = self.rtf()
+            if value is not None:
+                self._bar.set_postfix_str(f"RTF {value:.2f}", refresh=False)
+
+    def on_stop(self, master: Master) -> None:
+        if self._bar:
+            self._bar.close()

@@ -1,0 +1,1 @@
+"""Physics: the PyBullet client the twin's worlds are built in."""

@@ -1,0 +1,142 @@
+"""`twin run`: builds a scenario's participants where the flags place them, runs the master, sums up."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, fields
+from pathlib import Path
+from typing import Any
+
+from twin.can.bus import bus_spec
+from twin.can.timing import bus_load
+from twin.clock import Clock
+from twin.deploy import Deployment, note
+from twin.errors import TwinError
+from twin.fmu.build import built_fmu
+from twin.master import Master
+from twin.observers import Progress, TrajectoryHash
+from twin.pacing import Realtime
+from twin.scenarios.reaching.config import ReachingConfig
+from twin.scenarios.reaching.scenario import ReachingScenario
+from twin.transport.publisher import ZenohPublisher
+
+
+@dataclass
+class RunOptions:
+    """What `twin run` was asked for; the CLI flags of the same names."""
+
+    scenario: str = "reaching"
+    steps: int | None = None
+    seed: int = 0
+    p_right: float = 0.5
+    policy: str = "scripted"
+    fmu_process: bool = False
+    policy_process: bool = False
+    fmu: str | None = None
+    realtime: bool = False
+    speed: float = 1.0
+    viz: bool = False
+    html: str | None = None
+    zenoh_port: int = 7447
+    step_timeout: float = 2.0
+    connect_timeout: float = 60.0
+    twin_id: str = "0"
+
+    @classmethod
+    def from_args(cls, args) -> "RunOptions":
+        return cls(**{f.name: getattr(args, f.name) for f in fields(cls) if hasattr(args, f.name)})
+
+
+def run_scenario(args: RunOptions, quiet: bool = False) -> dict[str, Any]:
+    """Runs a scenario as `twin run` does; prints (unless quiet) and returns the summary."""
+    if args.policy == "external" and args.policy_process:
+        raise TwinError("--policy external already runs outside twin; drop --policy-process")
+    fmu = Path(args.fmu) if args.fmu else built_fmu()
+    config = ReachingConfig(steps=args.steps or ReachingConfig.steps, seed=args.seed, p_right=args.p_right)
+    scenario = ReachingScenario(config, fmu, args.policy)
+    remote = {"user"} if args.fmu_process else set()
+    if args.policy_process:
+        remote.add("policy")
+    external = args.policy == "external"
+    clock = Clock.from_seconds(config.control_step)
+    with Deployment(args.twin_id, args.zenoh_port, remote, zenoh=external, step_timeout=args.step_timeout,
+                    connect_timeout=args.connect_timeout) as deployment:
+        can = bus_spec(args.twin_id, "arm", across_processes="policy" in remote)
+        extra = {"twin_id": args.twin_id, "step_timeout": args.step_timeout,
+                 "connect_timeout": args.connect_timeout} if external else None
+        participants = [deployment.participant(spec, scenario.safe_outputs(spec.name))
+                        for spec in scenario.specs(can, extra)]
+        deployment.wait_until_ready()
+        if external:
+            note(f"waiting for an external policy on twin/{args.twin_id}/participant/policy/* "
+                 f"at {deployment.endpoint} (see docs/protocol.md)")
+        robot = next(p for p in participants if p.name == "robot")
+        hasher, metrics = TrajectoryHash(), scenario.metrics()
+        pacer = Realtime(args.speed) if args.realtime else None
+        observers = [hasher, metrics,
+                     Progress(config.steps, scenario.name, (lambda: pacer.rolling_rtf) if pacer else None)]
+        if deployment.session is not None:
+            observers.append(ZenohPublisher(deployment.session, args.twin_id, scenario.topics))
+        if args.viz:
+            from twin.viz.live import LiveView
+
+            observers.append(LiveView(robot, on_url=lambda url: note(f"Meshcat live view: {url}")))
+        if args.html:
+            from twin.viz.replay import HtmlReplay
+
+            observers.append(HtmlReplay(robot, Path(args.html)))
+        master = Master(participants, scenario.connections(), clock, observers, pacer)
+        started = time.perf_counter()
+        try:
+            master.initialize()
+            stepping = time.perf_counter()
+            master.run(config.steps)
+            stepping = time.perf_counter() - stepping
+        finally:
+            reports = master.terminate()
+        wall = time.perf_counter() - started
+    summary = _summary(master, metrics.summary(master), reports, hasher, wall)
+    summary["steps_per_second"] = master.tick / stepping if stepping > 0 else None
+    if pacer is not None:
+        summary["late_ticks"] = pacer.late_ticks
+    if not quiet:
+        print_summary(scenario.name, summary)
+    return summary
+
+
+def _summary(master: Master, scenario_metrics: dict, reports: dict, hasher: TrajectoryHash, wall: float) -> dict:
+    sim = master.time
+    can_reports = [r["can"] for r in reports.values() if isinstance(r, dict) and "can" in r]
+    bits = sum(r["bits_sent"] for r in can_reports)
+    summary = {
+        "steps": master.tick,
+        "sim_time_s": sim,
+        "wall_time_s": wall,
+        "real_time_factor": sim / wall if wall > 0 else None,
+        **scenario_metrics,
+        "can_frames_sent": sum(r["frames_sent"] for r in can_reports),
+        "can_frames_rejected": sum(r["frames_rejected"] for r in can_reports),
+        "can_bus_load": bus_load(bits, sim),
+        "policy_timeouts": master.misses.get("policy", 0),
+        "participant_misses": master.misses,
+        "trajectory_sha256": hasher.hexdigest,
+    }
+    return summary
+
+
+def print_summary(name: str, s: dict) -> None:
+    halves = s.get("hand_x_at_isi_end", {})
+
+    def su(value):
+        return "n/a" if value is None else f"{value:+.2f} su"
+
+    mean = s.get("mean_steps_to_touch")
+    print(f"{name}: {s['steps']} steps ({s['sim_time_s']:.1f} s simulated) in {s['wall_time_s']:.1f} s, "
+          f"real-time factor {s['real_time_factor']:.1f}")
+    print(f"  targets touched {s['targets_touched']} of {s['targets_presented']}, mean steps to touch "
+          f"{'n/a' if mean is None else f'{mean:.1f}'}, episode return {s['episode_return']:.3f}")
+    print(f"  hand x at the end of the ISI: first half {su(halves.get('first_half'))}, "
+          f"second half {su(halves.get('second_half'))}")
+    print(f"  CAN: {s['can_frames_sent']} frames, {s['can_frames_rejected']} rejected, "
+          f"bus load {100 * s['can_bus_load']:.1f}% of 1 Mbit/s; policy timeouts {s['policy_timeouts']}")
+    print(f"  trajectory sha256 {s['trajectory_sha256']}")

@@ -1,0 +1,1 @@
+"""The serial-reaction-time reaching task of the Reacher study (van Sinttruije 2023)."""

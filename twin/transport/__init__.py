@@ -1,0 +1,1 @@
+"""Zenoh transport: the protocol, sessions, remote participants and their host processes."""

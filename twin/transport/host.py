@@ -1,0 +1,51 @@
+"""A process that hosts one participant for a master, over Zenoh.
+
+    python -m twin.transport.host --twin-id 0 --name user --connect tcp/127.0.0.1:7447
+
+The participant itself arrives with the master's init query, as a spec.
+"""
+
+from __future__ import annotations
+
+import argparse
+import ctypes
+import logging
+import signal
+import sys
+
+from twin import registry
+from twin.errors import TwinError
+from twin.transport.remote import serve
+from twin.transport.session import open_session
+
+
+def die_with_parent() -> None:
+    """Linux: ask for SIGTERM when the parent dies, so no host outlives its master."""
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="twin-host")
+    parser.add_argument("--twin-id", required=True)
+    parser.add_argument("--name", required=True)
+    parser.add_argument("--connect", required=True, help="the master's Zenoh endpoint")
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.WARNING, format=f"twin[{args.name}]: %(message)s")
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))
+    try:
+        session = open_session(connect=[args.connect])
+    except TwinError as error:
+        print(f"twin[{args.name}]: error: {error}", file=sys.stderr)
+        return 1
+    try:
+        serve(session, args.twin_id, args.name, lambda spec: registry.build(spec, session=session))
+    finally:
+        session.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

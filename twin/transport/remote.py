@@ -1,0 +1,187 @@
+"""A participant in another process, and the loop that serves one.
+
+The master holds a RemoteParticipant: every init, step and terminate becomes a
+Zenoh query on twin/<id>/participant/<name>/<operation>, answered by `serve`
+in the participant's process (or by any program that speaks the protocol,
+in any language). Presence is tracked with liveliness tokens, so a vanished
+participant is noticed at once instead of after a timeout.
+"""
+
+from __future__ import annotations
+
+import logging
+import queue
+import threading
+from typing import Any, Callable
+
+import zenoh
+
+from twin.clock import Clock
+from twin.errors import TwinError
+from twin.participant import Participant, ParticipantError, ParticipantSpec, StepTimeout, Values
+from twin.transport import protocol
+
+log = logging.getLogger(__name__)
+
+
+class RemoteParticipant(Participant):
+    """Proxy for a participant that answers over Zenoh.
+
+    name: the participant's name (its key chunk).
+    session: the master's Zenoh session.
+    twin_id: the twin's id.
+    spec: what the remote host should build; None for an external participant.
+    safe: outputs applied over the last ones when a step is missed.
+    step_timeout: seconds a step may take before it counts as missed.
+    init_timeout: seconds initialisation may take (building, loading models).
+    """
+
+    def __init__(self, name: str, session: zenoh.Session, twin_id: str, spec: ParticipantSpec | None = None,
+                 safe: Values | None = None, step_timeout: float = 2.0, init_timeout: float = 60.0) -> None:
+        self.name, self.twin_id, self.spec = name, twin_id, spec
+        self.safe = dict(safe or {})
+        self.step_timeout, self.init_timeout = step_timeout, init_timeout
+        self._session = session
+        self._clock: Clock | None = None
+        self._present = threading.Event()
+        self._left = False
+        self._terminating = False
+        self._liveliness = session.liveliness().declare_subscriber(
+            protocol.participant_key(twin_id, name, "alive"), self._on_liveliness, history=True)
+        self._step = session.declare_querier(protocol.participant_key(twin_id, name, "step"), timeout=step_timeout)
+
+    def _on_liveliness(self, sample: zenoh.Sample) -> None:
+        if sample.kind == zenoh.SampleKind.PUT:
+            self._present.set()
+            if self._left:
+                log.warning("participant '%s' is back", self.name)
+                self._left = False
+        else:
+            self._present.clear()
+            self._left = True
+            if not self._terminating:
+                log.warning("participant '%s' left; its safe outputs apply until it returns", self.name)
+
+    @property
+    def present(self) -> bool:
+        return self._present.is_set()
+
+    def wait_until_present(self, timeout: float, still_starting: Callable[[], bool] = lambda: True) -> None:
+        """Blocks until the participant's liveliness token appears."""
+        waited = 0.0
+        while not self._present.wait(0.1):
+            waited += 0.1
+            if waited >= timeout:
+                raise TwinError(f"participant '{self.name}' did not appear on "
+                                f"{protocol.participant_key(self.twin_id, self.name, '*')} within {timeout:g} s")
+            if not still_starting():
+                raise TwinError(f"participant '{self.name}' stopped before it was ready")
+
+    def _call(self, operation: str, payload: bytes, timeout: float) -> dict[str, Any] | None:
+        replies = self._session.get(protocol.participant_key(self.twin_id, self.name, operation), payload=payload,
+                                    encoding=protocol.ENCODING, timeout=timeout)
+        return self._first(replies, operation)
+
+    def _first(self, replies, operation: str) -> dict[str, Any] | None:
+        for reply in replies:
+            if reply.ok is not None:
+                return protocol.decode(reply.ok.payload.to_bytes(), "outputs", "report")
+            try:
+                text = protocol.decode(reply.err.payload.to_bytes(), "error").get("message", "")
+            except protocol.ProtocolError:
+                text = reply.err.payload.to_bytes().decode("utf-8", "replace")
+            raise ParticipantError(f"participant '{self.name}' failed in {operation}: {text}")
+        return None
+
+    def initialize(self, clock: Clock) -> Values:
+        self._clock = clock
+        payload = protocol.encode("init", twin=self.twin_id, step_ns=clock.step_ns,
+                                  spec=self.spec.to_json() if self.spec else None)
+        reply = self._call("init", payload, self.init_timeout)
+        if reply is None:
+            raise TwinError(f"participant '{self.name}' did not answer init within {self.init_timeout:g} s")
+        return reply["outputs"]
+
+    def step(self, tick: int, inputs: Values) -> Values:
+        if not self._present.is_set():
+            raise StepTimeout(self.name)
+        payload = protocol.encode("step", tick=tick, time=self._clock.time(tick), step=self._clock.step, inputs=inputs)
+        reply = self._first(self._step.get(payload=payload, encoding=protocol.ENCODING), "step")
+        if reply is None:
+            raise StepTimeout(self.name)
+        if reply.get("tick") != tick + 1:
+            raise ParticipantError(f"participant '{self.name}' answered step {tick} with tick {reply.get('tick')}")
+        return reply["outputs"]
+
+    def safe_outputs(self, last: Values) -> Values:
+        return {**last, **self.safe}
+
+    def terminate(self) -> dict[str, Any]:
+        self._terminating = True
+        try:
+            if not self._present.is_set():
+                return {}
+            reply = self._call("terminate", protocol.encode("terminate"), self.init_timeout)
+            return reply.get("report", {}) if reply else {}
+        finally:
+            self._step.undeclare()
+            self._liveliness.undeclare()
+
+
+def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[ParticipantSpec], Participant]) -> None:
+    """Answers the master's queries for participant `name` until it terminates or the master leaves.
+
+    Queries are handled on this thread, one at a time, in arrival order.
+    """
+    requests: queue.Queue[zenoh.Query] = queue.Queue()
+    master_left = threading.Event()
+
+    def on_master(sample: zenoh.Sample) -> None:
+        if sample.kind == zenoh.SampleKind.DELETE:
+            master_left.set()
+
+    queryable = session.declare_queryable(protocol.participant_key(twin_id, name, "*"), requests.put)
+    master = session.liveliness().declare_subscriber(protocol.master_alive_key(twin_id), on_master, history=True)
+    token = session.liveliness().declare_token(protocol.participant_key(twin_id, name, "alive"))
+    participant: Participant | None = None
+    try:
+        while True:
+            try:
+                query = requests.get(timeout=0.2)
+            except queue.Empty:
+                if master_left.is_set():
+                    log.warning("the master left; %s stops", name)
+                    return
+                continue
+            with query:
+                operation = str(query.key_expr).rsplit("/", 1)[-1]
+                try:
+                    message = protocol.decode(query.payload.to_bytes() if query.payload else None, operation)
+                    if operation == "init":
+                        if participant is not None:
+                            participant.terminate()
+                        participant = build(ParticipantSpec.from_json(message["spec"]))
+                        outputs = participant.initialize(Clock(int(message["step_ns"])))
+                        reply = protocol.encode("outputs", tick=0, outputs=outputs)
+                    elif operation == "step":
+                        if participant is None:
+                            raise TwinError("step before init")
+                        outputs = participant.step(int(message["tick"]), message["inputs"])
+                        reply = protocol.encode("outputs", tick=int(message["tick"]) + 1, outputs=outputs)
+                    elif operation == "terminate":
+                        report = participant.terminate() if participant else {}
+                        participant = None
+                        query.reply(query.key_expr, protocol.encode("report", report=report), encoding=protocol.ENCODING)
+                        return
+                    else:
+                        raise protocol.ProtocolError(f"unknown operation '{operation}'")
+                    query.reply(query.key_expr, reply, encoding=protocol.ENCODING)
+                except Exception as error:  # the master must hear about every failure, not a timeout
+                    text = str(error) if isinstance(error, TwinError) else f"{type(error).__name__}: {error}"
+                    query.reply_err(protocol.encode("error", message=text), encoding=protocol.ENCODING)
+    finally:
+        if participant is not None:
+            participant.terminate()
+        token.undeclare()
+        master.undeclare()
+        queryable.undeclare()
