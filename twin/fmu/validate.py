@@ -5,15 +5,22 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import zipfile
+
 import fmpy
 from fmpy.validation import validate_fmu
 
-from twin.fmu.participant import read_fmu
+from twin.errors import TwinError
 
 
 def validate(path: str | Path) -> list[str]:
     """Returns the problems found; an empty list means the FMU is valid."""
-    read_fmu(path)  # a missing or non-FMU file is a user error, not a validation problem
+    path = Path(path)
+    # A missing file or one that is no FMU at all is a user error, not a validation problem.
+    if not path.is_file():
+        raise TwinError(f"FMU not found: {path}")
+    if not zipfile.is_zipfile(path):
+        raise TwinError(f"{path} is not an FMU (not a ZIP archive)")
     problems = list(validate_fmu(str(path)))
     if problems:
         return problems

@@ -1,0 +1,102 @@
+"""CAN nodes on a virtual bus: round trips through the DBC, and frames that must never be applied."""
+
+import itertools
+
+import can
+import pytest
+
+from twin.can import database
+from twin.can.joints import ControllerSide, DriverSide
+from twin.can.node import CanNode
+from twin.robots.arm import CAN_JOINTS, TORQUE_LIMITS
+
+_channels = itertools.count()
+
+
+@pytest.fixture
+def sides():
+    channel = f"test-node-{next(_channels)}"
+    db = database.load()
+    controller = ControllerSide(CanNode(can.Bus(interface="virtual", channel=channel), db,
+                                        {f"JointState_{j}" for j in CAN_JOINTS}), CAN_JOINTS)
+    drivers = DriverSide(CanNode(can.Bus(interface="virtual", channel=channel), db,
+                                 {f"TorqueCommand_{j}" for j in CAN_JOINTS}), CAN_JOINTS, TORQUE_LIMITS, watchdog_s=0.1)
+    injector = can.Bus(interface="virtual", channel=channel)
+    yield controller, drivers, injector
+    for bus in (controller.node.bus, drivers.node.bus, injector):
+        bus.shutdown()
+
+
+def test_database_describes_every_joint():
+    db = database.load()
+    for joint in CAN_JOINTS:
+        command = db.get_message_by_name(f"TorqueCommand_{joint}")
+        state = db.get_message_by_name(f"JointState_{joint}")
+        assert command.get_signal_by_name("Torque").unit == "N.m"
+        assert state.get_signal_by_name("Position").unit == "rad"
+        assert command.senders == ["Controller"] and state.senders == [joint]
+
+
+def test_torque_commands_round_trip_at_the_signal_resolution(sides):
+    controller, drivers, _ = sides
+    assert controller.send_torques(7, [1.2346, -2.0, 0.0004, 3.0]) == 4
+    torque = drivers.receive_commands(7, now_s=0.14, expected=4, safe_torque_off=False, timeout=1.0)
+    assert list(torque) == pytest.approx([1.235, -2.0, 0.0, 3.0], abs=1e-12)
+    assert drivers.node.frames_accepted == 4 and drivers.node.frames_rejected == 0
+
+
+def test_joint_state_round_trips(sides):
+    controller, drivers, _ = sides
+    drivers.send_state(3, 0.06, [0.1, -0.2, 1.5, -3.0], [0.5, -1.0, 70.0, 0.0])
+    q, qd = controller.read_state(3, expected=4, timeout=1.0)
+    assert list(q) == pytest.approx([0.1, -0.2, 1.5, -3.0], abs=1e-5)
+    assert list(qd) == pytest.approx([0.5, -1.0, 65.0, 0.0], abs=2e-3)  # velocity saturates at the signal range
+
+
+def test_drivers_clamp_to_their_torque_limits(sides):
+    controller, drivers, _ = sides
+    controller.send_torques(0, [25.0, -25.0, 25.0, -25.0])
+    torque = drivers.receive_commands(0, 0.0, 4, False, 1.0)
+    assert list(torque) == [12.0, -12.0, 8.0, -8.0]
+    assert all(d.limited for d in drivers.drivers)
+
+
+def test_safe_torque_off_applies_zero_torque(sides):
+    controller, drivers, _ = sides
+    controller.send_torques(0, [5.0, 5.0, 5.0, 5.0])
+    assert list(drivers.receive_commands(0, 0.0, 4, True, 1.0)) == [0.0] * 4
+
+
+@pytest.mark.parametrize("frame, reason", [
+    (can.Message(arbitration_id=0x7F0, data=bytes(4), is_extended_id=False), "unknown id"),
+    (can.Message(arbitration_id=0x101, data=bytes(4), is_extended_id=True), "unknown id"),
+    (can.Message(arbitration_id=0x101, data=bytes(3), is_extended_id=False), "wrong length"),
+    # 32.0 N.m: representable in the signal's 16 bits, outside its [-30, 30] range
+    (can.Message(arbitration_id=0x101, data=(32000).to_bytes(2, "little", signed=True) + bytes([0, 1]),
+                 is_extended_id=False), "out of range"),
+    (can.Message(arbitration_id=0x101, data=(1000).to_bytes(2, "little", signed=True) + bytes([9, 1]),
+                 is_extended_id=False), "stale"),
+    (can.Message(arbitration_id=0x101, is_error_frame=True), "error frame"),
+])
+def test_invalid_frames_are_counted_and_never_applied(sides, frame, reason):
+    _, drivers, injector = sides
+    injector.send(frame)
+    torque = drivers.receive_commands(0, 0.0, expected=0, safe_torque_off=False, timeout=0.0)
+    assert list(torque) == [0.0] * 4  # nothing applied: no driver has had a command
+    assert drivers.node.rejected == {reason: 1}
+    assert drivers.drivers[0].last_command_s is None
+
+
+def test_other_nodes_traffic_is_ignored_not_rejected(sides):
+    controller, drivers, _ = sides
+    drivers.send_state(0, 0.0, [0.0] * 4, [0.0] * 4)  # the controller consumes these...
+    controller.send_torques(0, [1.0] * 4)
+    controller.node.collect(0, 4, 1.0)
+    drivers.node.collect(0, 4, 1.0)  # ...and the drivers see only the commands, never their own frames
+    assert controller.node.frames_rejected == drivers.node.frames_rejected == 0
+
+
+def test_missing_state_frames_are_counted(sides):
+    controller, _, _ = sides
+    controller.read_state(5, expected=4, timeout=0.05)
+    assert controller.missing_state_frames == 4

@@ -1,0 +1,37 @@
+"""Shared fixtures: FMUs built once per session into a private cache, free ports, the twin CLI."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+
+@pytest.fixture(scope="session", autouse=True)
+def twin_cache(tmp_path_factory) -> Path:
+    """Every test builds and finds FMUs in a fresh cache, never in the user's."""
+    cache = tmp_path_factory.mktemp("twin-cache")
+    os.environ["TWIN_CACHE_DIR"] = str(cache)
+    return cache
+
+
+@pytest.fixture(scope="session")
+def user_fmu(twin_cache) -> Path:
+    from twin.fmu.build import built_fmu
+
+    return built_fmu("UserBehaviour")
+
+
+@pytest.fixture(scope="session")
+def oscillator_fmu(twin_cache) -> Path:
+    from twin.fmu.build import built_fmu
+
+    return built_fmu("Oscillator")
+
+
+@pytest.fixture
+def port() -> int:
+    from twin.transport.session import free_port
+
+    return free_port()

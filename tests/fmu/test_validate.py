@@ -1,0 +1,54 @@
+"""`twin fmu validate` exits with the number of problems, FMPy style."""
+
+import zipfile
+
+import pytest
+
+from tests.helpers import run_twin
+
+
+def rewrite_description(source, target, edit):
+    with zipfile.ZipFile(source) as src, zipfile.ZipFile(target, "w") as dst:
+        for item in src.infolist():
+            data = src.read(item.filename)
+            if item.filename == "modelDescription.xml":
+                data = edit(data.decode()).encode()
+            dst.writestr(item, data)
+
+
+def test_valid_fmu_exits_zero(user_fmu):
+    result = run_twin("fmu", "validate", str(user_fmu))
+    assert result.returncode == 0, result.stdout
+    assert "0 problems" in result.stderr
+
+
+@pytest.mark.parametrize("old, new, named", [
+    ('name="seed" valueReference="1" causality="parameter" variability="fixed"',
+     'name="seed" valueReference="1" causality="parameter" variability="continuous"', '"seed"'),
+    ('<Unknown index="17"/>', "", "ModelStructure/Outputs"),
+])
+def test_problems_are_listed_and_counted(user_fmu, tmp_path, old, new, named):
+    broken = tmp_path / "broken.fmu"
+    rewrite_description(user_fmu, broken, lambda xml: xml.replace(old, new, 1))
+    result = run_twin("fmu", "validate", str(broken))
+    assert result.returncode >= 1
+    assert len(result.stdout.strip().splitlines()) == result.returncode
+    assert named in result.stdout
+    assert f"{result.returncode} problem" in result.stderr
+
+
+def test_missing_description_is_a_problem(user_fmu, tmp_path):
+    undocumented = tmp_path / "undocumented.fmu"
+    rewrite_description(user_fmu, undocumented,
+                        lambda xml: xml.replace(' description="Steps since the current target appeared"', ""))
+    result = run_twin("fmu", "validate", str(undocumented))
+    assert result.returncode == 1
+    assert 'Variable "reaching.steps_since_onset" has no description.' in result.stdout
+
+
+def test_not_an_fmu_is_a_user_error(tmp_path):
+    bogus = tmp_path / "bogus.fmu"
+    bogus.write_text("not a zip")
+    result = run_twin("fmu", "validate", str(bogus))
+    assert result.returncode == 1
+    assert result.stderr.strip() == f"twin: error: {bogus} is not an FMU (not a ZIP archive)"
