@@ -86,10 +86,13 @@ class RemoteParticipant(Participant):
         for reply in replies:
             if reply.ok is not None:
                 return protocol.decode(reply.ok.payload.to_bytes(), "outputs", "report")
+            raw = reply.err.payload.to_bytes()
             try:
-                text = protocol.decode(reply.err.payload.to_bytes(), "error").get("message", "")
+                text = protocol.decode(raw, "error").get("message", "")
             except protocol.ProtocolError:
-                text = reply.err.payload.to_bytes().decode("utf-8", "replace")
+                text = raw.decode("utf-8", "replace")
+                if text == "Timeout":  # Zenoh's own error reply when the query's timeout expires
+                    return None
             raise ParticipantError(f"participant '{self.name}' failed in {operation}: {text}")
         return None
 

@@ -1,0 +1,38 @@
+"""The same seed gives the same trajectory, bit for bit, wherever the participants run."""
+
+import json
+
+import pytest
+
+from tests.helpers import run_twin
+
+PLACEMENTS = {
+    "in-process": [],
+    "fmu-process": ["--fmu-process"],
+    "policy-process": ["--policy-process"],
+    "both": ["--fmu-process", "--policy-process"],
+}
+
+
+def trajectory(tmp_path, port, *args):
+    out = tmp_path / f"summary-{port}.json"
+    run_twin("run", "reaching", "--steps", "300", "--zenoh-port", str(port), "--summary-json", str(out), *args,
+             check=True)
+    return json.loads(out.read_text())
+
+
+@pytest.mark.parametrize("policy", ["scripted", "random"])
+def test_hash_is_placement_independent(tmp_path, user_fmu, policy):
+    from twin.transport.session import free_port
+
+    summaries = {name: trajectory(tmp_path, free_port(), "--seed", "11", "--policy", policy, *flags)
+                 for name, flags in PLACEMENTS.items()}
+    hashes = {name: s["trajectory_sha256"] for name, s in summaries.items()}
+    assert len(set(hashes.values())) == 1, hashes
+    assert all(s["policy_timeouts"] == 0 and s["can_frames_rejected"] == 0 for s in summaries.values())
+
+
+def test_another_seed_gives_another_trajectory(tmp_path, user_fmu, port):
+    a = trajectory(tmp_path, port, "--seed", "1", "--policy", "random")
+    b = trajectory(tmp_path, port, "--seed", "2", "--policy", "random")
+    assert a["trajectory_sha256"] != b["trajectory_sha256"]
