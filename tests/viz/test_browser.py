@@ -17,9 +17,10 @@ FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--use-gl=swiftshader", 
          "--window-size=800,600"]
 
 
-def screenshot(url, path, profile):
+def screenshot(url, path, profile, wait_ms=8000):
     assert CHROMIUM, "Chromium is not installed: apt-get install chromium (see README)"
-    subprocess.run([CHROMIUM, *FLAGS, f"--user-data-dir={profile}", "--timeout=6000", f"--screenshot={path}", url],
+    path.unlink(missing_ok=True)
+    subprocess.run([CHROMIUM, *FLAGS, f"--user-data-dir={profile}", f"--timeout={wait_ms}", f"--screenshot={path}", url],
                    capture_output=True, timeout=120)
     assert path.is_file(), "Chromium wrote no screenshot"
     return np.asarray(Image.open(path).convert("RGB")).astype(int)
@@ -32,7 +33,7 @@ def arm_pixels(image) -> int:
 
 
 def test_live_view_draws_the_arm(tmp_path, user_fmu):
-    run = subprocess.Popen([sys.executable, "-m", "twin", "run", "reaching", "--viz", "--realtime", "--steps", "1500"],
+    run = subprocess.Popen([sys.executable, "-m", "twin", "run", "reaching", "--viz", "--realtime", "--steps", "4000"],
                            cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     try:
         url = None
@@ -42,10 +43,14 @@ def test_live_view_draws_the_arm(tmp_path, user_fmu):
             match = re.search(r"Meshcat live view: (http://127\.0\.0\.1:\d+/static/)", line)
             url = match.group(1) if match else None
         assert url, "no live view URL"
-        image = screenshot(url, tmp_path / "live.png", tmp_path / "profile")
+        for attempt in range(3):  # a loaded machine may need longer for the page to get the scene
+            image = screenshot(url, tmp_path / "live.png", tmp_path / f"profile{attempt}", wait_ms=8000 * (attempt + 1))
+            if arm_pixels(image) > 500:
+                break
+        assert run.poll() is None, "the run ended before the browser looked"
     finally:
-        run.kill()
-        run.wait()
+        run.terminate()
+        run.wait(30)
     assert arm_pixels(image) > 500
     background = image[5, 5]
     assert np.count_nonzero((image != background).any(axis=-1)) > 0.2 * image.shape[0] * image.shape[1]

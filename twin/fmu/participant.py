@@ -8,6 +8,7 @@ error status becomes a ParticipantError carrying the FMU's own log message.
 
 from __future__ import annotations
 
+import itertools
 import shutil
 import tempfile
 import zipfile
@@ -16,10 +17,9 @@ from pathlib import Path
 from typing import Any
 
 import fmpy
-from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, \
-    fmi2CallbackFreeMemoryTYPE
-from fmpy.fmi2 import calloc, free
+from fmpy.fmi1 import FMICallException, printLogMessage
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions, \
+    fmi2CallbackLoggerTYPE, calloc, free
 
 from twin.clock import Clock
 from twin.errors import TwinError
@@ -27,6 +27,33 @@ from twin.participant import Participant, ParticipantError, ParticipantSpec, Val
 
 _CASTS = {"Real": float, "Integer": int, "Enumeration": int, "Boolean": bool}
 _STATUS = {0: "OK", 1: "Warning", 2: "Discard", 3: "Error", 4: "Fatal", 5: "Pending"}
+
+# The FMU's log messages, by instance name, so that an error status can be reported with its reason.
+_messages: dict[bytes, list[str]] = {}
+_instance_numbers = itertools.count(1)
+
+
+def _log(environment, instance, status, category, message) -> None:
+    buffer = _messages.get(instance)
+    if buffer is None:  # an FMU instantiated by someone else: log as FMPy does
+        printLogMessage(environment, instance, status, category, message)
+        return
+    buffer.append(f"[{_STATUS.get(status, status)}] {message.decode('utf-8', 'replace') if message else ''}")
+    del buffer[:-20]
+
+
+# One set of callbacks for the whole process, alive as long as it: FMPy's logger proxy (which formats
+# the FMU's printf-style arguments) remembers a single Python logger, so it must never be freed.
+_CALLBACKS = fmi2CallbackFunctions()
+_CALLBACKS.logger = fmi2CallbackLoggerTYPE(_log)
+_CALLBACKS.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+_CALLBACKS.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+try:
+    from fmpy.logging import addLoggerProxy
+
+    addLoggerProxy(byref(_CALLBACKS))
+except Exception:  # no proxy on this platform: messages arrive unformatted
+    pass
 
 
 def read_fmu(path: str | Path):
@@ -72,7 +99,8 @@ class FmuParticipant(Participant):
         self._outputs_by_type = self._group(self.output_names)
         self._slave: FMU2Slave | None = None
         self._unzipped: str | None = None
-        self._messages: list[str] = []
+        self._instance = f"{name}#{next(_instance_numbers)}"
+        self._messages: list[str] = _messages.setdefault(self._instance.encode(), [])
         self._clock: Clock | None = None
 
     @classmethod
@@ -111,11 +139,10 @@ class FmuParticipant(Participant):
         co = self.description.coSimulation
         try:
             self._slave = FMU2Slave(guid=self.description.guid, unzipDirectory=self._unzipped,
-                                    modelIdentifier=co.modelIdentifier, instanceName=self.name)
+                                    modelIdentifier=co.modelIdentifier, instanceName=self._instance)
         except Exception as error:
             raise TwinError(f"{self.path.name}: cannot load the FMU binary for {fmpy.platform}: {error}") from None
-        self._callbacks = self._make_callbacks()
-        self._checked("fmi2Instantiate", lambda: self._slave.instantiate(callbacks=self._callbacks))
+        self._checked("fmi2Instantiate", lambda: self._slave.instantiate(callbacks=_CALLBACKS))
         self._checked("fmi2SetupExperiment", lambda: self._slave.setupExperiment(startTime=0.0))
         self._set(self.start, "start value")
         self._checked("fmi2EnterInitializationMode", self._slave.enterInitializationMode)
@@ -139,6 +166,7 @@ class FmuParticipant(Participant):
         if self._unzipped:
             shutil.rmtree(self._unzipped, ignore_errors=True)
             self._unzipped = None
+        _messages.pop(self._instance.encode(), None)
         return {}
 
     # ------------------------------------------------------------- values
@@ -169,23 +197,6 @@ class FmuParticipant(Participant):
         return outputs
 
     # ------------------------------------------------------------- errors
-
-    def _make_callbacks(self) -> fmi2CallbackFunctions:
-        def logger(env, instance, status, category, message):
-            text = message.decode("utf-8", "replace") if message else ""
-            self._messages.append(f"[{_STATUS.get(status, status)}] {text}")
-            del self._messages[:-20]
-
-        callbacks = fmi2CallbackFunctions()
-        callbacks.logger = fmi2CallbackLoggerTYPE(logger)
-        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        try:  # formats the FMU's printf-style arguments before they reach Python
-            from fmpy.logging import addLoggerProxy
-            addLoggerProxy(byref(callbacks))
-        except Exception:
-            pass
-        return callbacks
 
     def _checked(self, function: str, call, time: float | None = None):
         self._messages.clear()

@@ -2,13 +2,35 @@
 
 from __future__ import annotations
 
+import asyncio
+import threading
 import time
 from typing import Callable
 
 import meshcat
+from meshcat.servers.zmqserver import ZMQWebSocketBridge
 
 from twin.master import Master, Observer
 from twin.viz.scene import PyBulletScene, frame_camera
+
+
+def serve_meshcat() -> str:
+    """Starts Meshcat's ZeroMQ-to-WebSocket server on 127.0.0.1 in a thread of this process, so it
+    ends with the process however that ends; returns its ZeroMQ URL."""
+    started = threading.Event()
+    urls: dict[str, str] = {}
+
+    def run() -> None:
+        asyncio.set_event_loop(asyncio.new_event_loop())
+        bridge = ZMQWebSocketBridge(host="127.0.0.1")
+        urls["zmq"] = bridge.zmq_url
+        started.set()
+        bridge.run()
+
+    threading.Thread(target=run, name="meshcat-server", daemon=True).start()
+    if not started.wait(10.0):
+        raise RuntimeError("the Meshcat server did not start")
+    return urls["zmq"]
 
 
 class LiveView(Observer):
@@ -24,8 +46,7 @@ class LiveView(Observer):
         self._last = 0.0
 
     def on_start(self, master: Master) -> None:
-        # Meshcat's server binds 127.0.0.1 (ZeroMQ and HTTP) by default.
-        self.vis = meshcat.Visualizer()
+        self.vis = meshcat.Visualizer(zmq_url=serve_meshcat())
         self.vis.delete()
         self._scene = PyBulletScene(self.robot.physics.client, self.robot.bodies, self.robot.visible)
         self._scene.draw(self.vis)
@@ -41,4 +62,4 @@ class LiveView(Observer):
             self._scene.update(self.vis)
 
     def on_stop(self, master: Master) -> None:
-        pass  # the server lives until the process exits, so a browser can still look at the last frame
+        self._scene.update(self.vis)  # the last frame; the server lives until the process exits
