@@ -142,6 +142,7 @@ class PolicyParticipant(Participant):
         if self.controller:
             report["can"] = self.controller.node.report()
             report["missing_state_frames"] = self.controller.missing_state_frames
+            report["non_finite_commands"] = self.controller.non_finite_commands
             self.controller.node.close()
             self.controller = None
         self.policy.close()

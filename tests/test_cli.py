@@ -58,6 +58,10 @@ def test_an_fmu_without_a_binary(tmp_path, user_fmu):
     one_line_error(run_twin("run", "reaching", "--fmu", str(sourceless)), "cannot load the FMU binary")
 
 
+def test_an_fmu_of_another_kind(oscillator_fmu):
+    one_line_error(run_twin("run", "reaching", "--fmu", str(oscillator_fmu)), "Oscillator.fmu has no variable 'scenario'")
+
+
 def test_zenoh_port_in_use(port, user_fmu):
     with socket.socket() as busy:
         busy.bind(("127.0.0.1", port))

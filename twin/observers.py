@@ -6,6 +6,7 @@ import csv
 import hashlib
 import json
 import sys
+import time
 from pathlib import Path
 from typing import Callable, Sequence
 
@@ -74,24 +75,36 @@ def _csv_value(value):
 
 
 class Progress(Observer):
-    """A progress bar over the ticks of a run, with the rolling real-time factor when a pacer reports one."""
+    """A progress bar over the ticks of a run, with the rolling real-time factor when a pacer reports one.
+
+    Without a terminal there is no bar; a paced run then logs the rolling
+    real-time factor every `log_every_s` wall-clock seconds instead.
+    """
 
     def __init__(self, total: int, description: str, rtf: Callable[[], float | None] | None = None,
-                 enabled: bool | None = None) -> None:
+                 enabled: bool | None = None, log_every_s: float = 5.0) -> None:
         self.total, self.description, self.rtf = total, description, rtf
         self.enabled = sys.stderr.isatty() if enabled is None else enabled
+        self.log_every_s = log_every_s
         self._bar = None
+        self._next_log = 0.0
 
     def on_start(self, master: Master) -> None:
         self._bar = tqdm(total=self.total, desc=self.description, unit="step", disable=not self.enabled,
                          mininterval=0.5, dynamic_ncols=True, leave=False)
+        self._next_log = time.perf_counter() + self.log_every_s
 
     def on_tick(self, master: Master, tick: int) -> None:
         self._bar.update(1)
         if self.rtf and tick % 25 == 0:
             value = self.rtf()
-            if value is not None:
+            if value is None:
+                return
+            if self.enabled:
                 self._bar.set_postfix_str(f"RTF {value:.2f}", refresh=False)
+            elif time.perf_counter() >= self._next_log:
+                self._next_log += self.log_every_s
+                print(f"twin: t={master.time:.1f} s, rolling real-time factor {value:.2f}", file=sys.stderr, flush=True)
 
     def on_stop(self, master: Master) -> None:
         if self._bar:

@@ -100,3 +100,11 @@ def test_missing_state_frames_are_counted(sides):
     controller, _, _ = sides
     controller.read_state(5, expected=4, timeout=0.05)
     assert controller.missing_state_frames == 4
+
+
+def test_a_non_finite_command_is_replaced_by_zero(sides):
+    controller, drivers, _ = sides
+    controller.send_torques(0, [float("nan"), 1.0, float("inf"), -1.0])
+    torque = drivers.receive_commands(0, 0.0, 4, False, 1.0)
+    assert list(torque) == [0.0, 1.0, 0.0, -1.0]
+    assert controller.non_finite_commands == 2

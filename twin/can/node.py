@@ -38,10 +38,11 @@ class CanNode:
     def frames_rejected(self) -> int:
         return sum(self.rejected.values())
 
-    def send(self, message: str, signals: dict[str, float | int]) -> None:
-        """Encodes (range-checked against the DBC) and sends one frame."""
+    def send(self, message: str, signals: dict[str, float | int], checked: bool = True) -> None:
+        """Encodes and sends one frame. With checked=True cantools refuses values outside the DBC
+        ranges; callers that have already clamped to those ranges may skip the check."""
         spec = self._messages[message]
-        data = spec.encode(signals, scaling=True, strict=True)
+        data = spec.encode(signals, scaling=True, strict=checked)
         self.bus.send(can.Message(arbitration_id=spec.frame_id, data=data, is_extended_id=spec.is_extended_frame))
         self.frames_sent += 1
         self.bits_sent += frame_bits(spec.frame_id, data, spec.is_extended_frame)

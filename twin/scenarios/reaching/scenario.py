@@ -8,6 +8,7 @@ Participants, in Gauss-Seidel order within a tick:
 
 from __future__ import annotations
 
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -31,7 +32,7 @@ class ReachingScenario:
 
     def specs(self, can: dict[str, Any], policy_extra: dict[str, Any] | None = None) -> list[ParticipantSpec]:
         """Participant specs in stepping order; `can` is the CAN bus spec both CAN nodes join."""
-        reaching = self.config.__dict__.copy()
+        reaching = asdict(self.config)
         return [
             ParticipantSpec("fmu", "user", {"path": str(self.fmu), "start": self.config.fmu_start_values()}),
             ParticipantSpec("policy", "policy", {"policy": self.policy, "scenario": self.name, "seed": self.config.seed,
