@@ -22,9 +22,9 @@ def test_the_client_needs_nothing_of_twin():
     assert imported - {"zenoh"} <= set(sys.stdlib_module_names), imported
 
 
-def test_external_client_drives_an_episode(tmp_path, port, user_fmu):
+def test_external_client_drives_a_whole_episode(tmp_path, port, user_fmu):
     summary = tmp_path / "summary.json"
-    twin = subprocess.Popen([sys.executable, "-m", "twin", "run", "reaching", "--policy", "external", "--steps", "600",
+    twin = subprocess.Popen([sys.executable, "-m", "twin", "run", "reaching", "--policy", "external",
                              "--zenoh-port", str(port), "--summary-json", str(summary)], cwd=REPO,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
@@ -35,10 +35,10 @@ def test_external_client_drives_an_episode(tmp_path, port, user_fmu):
     finally:
         twin.kill()
     assert client.returncode == 0, client.stderr
-    assert "episode over after 600 steps" in client.stdout
+    assert "episode over after 4000 steps" in client.stdout
     assert twin.returncode == 0, err
     result = json.loads(summary.read_text())
-    assert result["steps"] == 600 and result["policy_timeouts"] == 0
+    assert result["steps"] == 4000 and result["policy_timeouts"] == 0
     assert result["targets_touched"] >= 0.8 * result["targets_presented"] > 0
 
 

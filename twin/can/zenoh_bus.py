@@ -71,7 +71,7 @@ class ZenohBus(can.BusABC):
         self._receive_own = receive_own_messages
         self._queue: queue.Queue[can.Message] = queue.Queue()
         self._publisher = session.declare_publisher(channel, encoding=zenoh.Encoding.APPLICATION_OCTET_STREAM,
-                                                    congestion_control=zenoh.CongestionControl.BLOCK)
+                                                    congestion_control=zenoh.CongestionControl.BLOCK, express=True)
         self._subscriber = session.declare_subscriber(channel, self._on_sample)
 
     def _on_sample(self, sample: zenoh.Sample) -> None:
