@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -24,14 +25,14 @@ class Observation:
 
 
 class Policy(ABC):
-    """Maps observations to joint torques (N.m)."""
+    """Maps observations to decisions in its controller's decision space."""
 
     def reset(self, seed: int) -> None:
         """Called once before the first observation of a run."""
 
     @abstractmethod
-    def act(self, observation: Observation) -> np.ndarray:
-        """Joint torques for this tick."""
+    def act(self, observation: Observation) -> Any:
+        """The decision for this observation."""
 
     def close(self) -> None:
         """Releases what the policy holds."""

@@ -1,21 +1,20 @@
-"""Uniformly random joint torques: the baseline every learner must beat."""
+"""Random decisions from the controller's decision space: the baseline every learner must beat."""
 
 from __future__ import annotations
 
-import numpy as np
+import gymnasium
 
 from policies.core import Observation, Policy
 
 
-class RandomTorques(Policy):
-    """Draws each joint's torque uniformly from [-limit, limit]; seeded by reset."""
+class RandomPolicy(Policy):
+    """Samples the decision space uniformly; seeded by reset, so runs repeat."""
 
-    def __init__(self, limits) -> None:
-        self.limits = np.asarray(limits, dtype=float)
-        self._rng = np.random.default_rng(0)
+    def __init__(self, space: gymnasium.Space) -> None:
+        self.space = space
 
     def reset(self, seed: int) -> None:
-        self._rng = np.random.default_rng(seed)
+        self.space.seed(seed)
 
-    def act(self, observation: Observation) -> np.ndarray:
-        return self._rng.uniform(-self.limits, self.limits)
+    def act(self, observation: Observation):
+        return self.space.sample()

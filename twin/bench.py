@@ -39,7 +39,7 @@ def bench(scenario: str, steps: int, seed: int = 0) -> dict[str, float]:
     rates = {"env in-process": _env_rate(steps, seed)}
     for label, fmu_process, policy_process in (("co-simulation in-process", False, False),
                                                ("co-simulation, FMU and policy processes", True, True)):
-        summary = run_scenario(RunOptions(steps=steps, seed=seed, fmu_process=fmu_process,
+        summary = run_scenario(RunOptions(scenario=scenario, steps=steps, seed=seed, fmu_process=fmu_process,
                                           policy_process=policy_process, zenoh_port=free_port()), quiet=True)
         rates[label] = summary["steps_per_second"]
     width = max(map(len, rates))

@@ -59,6 +59,13 @@ def _probability(text: str) -> float:
     return value
 
 
+def _pedestrians(text: str) -> int:
+    value = _positive_int(text)
+    if value > 5:
+        raise argparse.ArgumentTypeError(f"must be 1-5, got {value}")
+    return value
+
+
 def _port(text: str) -> int:
     value = _positive_int(text)
     if value > 65535:
@@ -105,6 +112,21 @@ def _cmd_run(args) -> int:
     return 0
 
 
+def _cmd_config_show(args) -> int:
+    from twin.scenarios import scenario_class
+
+    print(scenario_class(args.scenario).default_file(), end="")
+    return 0
+
+
+def _cmd_config_check(args) -> int:
+    from twin.run import RunOptions, make_scenario
+
+    scenario = make_scenario(RunOptions(scenario=None, config=args.file))
+    print(f"{args.file}: a valid {scenario.name} configuration")
+    return 0
+
+
 def _cmd_bench(args) -> int:
     from twin.bench import bench
 
@@ -113,11 +135,19 @@ def _cmd_bench(args) -> int:
 
 
 def _add_run_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("scenario", choices=["reaching"], help="scenario to run")
+    from twin.scenarios import NAMES
+
+    p.add_argument("scenario", nargs="?", choices=NAMES, default=None,
+                   help="scenario to run (optional with --config)")
+    p.add_argument("--config", default=None, help="scenario configuration file (TOML; see twin config show)")
     p.add_argument("--steps", type=_positive_int, default=None, help="control steps to run (default: one episode)")
-    p.add_argument("--seed", type=_non_negative_int, default=0, help="seed of every random stream (default 0)")
-    p.add_argument("--p-right", type=_probability, default=0.5,
+    p.add_argument("--seed", type=_non_negative_int, default=None, help="seed of every random stream (default 0)")
+    p.add_argument("--p-right", type=_probability, default=None,
                    help="reaching: P(target on the right) in the episode's second half (default 0.5)")
+    p.add_argument("--pedestrians", type=_pedestrians, default=None,
+                   help="hallway: people in the corridor, 1-5 (default: drawn as in the study)")
+    p.add_argument("--sparsity", choices=["light", "moderate", "heavy"], default=None,
+                   help="home: how sparse the feedback is (default moderate)")
     p.add_argument("--policy", choices=["scripted", "random", "external"], default="scripted",
                    help="who controls the robot (default scripted); external waits for a Zenoh client")
     p.add_argument("--fmu-process", action="store_true", help="run the user-behaviour FMU in its own process")
@@ -161,6 +191,17 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--start", action="append", default=[], metavar="NAME=VALUE", help="start value")
     simulate.add_argument("--out", default=None, help="CSV file (default <model>.csv)")
     simulate.set_defaults(func=_cmd_fmu_simulate)
+
+    from twin.scenarios import NAMES
+
+    config = commands.add_parser("config", help="scenario configuration files")
+    config_commands = config.add_subparsers(dest="config_command", required=True, parser_class=_Parser)
+    show = config_commands.add_parser("show", help="print a scenario's default configuration, to copy and edit")
+    show.add_argument("scenario", choices=NAMES)
+    show.set_defaults(func=_cmd_config_show)
+    check = config_commands.add_parser("check", help="validate a configuration file")
+    check.add_argument("file")
+    check.set_defaults(func=_cmd_config_check)
 
     bench = commands.add_parser("bench", help="measure control steps per second")
     bench.add_argument("scenario", choices=["reaching"])

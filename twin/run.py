@@ -7,6 +7,7 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
+from twin import config as configuration
 from twin.can.bus import bus_spec
 from twin.can.timing import bus_load
 from twin.clock import Clock
@@ -16,19 +17,21 @@ from twin.fmu.build import built_fmu
 from twin.master import Master
 from twin.observers import Progress, TrajectoryHash
 from twin.pacing import Realtime
-from twin.scenarios.reaching.config import ReachingConfig
-from twin.scenarios.reaching.scenario import ReachingScenario
+from twin.scenarios import scenario_class
 from twin.transport.publisher import ZenohPublisher
 
 
 @dataclass
 class RunOptions:
-    """What `twin run` was asked for; the CLI flags of the same names."""
+    """What `twin run` was asked for; the CLI flags of the same names (None: not given)."""
 
-    scenario: str = "reaching"
+    scenario: str | None = "reaching"
+    config: str | None = None
     steps: int | None = None
-    seed: int = 0
-    p_right: float = 0.5
+    seed: int | None = None
+    p_right: float | None = None
+    pedestrians: int | None = None
+    sparsity: str | None = None
     policy: str = "scripted"
     fmu_process: bool = False
     policy_process: bool = False
@@ -47,21 +50,36 @@ class RunOptions:
         return cls(**{f.name: getattr(args, f.name) for f in fields(cls) if hasattr(args, f.name)})
 
 
+def make_scenario(args: RunOptions):
+    """The scenario and its configuration from a scenario name, a config file and flags."""
+    name = args.scenario
+    if args.config:
+        named = configuration.scenario_of(args.config)
+        if name and named and named != name:
+            raise TwinError(f"{args.config} configures the {named} scenario, not {name}")
+        name = name or named
+    if not name:
+        raise TwinError("name a scenario, or a config file with a 'scenario' field")
+    cls = scenario_class(name)
+    config = cls.configure(args.config, steps=args.steps, seed=args.seed, p_right=args.p_right,
+                           pedestrians=args.pedestrians, sparsity=args.sparsity)
+    fmu = Path(args.fmu) if args.fmu else built_fmu()
+    return cls(config, fmu, args.policy)
+
+
 def run_scenario(args: RunOptions, quiet: bool = False) -> dict[str, Any]:
     """Runs a scenario as `twin run` does; prints (unless quiet) and returns the summary."""
     if args.policy == "external" and args.policy_process:
         raise TwinError("--policy external already runs outside twin; drop --policy-process")
-    fmu = Path(args.fmu) if args.fmu else built_fmu()
-    config = ReachingConfig(steps=args.steps or ReachingConfig.steps, seed=args.seed, p_right=args.p_right)
-    scenario = ReachingScenario(config, fmu, args.policy)
+    scenario = make_scenario(args)
     remote = {"user"} if args.fmu_process else set()
     if args.policy_process:
         remote.add("policy")
     external = args.policy == "external"
-    clock = Clock.from_seconds(config.control_step)
+    clock = Clock.from_seconds(scenario.control_step)
     with Deployment(args.twin_id, args.zenoh_port, remote, zenoh=external, step_timeout=args.step_timeout,
                     connect_timeout=args.connect_timeout) as deployment:
-        can = bus_spec(args.twin_id, "arm", across_processes="policy" in remote)
+        can = bus_spec(args.twin_id, scenario.name, across_processes="policy" in remote)
         extra = {"twin_id": args.twin_id, "step_timeout": args.step_timeout,
                  "connect_timeout": args.connect_timeout} if external else None
         participants = [deployment.participant(spec, scenario.safe_outputs(spec.name))
@@ -74,7 +92,7 @@ def run_scenario(args: RunOptions, quiet: bool = False) -> dict[str, Any]:
         hasher, metrics = TrajectoryHash(), scenario.metrics()
         pacer = Realtime(args.speed) if args.realtime else None
         observers = [hasher, metrics,
-                     Progress(config.steps, scenario.name, (lambda: pacer.rolling_rtf) if pacer else None)]
+                     Progress(scenario.steps, scenario.name, (lambda: pacer.rolling_rtf) if pacer else None)]
         if deployment.session is not None:
             observers.append(ZenohPublisher(deployment.session, args.twin_id, scenario.topics))
         if args.viz:
@@ -90,7 +108,7 @@ def run_scenario(args: RunOptions, quiet: bool = False) -> dict[str, Any]:
         try:
             master.initialize()
             stepping = time.perf_counter()
-            master.run(config.steps)
+            master.run(scenario.steps)
             stepping = time.perf_counter() - stepping
         finally:
             reports = master.terminate()
@@ -100,7 +118,7 @@ def run_scenario(args: RunOptions, quiet: bool = False) -> dict[str, Any]:
     if pacer is not None:
         summary["late_ticks"] = pacer.late_ticks
     if not quiet:
-        print_summary(scenario.name, summary)
+        print_summary(scenario, summary)
     return summary
 
 
@@ -108,7 +126,7 @@ def _summary(master: Master, scenario_metrics: dict, reports: dict, hasher: Traj
     sim = master.time
     can_reports = [r["can"] for r in reports.values() if isinstance(r, dict) and "can" in r]
     bits = sum(r["bits_sent"] for r in can_reports)
-    summary = {
+    return {
         "steps": master.tick,
         "sim_time_s": sim,
         "wall_time_s": wall,
@@ -121,22 +139,13 @@ def _summary(master: Master, scenario_metrics: dict, reports: dict, hasher: Traj
         "participant_misses": master.misses,
         "trajectory_sha256": hasher.hexdigest,
     }
-    return summary
 
 
-def print_summary(name: str, s: dict) -> None:
-    halves = s.get("hand_x_at_isi_end", {})
-
-    def su(value):
-        return "n/a" if value is None else f"{value:+.2f} su"
-
-    mean = s.get("mean_steps_to_touch")
-    print(f"{name}: {s['steps']} steps ({s['sim_time_s']:.1f} s simulated) in {s['wall_time_s']:.1f} s, "
+def print_summary(scenario, s: dict) -> None:
+    print(f"{scenario.name}: {s['steps']} steps ({s['sim_time_s']:.1f} s simulated) in {s['wall_time_s']:.1f} s, "
           f"real-time factor {s['real_time_factor']:.1f}")
-    print(f"  targets touched {s['targets_touched']} of {s['targets_presented']}, mean steps to touch "
-          f"{'n/a' if mean is None else f'{mean:.1f}'}, episode return {s['episode_return']:.3f}")
-    print(f"  hand x at the end of the ISI: first half {su(halves.get('first_half'))}, "
-          f"second half {su(halves.get('second_half'))}")
+    for line in scenario.summary_lines(s):
+        print(line)
     print(f"  CAN: {s['can_frames_sent']} frames, {s['can_frames_rejected']} rejected, "
           f"bus load {100 * s['can_bus_load']:.1f}% of 1 Mbit/s; policy timeouts {s['policy_timeouts']}")
     print(f"  trajectory sha256 {s['trajectory_sha256']}")

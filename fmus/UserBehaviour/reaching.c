@@ -4,19 +4,6 @@
 #include <stdio.h>
 #include <string.h>
 
-void reaching_set_defaults(Reaching *r) {
-    memset(r, 0, sizeof *r);
-    r->p.episode_steps = 4000;
-    r->p.max_target_steps = 200;
-    r->p.isi_steps = 50;
-    r->p.p_right = 0.5;
-    r->p.target_offset = 9.0;
-    r->p.target_height = 9.0;
-    r->p.touch_reward = 1.0;
-    r->p.touch_decay = 0.001;
-    r->p.motion_penalty = 0.0001;
-}
-
 #define CHECK(condition, ...)                         \
     if (!(condition)) {                               \
         snprintf(message, message_size, __VA_ARGS__); \

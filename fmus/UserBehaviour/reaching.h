@@ -51,7 +51,6 @@ typedef struct {
     double previous_hand[3];
 } Reaching;
 
-void reaching_set_defaults(Reaching *r);
 /* Returns 0 and writes a reason to message when a parameter is out of range. */
 int reaching_initialize(Reaching *r, char *message, int message_size);
 /* One behaviour step. fresh_inputs is 0 for the later steps of a

@@ -39,7 +39,7 @@ def test_database_describes_every_joint():
 
 def test_torque_commands_round_trip_at_the_signal_resolution(sides):
     controller, drivers, _ = sides
-    assert controller.send_torques(7, [1.2346, -2.0, 0.0004, 3.0]) == 4
+    assert controller.send_commands(7, [1.2346, -2.0, 0.0004, 3.0]) == 4
     torque = drivers.receive_commands(7, now_s=0.14, expected=4, safe_torque_off=False, timeout=1.0)
     assert list(torque) == pytest.approx([1.235, -2.0, 0.0, 3.0], abs=1e-12)
     assert drivers.node.frames_accepted == 4 and drivers.node.frames_rejected == 0
@@ -55,7 +55,7 @@ def test_joint_state_round_trips(sides):
 
 def test_drivers_clamp_to_their_torque_limits(sides):
     controller, drivers, _ = sides
-    controller.send_torques(0, [25.0, -25.0, 25.0, -25.0])
+    controller.send_commands(0, [25.0, -25.0, 25.0, -25.0])
     torque = drivers.receive_commands(0, 0.0, 4, False, 1.0)
     assert list(torque) == [12.0, -12.0, 8.0, -8.0]
     assert all(d.limited for d in drivers.drivers)
@@ -63,7 +63,7 @@ def test_drivers_clamp_to_their_torque_limits(sides):
 
 def test_safe_torque_off_applies_zero_torque(sides):
     controller, drivers, _ = sides
-    controller.send_torques(0, [5.0, 5.0, 5.0, 5.0])
+    controller.send_commands(0, [5.0, 5.0, 5.0, 5.0])
     assert list(drivers.receive_commands(0, 0.0, 4, True, 1.0)) == [0.0] * 4
 
 
@@ -90,7 +90,7 @@ def test_invalid_frames_are_counted_and_never_applied(sides, frame, reason):
 def test_other_nodes_traffic_is_ignored_not_rejected(sides):
     controller, drivers, _ = sides
     drivers.send_state(0, 0.0, [0.0] * 4, [0.0] * 4)  # the controller consumes these...
-    controller.send_torques(0, [1.0] * 4)
+    controller.send_commands(0, [1.0] * 4)
     controller.node.collect(0, 4, 1.0)
     drivers.node.collect(0, 4, 1.0)  # ...and the drivers see only the commands, never their own frames
     assert controller.node.frames_rejected == drivers.node.frames_rejected == 0
@@ -104,7 +104,7 @@ def test_missing_state_frames_are_counted(sides):
 
 def test_a_non_finite_command_is_replaced_by_zero(sides):
     controller, drivers, _ = sides
-    controller.send_torques(0, [float("nan"), 1.0, float("inf"), -1.0])
+    controller.send_commands(0, [float("nan"), 1.0, float("inf"), -1.0])
     torque = drivers.receive_commands(0, 0.0, 4, False, 1.0)
     assert list(torque) == [0.0, 1.0, 0.0, -1.0]
     assert controller.non_finite_commands == 2

@@ -54,8 +54,22 @@ def test_positions_and_times_carry_units(fmu):
     assert su.baseUnit.m == 1 and su.baseUnit.factor == pytest.approx(0.04)
 
 
+def test_generated_sources_are_current():
+    """modelDescription.xml, variables.c and buildDescription.xml are what variables.py makes of the variable list."""
+    import importlib.util
+    import sys
+
+    spec = importlib.util.spec_from_file_location("user_behaviour_variables",
+                                                  fmus.SOURCE_DIR / "UserBehaviour" / "variables.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses look their module up
+    spec.loader.exec_module(module)
+    for name, text in module.generated().items():
+        assert (fmus.SOURCE_DIR / "UserBehaviour" / name).read_text() == text, f"{name} is stale: run variables.py"
+
+
 def test_value_references_match_the_c_variable_table(fmu):
-    table = (fmus.SOURCE_DIR / "UserBehaviour" / "model.c").read_text()
+    table = (fmus.SOURCE_DIR / "UserBehaviour" / "variables.c").read_text()
     in_c = {name: int(vr) for vr, name in re.findall(r'VAR_\w+\((\d+), "([^"]+)"', table)}
     assert in_c == fmu.vr
 

@@ -1,21 +1,44 @@
-"""The joint-level CAN protocol of a torque-controlled robot.
+"""The joint-level CAN protocol of a robot's motor drivers.
 
-Down the bus: one TorqueCommand_<joint> frame per joint and control tick.
-Up the bus: one JointState_<joint> frame per joint and tick from its encoder.
-Every frame carries the tick modulo 256 (Counter), so a receiver knows which
-tick a frame belongs to and can reject late ones, and so that lockstep stays
-exact when frames cross process boundaries.
+Down the bus: one <command>_<joint> frame per joint and control tick, carrying
+a setpoint (a torque for the arm, a wheel speed for a mobile base). Up the
+bus: one <state>_<joint> frame per joint and tick from its encoder. Every
+frame carries the tick modulo 256 (Counter), so a receiver knows which tick a
+frame belongs to and can reject late ones, and so that lockstep stays exact
+when frames cross process boundaries.
 """
 
 from __future__ import annotations
 
 import logging
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from twin.can.driver import MotorDriver
 from twin.can.node import CanNode
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class JointMessages:
+    """Names of one kind of joint's messages in the DBC."""
+
+    command: str  # message prefix of the commands, e.g. "TorqueCommand"
+    setpoint: str  # the commanded signal, e.g. "Torque"
+    state: str  # message prefix of the encoder reports, e.g. "JointState"
+
+    def command_of(self, joint: str) -> str:
+        return f"{self.command}_{joint}"
+
+    def state_of(self, joint: str) -> str:
+        return f"{self.state}_{joint}"
+
+
+TORQUE = JointMessages("TorqueCommand", "Torque", "JointState")
+WHEEL_SPEED = JointMessages("WheelCommand", "Velocity", "WheelState")
 
 
 def counter(tick: int) -> int:
@@ -31,36 +54,37 @@ def _clamp(value: float, bounds: tuple[float, float]) -> float:
     return min(max(float(value), bounds[0]), bounds[1])
 
 
-log = logging.getLogger(__name__)
-
-
 class DriverSide:
-    """The robot's end: motor drivers that take torque commands, encoders that report joint state."""
+    """The robot's end: motor drivers that take commands, encoders that report joint state.
 
-    def __init__(self, node: CanNode, joints: list[str], torque_limits: list[float], watchdog_s: float) -> None:
-        self.node, self.joints = node, list(joints)
-        self.drivers = [MotorDriver(limit, watchdog_s) for limit in torque_limits]
+    limits: each driver clamps its setpoint to [-limit, limit].
+    """
+
+    def __init__(self, node: CanNode, joints: list[str], limits: list[float], watchdog_s: float,
+                 messages: JointMessages = TORQUE) -> None:
+        self.node, self.joints, self.messages = node, list(joints), messages
+        self.drivers = [MotorDriver(limit, watchdog_s) for limit in limits]
         self.safe_torque_off = False
-        self._position = [_range(node, f"JointState_{j}", "Position") for j in self.joints]
-        self._velocity = [_range(node, f"JointState_{j}", "Velocity") for j in self.joints]
+        self._position = [_range(node, messages.state_of(j), "Position") for j in self.joints]
+        self._velocity = [_range(node, messages.state_of(j), "Velocity") for j in self.joints]
 
     def receive_commands(self, tick: int, now_s: float, expected: int, safe_torque_off: bool, timeout: float) -> np.ndarray:
-        """Applies the commands for `tick` and returns the torques to apply over the next step."""
+        """Applies the commands for `tick` and returns the setpoints to apply over the next step."""
         frames = self.node.collect(counter(tick), 0 if safe_torque_off else expected, timeout)
         self.safe_torque_off = safe_torque_off
         if safe_torque_off:
             return np.zeros(len(self.joints))
         for joint, driver in zip(self.joints, self.drivers):
-            frame = frames.get(f"TorqueCommand_{joint}")
+            frame = frames.get(self.messages.command_of(joint))
             if frame is not None:
-                driver.accept(frame["Torque"], bool(frame["Enable"]), now_s)
+                driver.accept(frame[self.messages.setpoint], bool(frame["Enable"]), now_s)
         return np.array([d.torque(now_s) for d in self.drivers])
 
     def send_state(self, tick: int, now_s: float, positions, velocities) -> int:
         """Encoder frames for the state at `tick`; returns how many were sent."""
         for joint, driver, q, qd, q_range, qd_range in zip(self.joints, self.drivers, positions, velocities,
                                                             self._position, self._velocity):
-            self.node.send(f"JointState_{joint}", {
+            self.node.send(self.messages.state_of(joint), {
                 "Position": _clamp(q, q_range),
                 "Velocity": _clamp(qd, qd_range),
                 "Counter": counter(tick),
@@ -73,11 +97,11 @@ class DriverSide:
 
 
 class ControllerSide:
-    """The policy's end: reads joint state from the encoders, sends torque commands."""
+    """The policy's end: reads joint state from the encoders, sends commands."""
 
-    def __init__(self, node: CanNode, joints: list[str]) -> None:
-        self.node, self.joints = node, list(joints)
-        self._torque = [_range(node, f"TorqueCommand_{j}", "Torque") for j in self.joints]
+    def __init__(self, node: CanNode, joints: list[str], messages: JointMessages = TORQUE) -> None:
+        self.node, self.joints, self.messages = node, list(joints), messages
+        self._setpoint = [_range(node, messages.command_of(j), messages.setpoint) for j in self.joints]
         self.positions = np.zeros(len(self.joints))
         self.velocities = np.zeros(len(self.joints))
         self.missing_state_frames = 0
@@ -87,22 +111,22 @@ class ControllerSide:
         """Joint positions and velocities sampled at `tick`; a joint whose frame is missing keeps its last value."""
         frames = self.node.collect(counter(tick), expected, timeout)
         for i, joint in enumerate(self.joints):
-            frame = frames.get(f"JointState_{joint}")
+            frame = frames.get(self.messages.state_of(joint))
             if frame is None:
                 self.missing_state_frames += 1
                 continue
             self.positions[i], self.velocities[i] = frame["Position"], frame["Velocity"]
         return self.positions.copy(), self.velocities.copy()
 
-    def send_torques(self, tick: int, torques) -> int:
-        """Torque command frames for `tick`; returns how many were sent."""
-        for joint, torque, bounds in zip(self.joints, torques, self._torque):
-            if not math.isfinite(torque):
+    def send_commands(self, tick: int, setpoints) -> int:
+        """Command frames for `tick`; returns how many were sent."""
+        for joint, value, bounds in zip(self.joints, setpoints, self._setpoint):
+            if not math.isfinite(value):
                 # A policy's NaN must not reach a motor: command zero instead, and say so.
                 self.non_finite_commands += 1
                 if self.non_finite_commands <= 3:
-                    log.warning("non-finite torque %r for %s at tick %d replaced by 0", torque, joint, tick)
-                torque = 0.0
-            self.node.send(f"TorqueCommand_{joint}", {"Torque": _clamp(torque, bounds), "Counter": counter(tick),
-                                                      "Enable": 1}, checked=False)
+                    log.warning("non-finite command %r for %s at tick %d replaced by 0", value, joint, tick)
+                value = 0.0
+            self.node.send(self.messages.command_of(joint), {self.messages.setpoint: _clamp(value, bounds),
+                                                             "Counter": counter(tick), "Enable": 1}, checked=False)
         return len(self.joints)

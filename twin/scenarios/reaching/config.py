@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from twin.config import setting
+
 SU = 0.04  # metres per study unit
 SHOULDER = (0.0, 0.0, 1.0)  # world position of the shoulder, m
 
@@ -31,30 +33,20 @@ def world_to_study(point_m) -> np.ndarray:
 
 @dataclass(frozen=True)
 class ReachingConfig:
-    """One reaching run. Defaults are the study's.
+    """One reaching run; defaults are the study's (Method/Setup, Table A1)."""
 
-    steps: control steps in an episode (the study's 4000).
-    seed: seeds the person's target draws and the random policy.
-    p_right: P(target at x = +9) in the episode's second half, 0.0 ... 1.0.
-    control_step: seconds per control step (one study time step).
-    physics_substeps: physics steps per control step (10 gives 500 Hz).
-    max_target_steps: a target stays up at most this many steps.
-    isi_steps: inter-stimulus interval in steps.
-    target_radius: radius of a target sphere, m (1 su).
-    watchdog_s: motor drivers stop after this long without a valid command.
-    can_timeout_s: how long a CAN node waits for the frames of a tick that cross processes.
-    """
-
-    steps: int = 4000
-    seed: int = 0
-    p_right: float = 0.5
-    control_step: float = 0.02
-    physics_substeps: int = 10
-    max_target_steps: int = 200
-    isi_steps: int = 50
-    target_radius: float = SU
-    watchdog_s: float = 0.1
-    can_timeout_s: float = 2.0
+    steps: int = setting(4000, "run", "control steps in an episode (the study's 4000)", minimum=1)
+    seed: int = setting(0, "run", "seed of the person's target draws and of random policies", minimum=0)
+    control_step: float = setting(0.02, "run", "seconds per control step (one study time step)", minimum=1e-4)
+    physics_substeps: int = setting(10, "run", "physics steps per control step (10 gives 500 Hz)", minimum=1)
+    p_right: float = setting(0.5, "targets", "P(target at x = +9) in the second half of the episode", 0.0, 1.0)
+    max_target_steps: int = setting(200, "targets", "a target stays up at most this many steps", minimum=1)
+    isi_steps: int = setting(50, "targets", "inter-stimulus interval, steps", minimum=1)
+    target_radius: float = setting(SU, "targets", "radius of a target sphere, m (1 su)", minimum=0.001)
+    watchdog_s: float = setting(0.1, "can", "motor drivers stop after this long without a valid command, s",
+                                minimum=0.0)
+    can_timeout_s: float = setting(2.0, "can", "how long a CAN node waits for a tick's frames from another "
+                                               "process, s", minimum=0.001)
 
     def fmu_start_values(self) -> dict:
         """The UserBehaviour FMU's parameters for this run."""

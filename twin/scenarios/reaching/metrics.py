@@ -4,10 +4,11 @@ from __future__ import annotations
 
 from statistics import fmean
 
-from twin.master import Master, Observer
+from twin.master import Master
+from twin.scenarios.core import Metrics
 
 
-class ReachingMetrics(Observer):
+class ReachingMetrics(Metrics):
     """Collects the study's measures from the participants' outputs.
 
     The centering position is the hand's x (study units) when the

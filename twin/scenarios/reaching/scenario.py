@@ -8,12 +8,9 @@ Participants, in Gauss-Seidel order within a tick:
 
 from __future__ import annotations
 
-from dataclasses import asdict
-from pathlib import Path
-from typing import Any
-
 from twin.master import Connection, connect
-from twin.participant import ParticipantSpec, Values
+from twin.participant import ParticipantSpec
+from twin.scenarios.core import Scenario
 from twin.scenarios.reaching.config import ReachingConfig
 from twin.scenarios.reaching.metrics import ReachingMetrics
 from twin.scenarios.reaching.observation import INPUTS as OBSERVATION_INPUTS
@@ -21,28 +18,20 @@ from twin.scenarios.reaching.observation import INPUTS as OBSERVATION_INPUTS
 _TARGET = ("target_x", "target_y", "target_z", "target_present")
 
 
-class ReachingScenario:
+class ReachingScenario(Scenario):
     name = "reaching"
-    order = ("user", "policy", "robot")
-    # Zenoh topics the master publishes each participant's outputs on.
-    topics = {"user": "user/observation", "policy": "policy/action", "robot": "robot/state"}
+    title = "The serial-reaction-time reaching task of the Reacher study (van Sinttruije 2023)"
+    config_class = ReachingConfig
+    flags = {"steps": "steps", "seed": "seed", "p_right": "p_right"}
 
-    def __init__(self, config: ReachingConfig, fmu: Path, policy: str = "scripted") -> None:
-        self.config, self.fmu, self.policy = config, Path(fmu), policy
-
-    def specs(self, can: dict[str, Any], policy_extra: dict[str, Any] | None = None) -> list[ParticipantSpec]:
-        """Participant specs in stepping order; `can` is the CAN bus spec both CAN nodes join."""
-        reaching = asdict(self.config)
+    def specs(self, can, policy_extra=None) -> list[ParticipantSpec]:
         return [
             ParticipantSpec("fmu", "user", {"path": str(self.fmu), "start": self.config.fmu_start_values()}),
-            ParticipantSpec("policy", "policy", {"policy": self.policy, "scenario": self.name, "seed": self.config.seed,
-                                                 "can": can, "can_timeout": self.config.can_timeout_s,
-                                                 **(policy_extra or {})}),
-            ParticipantSpec("reaching.robot", "robot", {"reaching": reaching, "can": can}),
+            self.policy_spec(can, policy_extra),
+            ParticipantSpec("reaching.robot", "robot", {"reaching": self.config_json(), "can": can}),
         ]
 
-    @staticmethod
-    def connections() -> list[Connection]:
+    def connections(self) -> list[Connection]:
         pairs = [
             ("robot.touch", "user.reaching.touch"),
             ("robot.hand_x", "user.reaching.hand_x"),
@@ -57,17 +46,22 @@ class ReachingScenario:
         pairs += [(f"user.reaching.{name}", f"robot.{name}") for name in _TARGET]
         return connect(pairs)
 
-    @staticmethod
-    def safe_outputs(name: str) -> Values:
-        """What a missed step of a remote participant is replaced by."""
-        if name == "policy":
-            from policies.service import safe_outputs
-
-            return safe_outputs()
+    def safe_outputs(self, name):
         if name == "user":
             return {"reaching.reward": 0.0, "reaching.reward_touch": 0.0, "reaching.penalty_motion": 0.0}
-        return {}
+        return super().safe_outputs(name)
 
-    @staticmethod
-    def metrics() -> ReachingMetrics:
+    def metrics(self) -> ReachingMetrics:
         return ReachingMetrics()
+
+    def summary_lines(self, s):
+        halves = s.get("hand_x_at_isi_end", {})
+
+        def su(value):
+            return "n/a" if value is None else f"{value:+.2f} su"
+
+        mean = s.get("mean_steps_to_touch")
+        return [f"  targets touched {s['targets_touched']} of {s['targets_presented']}, mean steps to touch "
+                f"{'n/a' if mean is None else f'{mean:.1f}'}, episode return {s['episode_return']:.3f}",
+                f"  hand x at the end of the ISI: first half {su(halves.get('first_half'))}, "
+                f"second half {su(halves.get('second_half'))}"]

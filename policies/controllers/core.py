@@ -1,0 +1,62 @@
+"""What a scenario's controller provides to the policy service."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from pathlib import Path
+from typing import Any
+
+import gymnasium
+import numpy as np
+
+from policies.core import Observation
+from twin.can.joints import JointMessages
+from twin.participant import Values
+
+
+class Controller(ABC):
+    """The robot-side half of a policy.
+
+    dbc: the robot's CAN database. joints: its motor drivers, in command order.
+    messages: the names of their command and state messages.
+    observation_space, decision_space: what the policy sees and decides (Gymnasium spaces).
+    """
+
+    dbc: Path
+    joints: list[str]
+    messages: JointMessages
+    observation_space: gymnasium.Space
+    decision_space: gymnasium.Space
+
+    def reset(self, seed: int) -> None:
+        """Called before the first tick of a run."""
+
+    @abstractmethod
+    def observe(self, tick: int, inputs: Values, positions: np.ndarray, velocities: np.ndarray) -> Observation:
+        """The policy's observation for this tick."""
+
+    def needs_decision(self) -> bool:
+        """Whether the policy decides this tick (a controller running a long action may not need one)."""
+        return True
+
+    @abstractmethod
+    def decide(self, decision: Any) -> None:
+        """Takes the policy's decision."""
+
+    @abstractmethod
+    def command(self, tick: int, observation: Observation) -> tuple[list[float], Values]:
+        """Setpoints for the motor drivers and the participant's outputs for this tick."""
+
+    @abstractmethod
+    def idle_outputs(self) -> Values:
+        """Outputs before the first decision (and after a missed one)."""
+
+    def external_inputs(self, observation: Observation) -> Values:
+        """What an external policy is sent for a decision."""
+        return {"observation": [float(x) for x in np.ravel(observation.vector)],
+                "joint_position": [float(x) for x in observation.joint_positions],
+                "joint_velocity": [float(x) for x in observation.joint_velocities]}
+
+    @abstractmethod
+    def external_decision(self, outputs: Values) -> Any:
+        """The decision in an external policy's outputs; raises TwinError when they are not one."""
