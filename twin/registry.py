@@ -10,6 +10,8 @@ from twin.participant import Participant, ParticipantSpec
 KINDS = {
     "fmu": "twin.fmu.participant:FmuParticipant",
     "reaching.robot": "twin.scenarios.reaching.robot:ReachingRobot",
+    "hallway.robot": "twin.scenarios.hallway.robot:HallwayRobot",
+    "home.robot": "twin.scenarios.home.robot:HomeRobot",
     "policy": "policies.service:PolicyParticipant",
 }
 

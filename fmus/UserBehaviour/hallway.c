@@ -7,7 +7,8 @@
 #define PI 3.14159265358979323846
 #define ROBOT_RADIUS 0.35
 #define RELAXATION_S 0.5
-#define REPULSION 2.0         /* m/s^2 at contact */
+#define REPULSION 2.0         /* m/s^2 at contact, between people */
+#define ROBOT_REPULSION 6.0   /* people give a machine a wider berth */
 #define REPULSION_RANGE 0.3   /* m */
 #define STEP_ASIDE_SPEED 0.6  /* m/s */
 #define CLAMP(x, lo, hi) ((x) < (lo) ? (lo) : ((x) > (hi) ? (hi) : (x)))
@@ -149,9 +150,6 @@ static void desired_velocity(const Hallway *h, int i, double *vx, double *vy) {
             *vy = speed * dy / d;
         }
         break;
-    case PERSON_STEPPING_ASIDE:
-        *vy = CLAMP(in->lane_y - o->y, -STEP_ASIDE_SPEED, STEP_ASIDE_SPEED);
-        break;
     case PERSON_GUIDING:
         /* lead by about 1.6 m; wait when the robot falls more than 2.5 m behind */
         *vx = (o->x - r->robot_x) < 2.5 ? speed : 0.0;
@@ -163,13 +161,14 @@ static void desired_velocity(const Hallway *h, int i, double *vx, double *vy) {
 }
 
 static int standing(int state) {
-    return state == PERSON_BLOCKING || state == PERSON_ASIDE || state == PERSON_STOPPED || state == PERSON_GREETING;
+    return state == PERSON_BLOCKING || state == PERSON_ASIDE || state == PERSON_STOPPED || state == PERSON_GREETING ||
+           state == PERSON_STEPPING_ASIDE;
 }
 
-static void repel(double dx, double dy, double contact, double range, double *fx, double *fy) {
+static void repel(double dx, double dy, double contact, double range, double strength, double *fx, double *fy) {
     double d = sqrt(dx * dx + dy * dy), f;
     if (d >= range || d < 1e-9) return;
-    f = REPULSION * exp((contact - d) / REPULSION_RANGE);
+    f = strength * exp((contact - d) / REPULSION_RANGE);
     *fx += f * dx / d;
     *fy += f * dy / d;
 }
@@ -190,8 +189,9 @@ static void move_people(Hallway *h, double dt) {
         for (j = 0; j < HALLWAY_MAX_PEOPLE; j++)
             if (j != i && h->out.people[j].present)
                 repel(o->x - h->out.people[j].x, o->y - h->out.people[j].y, 2 * p->body_radius, p->personal_space,
-                      &fx[i], &fy[i]);
-        repel(o->x - r->robot_x, o->y - r->robot_y, p->body_radius + ROBOT_RADIUS, p->personal_space, &fx[i], &fy[i]);
+                      REPULSION, &fx[i], &fy[i]);
+        repel(o->x - r->robot_x, o->y - r->robot_y, p->body_radius + ROBOT_RADIUS, p->personal_space, ROBOT_REPULSION,
+              &fx[i], &fy[i]);
         wall = 0.5 * p->width - o->y;
         fy[i] -= REPULSION * exp((p->body_radius - wall) / REPULSION_RANGE);
         wall = o->y + 0.5 * p->width;
@@ -202,6 +202,12 @@ static void move_people(Hallway *h, double dt) {
         PersonInternal *in = &h->internal[i];
         double speed, limit;
         if (!o->present) continue;
+        if (o->state == PERSON_STEPPING_ASIDE) { /* a decisive sidestep, whatever is around */
+            double dy = CLAMP(in->lane_y - o->y, -STEP_ASIDE_SPEED * dt, STEP_ASIDE_SPEED * dt);
+            o->y += dy;
+            o->speed = fabs(dy) / dt;
+            continue;
+        }
         if (standing(o->state)) {
             in->vx = in->vy = 0.0;
             o->speed = 0.0;
@@ -267,7 +273,7 @@ static void update_actor(Hallway *h, Rng *rng, double dt, int fresh) {
         }
         break;
     case PERSON_STEPPING_ASIDE:
-        if (fabs(o->y - in->lane_y) < 0.05) o->state = PERSON_ASIDE;
+        if (fabs(o->y - in->lane_y) < 1e-6) o->state = PERSON_ASIDE;
         break;
     case PERSON_ASIDE:
         if (r->robot_x > o->x + 1.0) end_event(h, h->event_requested && !h->event_failed);

@@ -52,11 +52,12 @@ class Physics:
             return self.client.loadURDF(str(path), basePosition=list(position), useFixedBase=fixed_base,
                                         flags=pybullet.URDF_USE_INERTIA_FROM_FILE)
 
-    def add_plane(self, half_size: float = 2.0, rgba=(0.85, 0.85, 0.82, 1.0)) -> int:
-        """A static floor at z = 0."""
+    def add_plane(self, half_size=2.0, rgba=(0.85, 0.85, 0.82, 1.0), center=(0.0, 0.0)) -> int:
+        """A static floor at z = 0, drawn as a rectangle of half_size (one number, or x and y) around center."""
+        hx, hy = (half_size, half_size) if isinstance(half_size, (int, float)) else half_size
         shape = self.client.createCollisionShape(pybullet.GEOM_PLANE)
-        visual = self.client.createVisualShape(pybullet.GEOM_BOX, halfExtents=[half_size, half_size, 0.001],
-                                               rgbaColor=list(rgba))
+        visual = self.client.createVisualShape(pybullet.GEOM_BOX, halfExtents=[hx, hy, 0.001],
+                                               rgbaColor=list(rgba), visualFramePosition=[center[0], center[1], 0.0])
         return self.client.createMultiBody(0.0, shape, visual, [0.0, 0.0, 0.0])
 
     def add_sphere(self, radius: float, rgba, position=(0.0, 0.0, 0.0)) -> int:

@@ -1,7 +1,7 @@
 """The physics twin of the reaching task: the arm on its CAN motor drivers, and the target to touch.
 
 Inputs: target_x, target_y, target_z (su), target_present (from the person);
-torque_frames (how many torque frames the policy sent for this tick) and
+command_frames (how many torque frames the policy sent for this tick) and
 safe_torque_off (the master applied the policy's safe action).
 Outputs: arm (the 29 kinematic observations), hand_x, hand_y, hand_z (su),
 touch, joint_frames (encoder frames sent for the new tick), torque (what the
@@ -77,7 +77,7 @@ class ReachingRobot(Participant):
     def step(self, tick: int, inputs: Values) -> Values:
         self._place_target(inputs)
         now = self._clock.time(tick)
-        torque = self.drivers.receive_commands(tick, now, int(inputs.get("torque_frames", 0)),
+        torque = self.drivers.receive_commands(tick, now, int(inputs.get("command_frames", 0)),
                                                bool(inputs.get("safe_torque_off", False)), self.config.can_timeout_s)
         for _ in range(self.config.physics_substeps):
             self.arm.apply_torques(torque)

@@ -39,7 +39,7 @@ class ReachingScenario(Scenario):
             ("robot.hand_z", "user.reaching.hand_z"),
             ("robot.joint_frames", "policy.joint_frames"),
             ("robot.arm", "policy.arm"),
-            ("policy.can_frames", "robot.torque_frames"),
+            ("policy.can_frames", "robot.command_frames"),
             ("policy.safe", "robot.safe_torque_off"),
         ]
         pairs += [(f"user.reaching.{name}", f"policy.{name}") for name in OBSERVATION_INPUTS if name != "arm"]
