@@ -127,6 +127,13 @@ def _cmd_config_check(args) -> int:
     return 0
 
 
+def _cmd_record(args) -> int:
+    from twin.scenarios.hallway.record import record
+
+    print(record(args.episodes, Path(args.out), args.seed, args.steps, args.pedestrians, args.config))
+    return 0
+
+
 def _cmd_bench(args) -> int:
     from twin.bench import bench
 
@@ -202,6 +209,17 @@ def build_parser() -> argparse.ArgumentParser:
     check = config_commands.add_parser("check", help="validate a configuration file")
     check.add_argument("file")
     check.set_defaults(func=_cmd_config_check)
+
+    record = commands.add_parser("record", help="record demonstrations as a Minari dataset (learning from "
+                                                "demonstration)")
+    record.add_argument("scenario", choices=["hallway"])
+    record.add_argument("--episodes", type=_positive_int, default=10, help="episodes to record (default 10)")
+    record.add_argument("--out", required=True, help="folder for the dataset (becomes MINARI_DATASETS_PATH)")
+    record.add_argument("--seed", type=_non_negative_int, default=0, help="seed of the first episode (default 0)")
+    record.add_argument("--steps", type=_positive_int, default=None, help="steps per episode")
+    record.add_argument("--pedestrians", type=_pedestrians, default=None, help="people in the corridor, 1-5")
+    record.add_argument("--config", default=None, help="hallway configuration file")
+    record.set_defaults(func=_cmd_record)
 
     bench = commands.add_parser("bench", help="measure control steps per second")
     bench.add_argument("scenario", choices=["reaching"])
