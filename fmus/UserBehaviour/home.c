@@ -71,37 +71,42 @@ int home_initialize(Home *h, Rng *rng, double dt, char *message, int message_siz
 
 static int next_state(Rng *rng, const double *row, int n) { return rng_categorical(rng, row, n); }
 
-/* The robot's action, judged against the request: success, a wrong turn, or nothing. */
+static void succeed(Home *h) {
+    HomeOutputs *o = &h->out;
+    o->tasks_completed[o->intent]++;
+    o->request_active = 0;
+    o->valence += 0.6;
+    o->load -= 0.3;
+    o->category = CATEGORY_IDLE; /* satisfied, for now */
+    h->succeeded = 1;
+    h->speaking_left = 1.0; /* thanks */
+}
+
+/* The robot's action, judged against the request: success, a wrong turn, or nothing.
+ * A delivery succeeds when the requested object is put down near the person,
+ * the other tasks when the fitting action finishes (answer near the person,
+ * arrival in the room named). */
 static void judge_action(Home *h, double dt) {
     HomeOutputs *o = &h->out;
     const HomeInputs *in = &h->in;
-    int kind = in->action_kind, speech = kind == ACTION_ANSWER || kind == ACTION_ACKNOWLEDGE ||
-                                         kind == ACTION_CLARIFY || kind == ACTION_CHAT;
+    int kind = in->action_kind, target = o->request_target;
+    int speech = kind == ACTION_ANSWER || kind == ACTION_ACKNOWLEDGE || kind == ACTION_CLARIFY || kind == ACTION_CHAT;
     h->inactive_time = (kind == ACTION_NONE || kind == ACTION_WAIT) ? h->inactive_time + dt : 0.0;
     if (in->collision) {
         o->valence -= 0.5;
         o->load += 0.3;
     }
+    if (o->request_active && o->intent == INTENT_ACTION && in->placed_object == target && in->robot_near_user) {
+        succeed(h);
+        return;
+    }
     if (!in->action_done) return;
     if (o->request_active) {
-        int target = o->request_target, success = 0;
-        if (o->intent == INTENT_NAVIGATION)
-            success = kind == ACTION_NAVIGATE && in->action_arg == target && in->robot_room == target;
-        else if (o->intent == INTENT_INFORMATION)
-            success = kind == ACTION_ANSWER && in->action_arg == target && in->robot_near_user;
-        else
-            success = kind == ACTION_PLACE && in->placed_object == target && in->robot_near_user;
-        if (success) {
-            o->tasks_completed[o->intent]++;
-            o->request_active = 0;
-            o->valence += 0.6;
-            o->load -= 0.3;
-            o->category = CATEGORY_IDLE; /* satisfied, for now */
-            h->succeeded = 1;
-            h->speaking_left = 1.0; /* thanks */
-            return;
-        }
-        if (kind == ACTION_ANSWER && in->robot_near_user) { /* a wrong answer */
+        if ((o->intent == INTENT_NAVIGATION && kind == ACTION_NAVIGATE && in->action_arg == target &&
+             in->robot_room == target) ||
+            (o->intent == INTENT_INFORMATION && kind == ACTION_ANSWER && in->action_arg == target && in->robot_near_user)) {
+            succeed(h);
+        } else if (kind == ACTION_ANSWER && in->robot_near_user) { /* a wrong answer */
             o->valence -= 0.3;
             o->load += 0.2;
         } else if (kind == ACTION_CLARIFY && in->robot_near_user) {

@@ -7,7 +7,7 @@
  * its kind follows the intent (navigation instruction: "go to the kitchen";
  * information request: a question on one of the topics; action request: bring
  * an object) and its target is drawn when the request begins. The person
- * stays put at (user_x, user_y) in user_room.
+ * stays in user_room; the robot sees their face only from inside that room.
  */
 #ifndef TWIN_HOME_H
 #define TWIN_HOME_H
@@ -37,7 +37,6 @@ typedef struct {
     int sparsity;
     double drop_probability[3];        /* P(feedback of a step is lost) for light, moderate, heavy */
     int user_room;
-    double user_x, user_y;
     int object_room[HOME_OBJECTS];
     double speech_noise, face_noise, semantic_noise;          /* scale of the observation noise */
     double speech_dropout, face_dropout, semantic_dropout;    /* P(modality lost although available) */

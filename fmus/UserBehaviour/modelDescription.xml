@@ -350,33 +350,33 @@
     <!-- 110 --><ScalarVariable name="hallway.step_count" valueReference="109" causality="output" variability="discrete" description="Behaviour steps taken">
       <Integer/></ScalarVariable>
     <!-- 111 --><ScalarVariable name="home.intent_transition_0_0" valueReference="110" causality="parameter" variability="fixed" description="P(intent navigation_instruction next step | intent navigation_instruction now)">
-      <Real min="0" max="1" start="0.9983"/></ScalarVariable>
+      <Real min="0" max="1" start="0.999"/></ScalarVariable>
     <!-- 112 --><ScalarVariable name="home.intent_transition_0_1" valueReference="111" causality="parameter" variability="fixed" description="P(intent information_request next step | intent navigation_instruction now)">
-      <Real min="0" max="1" start="0.00085"/></ScalarVariable>
+      <Real min="0" max="1" start="0.0005"/></ScalarVariable>
     <!-- 113 --><ScalarVariable name="home.intent_transition_0_2" valueReference="112" causality="parameter" variability="fixed" description="P(intent action_request next step | intent navigation_instruction now)">
-      <Real min="0" max="1" start="0.00085"/></ScalarVariable>
+      <Real min="0" max="1" start="0.0005"/></ScalarVariable>
     <!-- 114 --><ScalarVariable name="home.intent_transition_1_0" valueReference="113" causality="parameter" variability="fixed" description="P(intent navigation_instruction next step | intent information_request now)">
-      <Real min="0" max="1" start="0.00085"/></ScalarVariable>
+      <Real min="0" max="1" start="0.0005"/></ScalarVariable>
     <!-- 115 --><ScalarVariable name="home.intent_transition_1_1" valueReference="114" causality="parameter" variability="fixed" description="P(intent information_request next step | intent information_request now)">
-      <Real min="0" max="1" start="0.9983"/></ScalarVariable>
+      <Real min="0" max="1" start="0.999"/></ScalarVariable>
     <!-- 116 --><ScalarVariable name="home.intent_transition_1_2" valueReference="115" causality="parameter" variability="fixed" description="P(intent action_request next step | intent information_request now)">
-      <Real min="0" max="1" start="0.00085"/></ScalarVariable>
+      <Real min="0" max="1" start="0.0005"/></ScalarVariable>
     <!-- 117 --><ScalarVariable name="home.intent_transition_2_0" valueReference="116" causality="parameter" variability="fixed" description="P(intent navigation_instruction next step | intent action_request now)">
-      <Real min="0" max="1" start="0.00085"/></ScalarVariable>
+      <Real min="0" max="1" start="0.0005"/></ScalarVariable>
     <!-- 118 --><ScalarVariable name="home.intent_transition_2_1" valueReference="117" causality="parameter" variability="fixed" description="P(intent information_request next step | intent action_request now)">
-      <Real min="0" max="1" start="0.00085"/></ScalarVariable>
+      <Real min="0" max="1" start="0.0005"/></ScalarVariable>
     <!-- 119 --><ScalarVariable name="home.intent_transition_2_2" valueReference="118" causality="parameter" variability="fixed" description="P(intent action_request next step | intent action_request now)">
-      <Real min="0" max="1" start="0.9983"/></ScalarVariable>
+      <Real min="0" max="1" start="0.999"/></ScalarVariable>
     <!-- 120 --><ScalarVariable name="home.category_transition_0_0" valueReference="119" causality="parameter" variability="fixed" description="P(category request_help next step | category request_help now)">
-      <Real min="0" max="1" start="0.9975"/></ScalarVariable>
+      <Real min="0" max="1" start="0.9988"/></ScalarVariable>
     <!-- 121 --><ScalarVariable name="home.category_transition_0_1" valueReference="120" causality="parameter" variability="fixed" description="P(category idle next step | category request_help now)">
-      <Real min="0" max="1" start="0.001"/></ScalarVariable>
+      <Real min="0" max="1" start="0.0006"/></ScalarVariable>
     <!-- 122 --><ScalarVariable name="home.category_transition_0_2" valueReference="121" causality="parameter" variability="fixed" description="P(category urgent next step | category request_help now)">
-      <Real min="0" max="1" start="0.0008"/></ScalarVariable>
-    <!-- 123 --><ScalarVariable name="home.category_transition_0_3" valueReference="122" causality="parameter" variability="fixed" description="P(category chatting next step | category request_help now)">
-      <Real min="0" max="1" start="0.0004"/></ScalarVariable>
-    <!-- 124 --><ScalarVariable name="home.category_transition_0_4" valueReference="123" causality="parameter" variability="fixed" description="P(category busy next step | category request_help now)">
       <Real min="0" max="1" start="0.0003"/></ScalarVariable>
+    <!-- 123 --><ScalarVariable name="home.category_transition_0_3" valueReference="122" causality="parameter" variability="fixed" description="P(category chatting next step | category request_help now)">
+      <Real min="0" max="1" start="0.0002"/></ScalarVariable>
+    <!-- 124 --><ScalarVariable name="home.category_transition_0_4" valueReference="123" causality="parameter" variability="fixed" description="P(category busy next step | category request_help now)">
+      <Real min="0" max="1" start="0.0001"/></ScalarVariable>
     <!-- 125 --><ScalarVariable name="home.category_transition_1_0" valueReference="124" causality="parameter" variability="fixed" description="P(category request_help next step | category idle now)">
       <Real min="0" max="1" start="0.006"/></ScalarVariable>
     <!-- 126 --><ScalarVariable name="home.category_transition_1_1" valueReference="125" causality="parameter" variability="fixed" description="P(category idle next step | category idle now)">
@@ -388,15 +388,15 @@
     <!-- 129 --><ScalarVariable name="home.category_transition_1_4" valueReference="128" causality="parameter" variability="fixed" description="P(category busy next step | category idle now)">
       <Real min="0" max="1" start="0.001"/></ScalarVariable>
     <!-- 130 --><ScalarVariable name="home.category_transition_2_0" valueReference="129" causality="parameter" variability="fixed" description="P(category request_help next step | category urgent now)">
-      <Real min="0" max="1" start="0.001"/></ScalarVariable>
+      <Real min="0" max="1" start="0.0006"/></ScalarVariable>
     <!-- 131 --><ScalarVariable name="home.category_transition_2_1" valueReference="130" causality="parameter" variability="fixed" description="P(category idle next step | category urgent now)">
-      <Real min="0" max="1" start="0.0005"/></ScalarVariable>
-    <!-- 132 --><ScalarVariable name="home.category_transition_2_2" valueReference="131" causality="parameter" variability="fixed" description="P(category urgent next step | category urgent now)">
-      <Real min="0" max="1" start="0.998"/></ScalarVariable>
-    <!-- 133 --><ScalarVariable name="home.category_transition_2_3" valueReference="132" causality="parameter" variability="fixed" description="P(category chatting next step | category urgent now)">
-      <Real min="0" max="1" start="0.0003"/></ScalarVariable>
-    <!-- 134 --><ScalarVariable name="home.category_transition_2_4" valueReference="133" causality="parameter" variability="fixed" description="P(category busy next step | category urgent now)">
       <Real min="0" max="1" start="0.0002"/></ScalarVariable>
+    <!-- 132 --><ScalarVariable name="home.category_transition_2_2" valueReference="131" causality="parameter" variability="fixed" description="P(category urgent next step | category urgent now)">
+      <Real min="0" max="1" start="0.999"/></ScalarVariable>
+    <!-- 133 --><ScalarVariable name="home.category_transition_2_3" valueReference="132" causality="parameter" variability="fixed" description="P(category chatting next step | category urgent now)">
+      <Real min="0" max="1" start="0.0001"/></ScalarVariable>
+    <!-- 134 --><ScalarVariable name="home.category_transition_2_4" valueReference="133" causality="parameter" variability="fixed" description="P(category busy next step | category urgent now)">
+      <Real min="0" max="1" start="0.0001"/></ScalarVariable>
     <!-- 135 --><ScalarVariable name="home.category_transition_3_0" valueReference="134" causality="parameter" variability="fixed" description="P(category request_help next step | category chatting now)">
       <Real min="0" max="1" start="0.003"/></ScalarVariable>
     <!-- 136 --><ScalarVariable name="home.category_transition_3_1" valueReference="135" causality="parameter" variability="fixed" description="P(category idle next step | category chatting now)">
@@ -427,135 +427,131 @@
       <Real min="0" max="1" start="0.85"/></ScalarVariable>
     <!-- 149 --><ScalarVariable name="home.user_room" valueReference="148" causality="parameter" variability="fixed" description="Room the person stays in (0 living room ... 4 study)">
       <Integer min="0" max="4" start="0"/></ScalarVariable>
-    <!-- 150 --><ScalarVariable name="home.user_x" valueReference="149" causality="parameter" variability="fixed" description="Where the person sits, x">
-      <Real unit="m" start="1.5"/></ScalarVariable>
-    <!-- 151 --><ScalarVariable name="home.user_y" valueReference="150" causality="parameter" variability="fixed" description="Where the person sits, y">
-      <Real unit="m" start="1.2"/></ScalarVariable>
-    <!-- 152 --><ScalarVariable name="home.object_room_0" valueReference="151" causality="parameter" variability="fixed" description="Room where the cup is kept">
+    <!-- 150 --><ScalarVariable name="home.object_room_0" valueReference="149" causality="parameter" variability="fixed" description="Room where the cup is kept">
       <Integer min="0" max="4" start="1"/></ScalarVariable>
-    <!-- 153 --><ScalarVariable name="home.object_room_1" valueReference="152" causality="parameter" variability="fixed" description="Room where the book is kept">
+    <!-- 151 --><ScalarVariable name="home.object_room_1" valueReference="150" causality="parameter" variability="fixed" description="Room where the book is kept">
       <Integer min="0" max="4" start="4"/></ScalarVariable>
-    <!-- 154 --><ScalarVariable name="home.object_room_2" valueReference="153" causality="parameter" variability="fixed" description="Room where the remote is kept">
+    <!-- 152 --><ScalarVariable name="home.object_room_2" valueReference="151" causality="parameter" variability="fixed" description="Room where the remote is kept">
       <Integer min="0" max="4" start="0"/></ScalarVariable>
-    <!-- 155 --><ScalarVariable name="home.object_room_3" valueReference="154" causality="parameter" variability="fixed" description="Room where the medicine is kept">
+    <!-- 153 --><ScalarVariable name="home.object_room_3" valueReference="152" causality="parameter" variability="fixed" description="Room where the medicine is kept">
       <Integer min="0" max="4" start="3"/></ScalarVariable>
-    <!-- 156 --><ScalarVariable name="home.speech_noise" valueReference="155" causality="parameter" variability="fixed" description="Scale of the noise on the speech observations (1 is the default level)">
+    <!-- 154 --><ScalarVariable name="home.speech_noise" valueReference="153" causality="parameter" variability="fixed" description="Scale of the noise on the speech observations (1 is the default level)">
       <Real min="0" start="1.0"/></ScalarVariable>
-    <!-- 157 --><ScalarVariable name="home.speech_dropout" valueReference="156" causality="parameter" variability="fixed" description="P(the speech modality is lost in a step although available)">
+    <!-- 155 --><ScalarVariable name="home.speech_dropout" valueReference="154" causality="parameter" variability="fixed" description="P(the speech modality is lost in a step although available)">
       <Real min="0" max="1" start="0.1"/></ScalarVariable>
-    <!-- 158 --><ScalarVariable name="home.face_noise" valueReference="157" causality="parameter" variability="fixed" description="Scale of the noise on the face observations (1 is the default level)">
+    <!-- 156 --><ScalarVariable name="home.face_noise" valueReference="155" causality="parameter" variability="fixed" description="Scale of the noise on the face observations (1 is the default level)">
       <Real min="0" start="1.0"/></ScalarVariable>
-    <!-- 159 --><ScalarVariable name="home.face_dropout" valueReference="158" causality="parameter" variability="fixed" description="P(the face modality is lost in a step although available)">
+    <!-- 157 --><ScalarVariable name="home.face_dropout" valueReference="156" causality="parameter" variability="fixed" description="P(the face modality is lost in a step although available)">
       <Real min="0" max="1" start="0.1"/></ScalarVariable>
-    <!-- 160 --><ScalarVariable name="home.semantic_noise" valueReference="159" causality="parameter" variability="fixed" description="Scale of the noise on the semantic observations (1 is the default level)">
+    <!-- 158 --><ScalarVariable name="home.semantic_noise" valueReference="157" causality="parameter" variability="fixed" description="Scale of the noise on the semantic observations (1 is the default level)">
       <Real min="0" start="0.3"/></ScalarVariable>
-    <!-- 161 --><ScalarVariable name="home.semantic_dropout" valueReference="160" causality="parameter" variability="fixed" description="P(the semantic modality is lost in a step although available)">
+    <!-- 159 --><ScalarVariable name="home.semantic_dropout" valueReference="158" causality="parameter" variability="fixed" description="P(the semantic modality is lost in a step although available)">
       <Real min="0" max="1" start="0.1"/></ScalarVariable>
-    <!-- 162 --><ScalarVariable name="home.speak_interval" valueReference="161" causality="parameter" variability="fixed" description="Time before a pending request is said again">
+    <!-- 160 --><ScalarVariable name="home.speak_interval" valueReference="159" causality="parameter" variability="fixed" description="Time before a pending request is said again">
       <Real unit="s" min="0" start="5.0"/></ScalarVariable>
-    <!-- 163 --><ScalarVariable name="home.urgent_speak_interval" valueReference="162" causality="parameter" variability="fixed" description="Time before an urgent request is said again">
+    <!-- 161 --><ScalarVariable name="home.urgent_speak_interval" valueReference="160" causality="parameter" variability="fixed" description="Time before an urgent request is said again">
       <Real unit="s" min="0" start="3.0"/></ScalarVariable>
-    <!-- 164 --><ScalarVariable name="home.idle_threshold" valueReference="163" causality="parameter" variability="fixed" description="Robot inactivity on a pending request before the person counts as left idle">
+    <!-- 162 --><ScalarVariable name="home.idle_threshold" valueReference="161" causality="parameter" variability="fixed" description="Robot inactivity on a pending request before the person counts as left idle">
       <Real unit="s" min="0" start="3.0"/></ScalarVariable>
-    <!-- 165 --><ScalarVariable name="home.robot_room" valueReference="164" causality="input" variability="discrete" description="Room the robot is in (0-4)">
+    <!-- 163 --><ScalarVariable name="home.robot_room" valueReference="162" causality="input" variability="discrete" description="Room the robot is in (0-4)">
       <Integer start="0"/></ScalarVariable>
-    <!-- 166 --><ScalarVariable name="home.robot_near_user" valueReference="165" causality="input" variability="discrete" description="The robot is within speaking distance">
+    <!-- 164 --><ScalarVariable name="home.robot_near_user" valueReference="163" causality="input" variability="discrete" description="The robot is within speaking distance">
       <Boolean start="false"/></ScalarVariable>
-    <!-- 167 --><ScalarVariable name="home.robot_holding" valueReference="166" causality="input" variability="discrete" description="Object the robot holds, -1 for none">
+    <!-- 165 --><ScalarVariable name="home.robot_holding" valueReference="164" causality="input" variability="discrete" description="Object the robot holds, -1 for none">
       <Integer start="-1"/></ScalarVariable>
-    <!-- 168 --><ScalarVariable name="home.placed_object" valueReference="167" causality="input" variability="discrete" description="Object the robot put down this step, -1 for none">
+    <!-- 166 --><ScalarVariable name="home.placed_object" valueReference="165" causality="input" variability="discrete" description="Object the robot put down this step, -1 for none">
       <Integer start="-1"/></ScalarVariable>
-    <!-- 169 --><ScalarVariable name="home.collision" valueReference="168" causality="input" variability="discrete" description="The robot bumped into something this step">
+    <!-- 167 --><ScalarVariable name="home.collision" valueReference="166" causality="input" variability="discrete" description="The robot bumped into something this step">
       <Boolean start="false"/></ScalarVariable>
-    <!-- 170 --><ScalarVariable name="home.action_kind" valueReference="169" causality="input" variability="discrete" description="The robot's current action">
+    <!-- 168 --><ScalarVariable name="home.action_kind" valueReference="167" causality="input" variability="discrete" description="The robot's current action">
       <Enumeration declaredType="ActionKind" start="0"/></ScalarVariable>
-    <!-- 171 --><ScalarVariable name="home.action_arg" valueReference="170" causality="input" variability="discrete" description="Room, topic or object of the current action">
+    <!-- 169 --><ScalarVariable name="home.action_arg" valueReference="168" causality="input" variability="discrete" description="Room, topic or object of the current action">
       <Integer start="-1"/></ScalarVariable>
-    <!-- 172 --><ScalarVariable name="home.action_done" valueReference="171" causality="input" variability="discrete" description="The current action finished this step">
+    <!-- 170 --><ScalarVariable name="home.action_done" valueReference="169" causality="input" variability="discrete" description="The current action finished this step">
       <Boolean start="false"/></ScalarVariable>
-    <!-- 173 --><ScalarVariable name="home.speech_missing" valueReference="172" causality="output" variability="discrete" description="No speech observed this step">
+    <!-- 171 --><ScalarVariable name="home.speech_missing" valueReference="170" causality="output" variability="discrete" description="No speech observed this step">
       <Boolean/></ScalarVariable>
-    <!-- 174 --><ScalarVariable name="home.pitch" valueReference="173" causality="output" variability="discrete" description="Fundamental frequency of the speech">
+    <!-- 172 --><ScalarVariable name="home.pitch" valueReference="171" causality="output" variability="discrete" description="Fundamental frequency of the speech">
       <Real unit="Hz"/></ScalarVariable>
-    <!-- 175 --><ScalarVariable name="home.energy" valueReference="174" causality="output" variability="discrete" description="Speech energy">
+    <!-- 173 --><ScalarVariable name="home.energy" valueReference="172" causality="output" variability="discrete" description="Speech energy">
       <Real unit="dB"/></ScalarVariable>
-    <!-- 176 --><ScalarVariable name="home.speaking_rate" valueReference="175" causality="output" variability="discrete" description="Speaking rate">
+    <!-- 174 --><ScalarVariable name="home.speaking_rate" valueReference="173" causality="output" variability="discrete" description="Speaking rate">
       <Real unit="1/s"/></ScalarVariable>
-    <!-- 177 --><ScalarVariable name="home.speech_emotion" valueReference="176" causality="output" variability="discrete" description="Speech-emotion classifier's confidence in a positive emotion">
+    <!-- 175 --><ScalarVariable name="home.speech_emotion" valueReference="174" causality="output" variability="discrete" description="Speech-emotion classifier's confidence in a positive emotion">
       <Real/></ScalarVariable>
-    <!-- 178 --><ScalarVariable name="home.face_missing" valueReference="177" causality="output" variability="discrete" description="No face observed this step">
+    <!-- 176 --><ScalarVariable name="home.face_missing" valueReference="175" causality="output" variability="discrete" description="No face observed this step">
       <Boolean/></ScalarVariable>
-    <!-- 179 --><ScalarVariable name="home.au1" valueReference="178" causality="output" variability="discrete" description="Facial action unit 1 intensity, 0-5">
+    <!-- 177 --><ScalarVariable name="home.au1" valueReference="176" causality="output" variability="discrete" description="Facial action unit 1 intensity, 0-5">
       <Real/></ScalarVariable>
-    <!-- 180 --><ScalarVariable name="home.au2" valueReference="179" causality="output" variability="discrete" description="Facial action unit 2 intensity, 0-5">
+    <!-- 178 --><ScalarVariable name="home.au2" valueReference="177" causality="output" variability="discrete" description="Facial action unit 2 intensity, 0-5">
       <Real/></ScalarVariable>
-    <!-- 181 --><ScalarVariable name="home.au4" valueReference="180" causality="output" variability="discrete" description="Facial action unit 4 intensity, 0-5">
+    <!-- 179 --><ScalarVariable name="home.au4" valueReference="178" causality="output" variability="discrete" description="Facial action unit 4 intensity, 0-5">
       <Real/></ScalarVariable>
-    <!-- 182 --><ScalarVariable name="home.au6" valueReference="181" causality="output" variability="discrete" description="Facial action unit 6 intensity, 0-5">
+    <!-- 180 --><ScalarVariable name="home.au6" valueReference="179" causality="output" variability="discrete" description="Facial action unit 6 intensity, 0-5">
       <Real/></ScalarVariable>
-    <!-- 183 --><ScalarVariable name="home.au12" valueReference="182" causality="output" variability="discrete" description="Facial action unit 12 intensity, 0-5">
+    <!-- 181 --><ScalarVariable name="home.au12" valueReference="180" causality="output" variability="discrete" description="Facial action unit 12 intensity, 0-5">
       <Real/></ScalarVariable>
-    <!-- 184 --><ScalarVariable name="home.au15" valueReference="183" causality="output" variability="discrete" description="Facial action unit 15 intensity, 0-5">
+    <!-- 182 --><ScalarVariable name="home.au15" valueReference="181" causality="output" variability="discrete" description="Facial action unit 15 intensity, 0-5">
       <Real/></ScalarVariable>
-    <!-- 185 --><ScalarVariable name="home.au25" valueReference="184" causality="output" variability="discrete" description="Facial action unit 25 intensity, 0-5">
+    <!-- 183 --><ScalarVariable name="home.au25" valueReference="182" causality="output" variability="discrete" description="Facial action unit 25 intensity, 0-5">
       <Real/></ScalarVariable>
-    <!-- 186 --><ScalarVariable name="home.semantic_missing" valueReference="185" causality="output" variability="discrete" description="No semantic input this step">
+    <!-- 184 --><ScalarVariable name="home.semantic_missing" valueReference="183" causality="output" variability="discrete" description="No semantic input this step">
       <Boolean/></ScalarVariable>
-    <!-- 187 --><ScalarVariable name="home.embedding_0" valueReference="186" causality="output" variability="discrete" description="Semantic-input embedding, component 0: intent axes 0-2, target slots 3-7, social axis 8">
+    <!-- 185 --><ScalarVariable name="home.embedding_0" valueReference="184" causality="output" variability="discrete" description="Semantic-input embedding, component 0: intent axes 0-2, target slots 3-7, social axis 8">
       <Real/></ScalarVariable>
-    <!-- 188 --><ScalarVariable name="home.embedding_1" valueReference="187" causality="output" variability="discrete" description="Semantic-input embedding, component 1: intent axes 0-2, target slots 3-7, social axis 8">
+    <!-- 186 --><ScalarVariable name="home.embedding_1" valueReference="185" causality="output" variability="discrete" description="Semantic-input embedding, component 1: intent axes 0-2, target slots 3-7, social axis 8">
       <Real/></ScalarVariable>
-    <!-- 189 --><ScalarVariable name="home.embedding_2" valueReference="188" causality="output" variability="discrete" description="Semantic-input embedding, component 2: intent axes 0-2, target slots 3-7, social axis 8">
+    <!-- 187 --><ScalarVariable name="home.embedding_2" valueReference="186" causality="output" variability="discrete" description="Semantic-input embedding, component 2: intent axes 0-2, target slots 3-7, social axis 8">
       <Real/></ScalarVariable>
-    <!-- 190 --><ScalarVariable name="home.embedding_3" valueReference="189" causality="output" variability="discrete" description="Semantic-input embedding, component 3: intent axes 0-2, target slots 3-7, social axis 8">
+    <!-- 188 --><ScalarVariable name="home.embedding_3" valueReference="187" causality="output" variability="discrete" description="Semantic-input embedding, component 3: intent axes 0-2, target slots 3-7, social axis 8">
       <Real/></ScalarVariable>
-    <!-- 191 --><ScalarVariable name="home.embedding_4" valueReference="190" causality="output" variability="discrete" description="Semantic-input embedding, component 4: intent axes 0-2, target slots 3-7, social axis 8">
+    <!-- 189 --><ScalarVariable name="home.embedding_4" valueReference="188" causality="output" variability="discrete" description="Semantic-input embedding, component 4: intent axes 0-2, target slots 3-7, social axis 8">
       <Real/></ScalarVariable>
-    <!-- 192 --><ScalarVariable name="home.embedding_5" valueReference="191" causality="output" variability="discrete" description="Semantic-input embedding, component 5: intent axes 0-2, target slots 3-7, social axis 8">
+    <!-- 190 --><ScalarVariable name="home.embedding_5" valueReference="189" causality="output" variability="discrete" description="Semantic-input embedding, component 5: intent axes 0-2, target slots 3-7, social axis 8">
       <Real/></ScalarVariable>
-    <!-- 193 --><ScalarVariable name="home.embedding_6" valueReference="192" causality="output" variability="discrete" description="Semantic-input embedding, component 6: intent axes 0-2, target slots 3-7, social axis 8">
+    <!-- 191 --><ScalarVariable name="home.embedding_6" valueReference="190" causality="output" variability="discrete" description="Semantic-input embedding, component 6: intent axes 0-2, target slots 3-7, social axis 8">
       <Real/></ScalarVariable>
-    <!-- 194 --><ScalarVariable name="home.embedding_7" valueReference="193" causality="output" variability="discrete" description="Semantic-input embedding, component 7: intent axes 0-2, target slots 3-7, social axis 8">
+    <!-- 192 --><ScalarVariable name="home.embedding_7" valueReference="191" causality="output" variability="discrete" description="Semantic-input embedding, component 7: intent axes 0-2, target slots 3-7, social axis 8">
       <Real/></ScalarVariable>
-    <!-- 195 --><ScalarVariable name="home.embedding_8" valueReference="194" causality="output" variability="discrete" description="Semantic-input embedding, component 8: intent axes 0-2, target slots 3-7, social axis 8">
+    <!-- 193 --><ScalarVariable name="home.embedding_8" valueReference="192" causality="output" variability="discrete" description="Semantic-input embedding, component 8: intent axes 0-2, target slots 3-7, social axis 8">
       <Real/></ScalarVariable>
-    <!-- 196 --><ScalarVariable name="home.semantic_sentiment" valueReference="195" causality="output" variability="discrete" description="P(the utterance is positive)">
+    <!-- 194 --><ScalarVariable name="home.semantic_sentiment" valueReference="193" causality="output" variability="discrete" description="P(the utterance is positive)">
       <Real/></ScalarVariable>
-    <!-- 197 --><ScalarVariable name="home.feedback_present" valueReference="196" causality="output" variability="discrete" description="This step's feedback reached the robot">
+    <!-- 195 --><ScalarVariable name="home.feedback_present" valueReference="194" causality="output" variability="discrete" description="This step's feedback reached the robot">
       <Boolean/></ScalarVariable>
-    <!-- 198 --><ScalarVariable name="home.feedback_success" valueReference="197" causality="output" variability="discrete" description="Feedback: a task succeeded">
+    <!-- 196 --><ScalarVariable name="home.feedback_success" valueReference="195" causality="output" variability="discrete" description="Feedback: a task succeeded">
       <Boolean/></ScalarVariable>
-    <!-- 199 --><ScalarVariable name="home.feedback_load_change" valueReference="198" causality="output" variability="discrete" description="Feedback: change of the person's load">
+    <!-- 197 --><ScalarVariable name="home.feedback_load_change" valueReference="196" causality="output" variability="discrete" description="Feedback: change of the person's load">
       <Real/></ScalarVariable>
-    <!-- 200 --><ScalarVariable name="home.feedback_idle" valueReference="199" causality="output" variability="discrete" description="Feedback: the person waits on an idle robot">
+    <!-- 198 --><ScalarVariable name="home.feedback_idle" valueReference="197" causality="output" variability="discrete" description="Feedback: the person waits on an idle robot">
       <Boolean/></ScalarVariable>
-    <!-- 201 --><ScalarVariable name="home.intent" valueReference="200" causality="output" variability="discrete" description="The person's intent (ground truth, never observed)">
+    <!-- 199 --><ScalarVariable name="home.intent" valueReference="198" causality="output" variability="discrete" description="The person's intent (ground truth, never observed)">
       <Enumeration declaredType="Intent"/></ScalarVariable>
-    <!-- 202 --><ScalarVariable name="home.category" valueReference="201" causality="output" variability="discrete" description="The person's behaviour category (ground truth)">
+    <!-- 200 --><ScalarVariable name="home.category" valueReference="199" causality="output" variability="discrete" description="The person's behaviour category (ground truth)">
       <Enumeration declaredType="Category"/></ScalarVariable>
-    <!-- 203 --><ScalarVariable name="home.request_active" valueReference="202" causality="output" variability="discrete" description="A request is pending (ground truth)">
+    <!-- 201 --><ScalarVariable name="home.request_active" valueReference="200" causality="output" variability="discrete" description="A request is pending (ground truth)">
       <Boolean/></ScalarVariable>
-    <!-- 204 --><ScalarVariable name="home.request_target" valueReference="203" causality="output" variability="discrete" description="Room, topic or object of the request (ground truth)">
+    <!-- 202 --><ScalarVariable name="home.request_target" valueReference="201" causality="output" variability="discrete" description="Room, topic or object of the request (ground truth)">
       <Integer/></ScalarVariable>
-    <!-- 205 --><ScalarVariable name="home.valence" valueReference="204" causality="output" variability="discrete" description="The person's emotional valence, -1..1 (ground truth)">
+    <!-- 203 --><ScalarVariable name="home.valence" valueReference="202" causality="output" variability="discrete" description="The person's emotional valence, -1..1 (ground truth)">
       <Real/></ScalarVariable>
-    <!-- 206 --><ScalarVariable name="home.load" valueReference="205" causality="output" variability="discrete" description="The person's load (ground truth)">
+    <!-- 204 --><ScalarVariable name="home.load" valueReference="203" causality="output" variability="discrete" description="The person's load (ground truth)">
       <Real/></ScalarVariable>
-    <!-- 207 --><ScalarVariable name="home.tasks_requested_navigation" valueReference="206" causality="output" variability="discrete" description="navigation requests so far">
+    <!-- 205 --><ScalarVariable name="home.tasks_requested_navigation" valueReference="204" causality="output" variability="discrete" description="navigation requests so far">
       <Integer/></ScalarVariable>
-    <!-- 208 --><ScalarVariable name="home.tasks_completed_navigation" valueReference="207" causality="output" variability="discrete" description="navigation requests completed">
+    <!-- 206 --><ScalarVariable name="home.tasks_completed_navigation" valueReference="205" causality="output" variability="discrete" description="navigation requests completed">
       <Integer/></ScalarVariable>
-    <!-- 209 --><ScalarVariable name="home.tasks_requested_question" valueReference="208" causality="output" variability="discrete" description="question requests so far">
+    <!-- 207 --><ScalarVariable name="home.tasks_requested_question" valueReference="206" causality="output" variability="discrete" description="question requests so far">
       <Integer/></ScalarVariable>
-    <!-- 210 --><ScalarVariable name="home.tasks_completed_question" valueReference="209" causality="output" variability="discrete" description="question requests completed">
+    <!-- 208 --><ScalarVariable name="home.tasks_completed_question" valueReference="207" causality="output" variability="discrete" description="question requests completed">
       <Integer/></ScalarVariable>
-    <!-- 211 --><ScalarVariable name="home.tasks_requested_delivery" valueReference="210" causality="output" variability="discrete" description="delivery requests so far">
+    <!-- 209 --><ScalarVariable name="home.tasks_requested_delivery" valueReference="208" causality="output" variability="discrete" description="delivery requests so far">
       <Integer/></ScalarVariable>
-    <!-- 212 --><ScalarVariable name="home.tasks_completed_delivery" valueReference="211" causality="output" variability="discrete" description="delivery requests completed">
+    <!-- 210 --><ScalarVariable name="home.tasks_completed_delivery" valueReference="209" causality="output" variability="discrete" description="delivery requests completed">
       <Integer/></ScalarVariable>
-    <!-- 213 --><ScalarVariable name="home.intent_changes" valueReference="212" causality="output" variability="discrete" description="Times the intent changed">
+    <!-- 211 --><ScalarVariable name="home.intent_changes" valueReference="210" causality="output" variability="discrete" description="Times the intent changed">
       <Integer/></ScalarVariable>
-    <!-- 214 --><ScalarVariable name="home.step_count" valueReference="213" causality="output" variability="discrete" description="Behaviour steps taken">
+    <!-- 212 --><ScalarVariable name="home.step_count" valueReference="211" causality="output" variability="discrete" description="Behaviour steps taken">
       <Integer/></ScalarVariable>
   </ModelVariables>
 
@@ -627,6 +623,8 @@
       <Unknown index="108"/>
       <Unknown index="109"/>
       <Unknown index="110"/>
+      <Unknown index="171"/>
+      <Unknown index="172"/>
       <Unknown index="173"/>
       <Unknown index="174"/>
       <Unknown index="175"/>
@@ -667,8 +665,6 @@
       <Unknown index="210"/>
       <Unknown index="211"/>
       <Unknown index="212"/>
-      <Unknown index="213"/>
-      <Unknown index="214"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="17"/>
@@ -737,6 +733,8 @@
       <Unknown index="108"/>
       <Unknown index="109"/>
       <Unknown index="110"/>
+      <Unknown index="171"/>
+      <Unknown index="172"/>
       <Unknown index="173"/>
       <Unknown index="174"/>
       <Unknown index="175"/>
@@ -777,8 +775,6 @@
       <Unknown index="210"/>
       <Unknown index="211"/>
       <Unknown index="212"/>
-      <Unknown index="213"/>
-      <Unknown index="214"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -153,71 +153,69 @@ const Variable MODEL_VARIABLES[] = {
     VAR_REAL(146, "home.drop_moderate", CAUSALITY_PARAMETER, home.p.drop_probability[1]),
     VAR_REAL(147, "home.drop_heavy", CAUSALITY_PARAMETER, home.p.drop_probability[2]),
     VAR_INTEGER(148, "home.user_room", CAUSALITY_PARAMETER, home.p.user_room),
-    VAR_REAL(149, "home.user_x", CAUSALITY_PARAMETER, home.p.user_x),
-    VAR_REAL(150, "home.user_y", CAUSALITY_PARAMETER, home.p.user_y),
-    VAR_INTEGER(151, "home.object_room_0", CAUSALITY_PARAMETER, home.p.object_room[0]),
-    VAR_INTEGER(152, "home.object_room_1", CAUSALITY_PARAMETER, home.p.object_room[1]),
-    VAR_INTEGER(153, "home.object_room_2", CAUSALITY_PARAMETER, home.p.object_room[2]),
-    VAR_INTEGER(154, "home.object_room_3", CAUSALITY_PARAMETER, home.p.object_room[3]),
-    VAR_REAL(155, "home.speech_noise", CAUSALITY_PARAMETER, home.p.speech_noise),
-    VAR_REAL(156, "home.speech_dropout", CAUSALITY_PARAMETER, home.p.speech_dropout),
-    VAR_REAL(157, "home.face_noise", CAUSALITY_PARAMETER, home.p.face_noise),
-    VAR_REAL(158, "home.face_dropout", CAUSALITY_PARAMETER, home.p.face_dropout),
-    VAR_REAL(159, "home.semantic_noise", CAUSALITY_PARAMETER, home.p.semantic_noise),
-    VAR_REAL(160, "home.semantic_dropout", CAUSALITY_PARAMETER, home.p.semantic_dropout),
-    VAR_REAL(161, "home.speak_interval", CAUSALITY_PARAMETER, home.p.speak_interval),
-    VAR_REAL(162, "home.urgent_speak_interval", CAUSALITY_PARAMETER, home.p.urgent_speak_interval),
-    VAR_REAL(163, "home.idle_threshold", CAUSALITY_PARAMETER, home.p.idle_threshold),
-    VAR_INTEGER(164, "home.robot_room", CAUSALITY_INPUT, home.in.robot_room),
-    VAR_BOOLEAN(165, "home.robot_near_user", CAUSALITY_INPUT, home.in.robot_near_user),
-    VAR_INTEGER(166, "home.robot_holding", CAUSALITY_INPUT, home.in.robot_holding),
-    VAR_INTEGER(167, "home.placed_object", CAUSALITY_INPUT, home.in.placed_object),
-    VAR_BOOLEAN(168, "home.collision", CAUSALITY_INPUT, home.in.collision),
-    VAR_INTEGER(169, "home.action_kind", CAUSALITY_INPUT, home.in.action_kind),
-    VAR_INTEGER(170, "home.action_arg", CAUSALITY_INPUT, home.in.action_arg),
-    VAR_BOOLEAN(171, "home.action_done", CAUSALITY_INPUT, home.in.action_done),
-    VAR_BOOLEAN(172, "home.speech_missing", CAUSALITY_OUTPUT, home.out.speech_missing),
-    VAR_REAL(173, "home.pitch", CAUSALITY_OUTPUT, home.out.pitch),
-    VAR_REAL(174, "home.energy", CAUSALITY_OUTPUT, home.out.energy),
-    VAR_REAL(175, "home.speaking_rate", CAUSALITY_OUTPUT, home.out.speaking_rate),
-    VAR_REAL(176, "home.speech_emotion", CAUSALITY_OUTPUT, home.out.speech_emotion),
-    VAR_BOOLEAN(177, "home.face_missing", CAUSALITY_OUTPUT, home.out.face_missing),
-    VAR_REAL(178, "home.au1", CAUSALITY_OUTPUT, home.out.au[0]),
-    VAR_REAL(179, "home.au2", CAUSALITY_OUTPUT, home.out.au[1]),
-    VAR_REAL(180, "home.au4", CAUSALITY_OUTPUT, home.out.au[2]),
-    VAR_REAL(181, "home.au6", CAUSALITY_OUTPUT, home.out.au[3]),
-    VAR_REAL(182, "home.au12", CAUSALITY_OUTPUT, home.out.au[4]),
-    VAR_REAL(183, "home.au15", CAUSALITY_OUTPUT, home.out.au[5]),
-    VAR_REAL(184, "home.au25", CAUSALITY_OUTPUT, home.out.au[6]),
-    VAR_BOOLEAN(185, "home.semantic_missing", CAUSALITY_OUTPUT, home.out.semantic_missing),
-    VAR_REAL(186, "home.embedding_0", CAUSALITY_OUTPUT, home.out.embedding[0]),
-    VAR_REAL(187, "home.embedding_1", CAUSALITY_OUTPUT, home.out.embedding[1]),
-    VAR_REAL(188, "home.embedding_2", CAUSALITY_OUTPUT, home.out.embedding[2]),
-    VAR_REAL(189, "home.embedding_3", CAUSALITY_OUTPUT, home.out.embedding[3]),
-    VAR_REAL(190, "home.embedding_4", CAUSALITY_OUTPUT, home.out.embedding[4]),
-    VAR_REAL(191, "home.embedding_5", CAUSALITY_OUTPUT, home.out.embedding[5]),
-    VAR_REAL(192, "home.embedding_6", CAUSALITY_OUTPUT, home.out.embedding[6]),
-    VAR_REAL(193, "home.embedding_7", CAUSALITY_OUTPUT, home.out.embedding[7]),
-    VAR_REAL(194, "home.embedding_8", CAUSALITY_OUTPUT, home.out.embedding[8]),
-    VAR_REAL(195, "home.semantic_sentiment", CAUSALITY_OUTPUT, home.out.semantic_sentiment),
-    VAR_BOOLEAN(196, "home.feedback_present", CAUSALITY_OUTPUT, home.out.feedback_present),
-    VAR_BOOLEAN(197, "home.feedback_success", CAUSALITY_OUTPUT, home.out.feedback_success),
-    VAR_REAL(198, "home.feedback_load_change", CAUSALITY_OUTPUT, home.out.feedback_load_change),
-    VAR_BOOLEAN(199, "home.feedback_idle", CAUSALITY_OUTPUT, home.out.feedback_idle),
-    VAR_INTEGER(200, "home.intent", CAUSALITY_OUTPUT, home.out.intent),
-    VAR_INTEGER(201, "home.category", CAUSALITY_OUTPUT, home.out.category),
-    VAR_BOOLEAN(202, "home.request_active", CAUSALITY_OUTPUT, home.out.request_active),
-    VAR_INTEGER(203, "home.request_target", CAUSALITY_OUTPUT, home.out.request_target),
-    VAR_REAL(204, "home.valence", CAUSALITY_OUTPUT, home.out.valence),
-    VAR_REAL(205, "home.load", CAUSALITY_OUTPUT, home.out.load),
-    VAR_INTEGER(206, "home.tasks_requested_navigation", CAUSALITY_OUTPUT, home.out.tasks_requested[0]),
-    VAR_INTEGER(207, "home.tasks_completed_navigation", CAUSALITY_OUTPUT, home.out.tasks_completed[0]),
-    VAR_INTEGER(208, "home.tasks_requested_question", CAUSALITY_OUTPUT, home.out.tasks_requested[1]),
-    VAR_INTEGER(209, "home.tasks_completed_question", CAUSALITY_OUTPUT, home.out.tasks_completed[1]),
-    VAR_INTEGER(210, "home.tasks_requested_delivery", CAUSALITY_OUTPUT, home.out.tasks_requested[2]),
-    VAR_INTEGER(211, "home.tasks_completed_delivery", CAUSALITY_OUTPUT, home.out.tasks_completed[2]),
-    VAR_INTEGER(212, "home.intent_changes", CAUSALITY_OUTPUT, home.out.intent_changes),
-    VAR_INTEGER(213, "home.step_count", CAUSALITY_OUTPUT, home.out.step_count),
+    VAR_INTEGER(149, "home.object_room_0", CAUSALITY_PARAMETER, home.p.object_room[0]),
+    VAR_INTEGER(150, "home.object_room_1", CAUSALITY_PARAMETER, home.p.object_room[1]),
+    VAR_INTEGER(151, "home.object_room_2", CAUSALITY_PARAMETER, home.p.object_room[2]),
+    VAR_INTEGER(152, "home.object_room_3", CAUSALITY_PARAMETER, home.p.object_room[3]),
+    VAR_REAL(153, "home.speech_noise", CAUSALITY_PARAMETER, home.p.speech_noise),
+    VAR_REAL(154, "home.speech_dropout", CAUSALITY_PARAMETER, home.p.speech_dropout),
+    VAR_REAL(155, "home.face_noise", CAUSALITY_PARAMETER, home.p.face_noise),
+    VAR_REAL(156, "home.face_dropout", CAUSALITY_PARAMETER, home.p.face_dropout),
+    VAR_REAL(157, "home.semantic_noise", CAUSALITY_PARAMETER, home.p.semantic_noise),
+    VAR_REAL(158, "home.semantic_dropout", CAUSALITY_PARAMETER, home.p.semantic_dropout),
+    VAR_REAL(159, "home.speak_interval", CAUSALITY_PARAMETER, home.p.speak_interval),
+    VAR_REAL(160, "home.urgent_speak_interval", CAUSALITY_PARAMETER, home.p.urgent_speak_interval),
+    VAR_REAL(161, "home.idle_threshold", CAUSALITY_PARAMETER, home.p.idle_threshold),
+    VAR_INTEGER(162, "home.robot_room", CAUSALITY_INPUT, home.in.robot_room),
+    VAR_BOOLEAN(163, "home.robot_near_user", CAUSALITY_INPUT, home.in.robot_near_user),
+    VAR_INTEGER(164, "home.robot_holding", CAUSALITY_INPUT, home.in.robot_holding),
+    VAR_INTEGER(165, "home.placed_object", CAUSALITY_INPUT, home.in.placed_object),
+    VAR_BOOLEAN(166, "home.collision", CAUSALITY_INPUT, home.in.collision),
+    VAR_INTEGER(167, "home.action_kind", CAUSALITY_INPUT, home.in.action_kind),
+    VAR_INTEGER(168, "home.action_arg", CAUSALITY_INPUT, home.in.action_arg),
+    VAR_BOOLEAN(169, "home.action_done", CAUSALITY_INPUT, home.in.action_done),
+    VAR_BOOLEAN(170, "home.speech_missing", CAUSALITY_OUTPUT, home.out.speech_missing),
+    VAR_REAL(171, "home.pitch", CAUSALITY_OUTPUT, home.out.pitch),
+    VAR_REAL(172, "home.energy", CAUSALITY_OUTPUT, home.out.energy),
+    VAR_REAL(173, "home.speaking_rate", CAUSALITY_OUTPUT, home.out.speaking_rate),
+    VAR_REAL(174, "home.speech_emotion", CAUSALITY_OUTPUT, home.out.speech_emotion),
+    VAR_BOOLEAN(175, "home.face_missing", CAUSALITY_OUTPUT, home.out.face_missing),
+    VAR_REAL(176, "home.au1", CAUSALITY_OUTPUT, home.out.au[0]),
+    VAR_REAL(177, "home.au2", CAUSALITY_OUTPUT, home.out.au[1]),
+    VAR_REAL(178, "home.au4", CAUSALITY_OUTPUT, home.out.au[2]),
+    VAR_REAL(179, "home.au6", CAUSALITY_OUTPUT, home.out.au[3]),
+    VAR_REAL(180, "home.au12", CAUSALITY_OUTPUT, home.out.au[4]),
+    VAR_REAL(181, "home.au15", CAUSALITY_OUTPUT, home.out.au[5]),
+    VAR_REAL(182, "home.au25", CAUSALITY_OUTPUT, home.out.au[6]),
+    VAR_BOOLEAN(183, "home.semantic_missing", CAUSALITY_OUTPUT, home.out.semantic_missing),
+    VAR_REAL(184, "home.embedding_0", CAUSALITY_OUTPUT, home.out.embedding[0]),
+    VAR_REAL(185, "home.embedding_1", CAUSALITY_OUTPUT, home.out.embedding[1]),
+    VAR_REAL(186, "home.embedding_2", CAUSALITY_OUTPUT, home.out.embedding[2]),
+    VAR_REAL(187, "home.embedding_3", CAUSALITY_OUTPUT, home.out.embedding[3]),
+    VAR_REAL(188, "home.embedding_4", CAUSALITY_OUTPUT, home.out.embedding[4]),
+    VAR_REAL(189, "home.embedding_5", CAUSALITY_OUTPUT, home.out.embedding[5]),
+    VAR_REAL(190, "home.embedding_6", CAUSALITY_OUTPUT, home.out.embedding[6]),
+    VAR_REAL(191, "home.embedding_7", CAUSALITY_OUTPUT, home.out.embedding[7]),
+    VAR_REAL(192, "home.embedding_8", CAUSALITY_OUTPUT, home.out.embedding[8]),
+    VAR_REAL(193, "home.semantic_sentiment", CAUSALITY_OUTPUT, home.out.semantic_sentiment),
+    VAR_BOOLEAN(194, "home.feedback_present", CAUSALITY_OUTPUT, home.out.feedback_present),
+    VAR_BOOLEAN(195, "home.feedback_success", CAUSALITY_OUTPUT, home.out.feedback_success),
+    VAR_REAL(196, "home.feedback_load_change", CAUSALITY_OUTPUT, home.out.feedback_load_change),
+    VAR_BOOLEAN(197, "home.feedback_idle", CAUSALITY_OUTPUT, home.out.feedback_idle),
+    VAR_INTEGER(198, "home.intent", CAUSALITY_OUTPUT, home.out.intent),
+    VAR_INTEGER(199, "home.category", CAUSALITY_OUTPUT, home.out.category),
+    VAR_BOOLEAN(200, "home.request_active", CAUSALITY_OUTPUT, home.out.request_active),
+    VAR_INTEGER(201, "home.request_target", CAUSALITY_OUTPUT, home.out.request_target),
+    VAR_REAL(202, "home.valence", CAUSALITY_OUTPUT, home.out.valence),
+    VAR_REAL(203, "home.load", CAUSALITY_OUTPUT, home.out.load),
+    VAR_INTEGER(204, "home.tasks_requested_navigation", CAUSALITY_OUTPUT, home.out.tasks_requested[0]),
+    VAR_INTEGER(205, "home.tasks_completed_navigation", CAUSALITY_OUTPUT, home.out.tasks_completed[0]),
+    VAR_INTEGER(206, "home.tasks_requested_question", CAUSALITY_OUTPUT, home.out.tasks_requested[1]),
+    VAR_INTEGER(207, "home.tasks_completed_question", CAUSALITY_OUTPUT, home.out.tasks_completed[1]),
+    VAR_INTEGER(208, "home.tasks_requested_delivery", CAUSALITY_OUTPUT, home.out.tasks_requested[2]),
+    VAR_INTEGER(209, "home.tasks_completed_delivery", CAUSALITY_OUTPUT, home.out.tasks_completed[2]),
+    VAR_INTEGER(210, "home.intent_changes", CAUSALITY_OUTPUT, home.out.intent_changes),
+    VAR_INTEGER(211, "home.step_count", CAUSALITY_OUTPUT, home.out.step_count),
 };
 
 const size_t MODEL_VARIABLE_COUNT = sizeof MODEL_VARIABLES / sizeof MODEL_VARIABLES[0];
@@ -267,30 +265,30 @@ void set_start_values(ModelData *m) {
     m->hallway.in.robot_speed = 0.0;
     m->hallway.in.sound = 0;
     m->hallway.in.collision = 0;
-    m->home.p.intent_transition[0][0] = 0.9983;
-    m->home.p.intent_transition[0][1] = 0.00085;
-    m->home.p.intent_transition[0][2] = 0.00085;
-    m->home.p.intent_transition[1][0] = 0.00085;
-    m->home.p.intent_transition[1][1] = 0.9983;
-    m->home.p.intent_transition[1][2] = 0.00085;
-    m->home.p.intent_transition[2][0] = 0.00085;
-    m->home.p.intent_transition[2][1] = 0.00085;
-    m->home.p.intent_transition[2][2] = 0.9983;
-    m->home.p.category_transition[0][0] = 0.9975;
-    m->home.p.category_transition[0][1] = 0.001;
-    m->home.p.category_transition[0][2] = 0.0008;
-    m->home.p.category_transition[0][3] = 0.0004;
-    m->home.p.category_transition[0][4] = 0.0003;
+    m->home.p.intent_transition[0][0] = 0.999;
+    m->home.p.intent_transition[0][1] = 0.0005;
+    m->home.p.intent_transition[0][2] = 0.0005;
+    m->home.p.intent_transition[1][0] = 0.0005;
+    m->home.p.intent_transition[1][1] = 0.999;
+    m->home.p.intent_transition[1][2] = 0.0005;
+    m->home.p.intent_transition[2][0] = 0.0005;
+    m->home.p.intent_transition[2][1] = 0.0005;
+    m->home.p.intent_transition[2][2] = 0.999;
+    m->home.p.category_transition[0][0] = 0.9988;
+    m->home.p.category_transition[0][1] = 0.0006;
+    m->home.p.category_transition[0][2] = 0.0003;
+    m->home.p.category_transition[0][3] = 0.0002;
+    m->home.p.category_transition[0][4] = 0.0001;
     m->home.p.category_transition[1][0] = 0.006;
     m->home.p.category_transition[1][1] = 0.99;
     m->home.p.category_transition[1][2] = 0.0015;
     m->home.p.category_transition[1][3] = 0.0015;
     m->home.p.category_transition[1][4] = 0.001;
-    m->home.p.category_transition[2][0] = 0.001;
-    m->home.p.category_transition[2][1] = 0.0005;
-    m->home.p.category_transition[2][2] = 0.998;
-    m->home.p.category_transition[2][3] = 0.0003;
-    m->home.p.category_transition[2][4] = 0.0002;
+    m->home.p.category_transition[2][0] = 0.0006;
+    m->home.p.category_transition[2][1] = 0.0002;
+    m->home.p.category_transition[2][2] = 0.999;
+    m->home.p.category_transition[2][3] = 0.0001;
+    m->home.p.category_transition[2][4] = 0.0001;
     m->home.p.category_transition[3][0] = 0.003;
     m->home.p.category_transition[3][1] = 0.003;
     m->home.p.category_transition[3][2] = 0.0005;
@@ -306,8 +304,6 @@ void set_start_values(ModelData *m) {
     m->home.p.drop_probability[1] = 0.6;
     m->home.p.drop_probability[2] = 0.85;
     m->home.p.user_room = 0;
-    m->home.p.user_x = 1.5;
-    m->home.p.user_y = 1.2;
     m->home.p.object_room[0] = 1;
     m->home.p.object_room[1] = 4;
     m->home.p.object_room[2] = 0;

@@ -212,13 +212,13 @@ def hallway_variables() -> list[Var]:
     return v
 
 
-# Default chains per 0.1 s behaviour step. Intents last about 60 s; requests come back a few
-# times a minute; a satisfied person goes idle, then asks again.
-INTENT_TRANSITION = [[0.9983, 0.00085, 0.00085], [0.00085, 0.9983, 0.00085], [0.00085, 0.00085, 0.9983]]
+# Default chains per 0.1 s behaviour step. Intents last about 100 s; a request is kept up for a minute
+# or two; a satisfied person goes idle, then asks again.
+INTENT_TRANSITION = [[0.999, 0.0005, 0.0005], [0.0005, 0.999, 0.0005], [0.0005, 0.0005, 0.999]]
 CATEGORY_TRANSITION = [
-    [0.9975, 0.0010, 0.0008, 0.0004, 0.0003],  # request_help
+    [0.9988, 0.0006, 0.0003, 0.0002, 0.0001],  # request_help
     [0.0060, 0.9900, 0.0015, 0.0015, 0.0010],  # idle
-    [0.0010, 0.0005, 0.9980, 0.0003, 0.0002],  # urgent
+    [0.0006, 0.0002, 0.9990, 0.0001, 0.0001],  # urgent
     [0.0030, 0.0030, 0.0005, 0.9920, 0.0015],  # chatting
     [0.0030, 0.0030, 0.0005, 0.0015, 0.9920],  # busy
 ]
@@ -250,8 +250,6 @@ def home_variables() -> list[Var]:
     v += [
         P(h + "user_room", "Integer", f + "user_room", 0, "Room the person stays in (0 living room ... 4 study)",
           minimum=0, maximum=4),
-        P(h + "user_x", "Real", f + "user_x", 1.5, "Where the person sits, x", "m"),
-        P(h + "user_y", "Real", f + "user_y", 1.2, "Where the person sits, y", "m"),
     ]
     for i, (obj, room) in enumerate(zip(OBJECTS, OBJECT_ROOMS)):
         v.append(P(h + f"object_room_{i}", "Integer", f + f"object_room[{i}]", room,

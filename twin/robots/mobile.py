@@ -48,7 +48,11 @@ def integrate(pose, v: float, w: float, dt: float) -> np.ndarray:
 
 
 class MobileBase:
-    """The robot in a Physics world, at (x, y) facing yaw; obstacles: bodies it must not touch."""
+    """The robot in a Physics world, at (x, y) facing yaw.
+
+    Set `fixtures` (bodies that never move: walls, furniture) and `movers`
+    (bodies that do: people) to what the robot must not touch.
+    """
 
     def __init__(self, physics: Physics, x: float, y: float, yaw: float) -> None:
         self.physics, self.client = physics, physics.client
@@ -58,8 +62,18 @@ class MobileBase:
         self.pose = np.array([x, y, yaw], dtype=float)
         self.wheel_angle = np.zeros(2)
         self.wheel_speed = np.zeros(2)
-        self.obstacles: list[int] = []
+        self.movers: list[int] = []
+        self._fixtures: list[tuple[int, np.ndarray, np.ndarray]] = []
         self._place()
+
+    @property
+    def fixtures(self) -> list[int]:
+        return [body for body, _, _ in self._fixtures]
+
+    @fixtures.setter
+    def fixtures(self, bodies: list[int]) -> None:
+        # Their bounding boxes, once: a fixture far from the robot needs no distance query.
+        self._fixtures = [(b, *(np.asarray(corner)[:2] for corner in self.client.getAABB(b))) for b in bodies]
 
     @property
     def velocity(self) -> tuple[float, float]:
@@ -73,8 +87,11 @@ class MobileBase:
 
     def clearance(self) -> float:
         """Smallest distance from the robot to an obstacle (negative when they overlap), up to 0.5 m."""
-        nearest = 0.5
-        for other in self.obstacles:
+        nearest, reach = 0.5, BASE_RADIUS + 0.5
+        position = self.pose[:2]
+        near = [b for b, low, high in self._fixtures
+                if np.all(position > low - reach) and np.all(position < high + reach)]
+        for other in near + self.movers:
             for point in self.client.getClosestPoints(self.body, other, 0.5):
                 nearest = min(nearest, point[8])
         return nearest
@@ -83,11 +100,14 @@ class MobileBase:
         """Follows the wheel setpoints (rad/s) for dt; True when the bumper stopped a move."""
         bumped = False
         h = dt / substeps
+        before = self.clearance()
         for _ in range(substeps):
             change = np.clip(np.asarray(setpoints, dtype=float) - self.wheel_speed, -WHEEL_ACCELERATION * h,
                              WHEEL_ACCELERATION * h)
             self.wheel_speed = np.clip(self.wheel_speed + change, -MAX_WHEEL_SPEED, MAX_WHEEL_SPEED)
-            before, previous = self.clearance(), self.pose
+            if not self.wheel_speed.any():
+                continue
+            previous = self.pose
             self.pose = integrate(self.pose, *self.velocity, h)
             self._place()
             after = self.clearance()
@@ -97,6 +117,7 @@ class MobileBase:
                 self._place()
                 bumped = True
                 continue
+            before = after
             self.wheel_angle += self.wheel_speed * h
         self._place()
         return bumped

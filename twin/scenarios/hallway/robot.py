@@ -76,7 +76,8 @@ class HallwayRobot(Participant):
         self.world = world.build(self.physics, c)
         self.base = MobileBase(self.physics, c.start_x, 0.0, 0.0)
         self.people = [PersonBody(self.physics, c.body_radius, rgba=PersonBody.colour(i)) for i in range(MAX_PEOPLE)]
-        self.base.obstacles = self.world.walls + [p.body for p in self.people]
+        self.base.fixtures = self.world.walls
+        self.base.movers = [p.body for p in self.people]
         self.lidar = Lidar(self.physics.client, c.lidar_rays, c.lidar_fov, c.lidar_range)
         camera = PinholeCamera(c.camera_width, c.camera_height, c.fx, c.fy, c.cx, c.cy)
         # Its own stream, so that the detector's noise is the same wherever the other participants run.

@@ -1,0 +1,110 @@
+"""Scripted home-assistant baseline: understand the request from what the person says, then do it.
+
+It reads the semantic input when there is one (the intent axis and target
+slot with the largest values of the mean of the last few embeddings heard), remembers
+the last request it understood and carries it out step by step:
+
+    navigation instruction (room r)   navigate(r)
+    information request (topic t)     go to the person, answer(t)
+    action request (object o)         go to o's room, pick(o), go to the person, place
+    small talk                        go to the person, chat
+    nothing understood (yet)          wait (the person repeats a pending request)
+
+A request counts as done once its last action finished; the same request
+heard again within 6 s is the person finishing the sentence, not a new ask.
+Success feedback, when it comes, confirms it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from policies.core import Observation, Policy
+from twin.scenarios.home import observation
+from twin.scenarios.home.actions import index
+from twin.scenarios.home.world import HomeMap, ROOMS
+
+NAVIGATION, INFORMATION, ACTION = range(3)
+
+
+class HomeBaseline(Policy):
+    def __init__(self, controller) -> None:
+        self.dt = controller.config.control_step
+        self.map = HomeMap()
+        self.user_room = self.map.room_of(*self.map.user)
+        self.reset(0)
+
+    def reset(self, seed: int) -> None:
+        self.request: tuple[int, int] | None = None  # (intent, target)
+        self.chatting = False
+        self._utterance: list[np.ndarray] = []
+        self._silent_for = 0.0
+        self._done: tuple[tuple[int, int], float] | None = None
+        self._clock = 0.0
+
+    def _listen(self, v: np.ndarray) -> None:
+        if v[13] > 0.5:  # no semantic input this step
+            self._silent_for += self.dt
+            if self._silent_for > 1.0:
+                self._utterance = []
+            return
+        self._silent_for = 0.0
+        self._utterance = self._utterance[-4:] + [v[observation.SEMANTIC]]
+        embedding = np.mean(self._utterance, axis=0)
+        intent = int(np.argmax(embedding[:3]))
+        if embedding[8] > 0.5 and embedding[8] > embedding[intent]:
+            self.chatting, self.request = True, None
+        elif embedding[intent] > 0.5:
+            heard = (intent, int(np.argmax(embedding[3:8])))
+            if self._done and self._done[0] == heard and self._clock - self._done[1] < 6.0:
+                return
+            self.request, self.chatting = heard, False
+
+    def _finish(self, action: int) -> int:
+        self._done, self.request = (self.request, self._clock), None
+        return action
+
+    def act(self, obs: Observation) -> int:
+        v = obs.vector
+        self._clock = obs.tick * self.dt
+        self._listen(v)
+        if v[observation.FEEDBACK][1] > 0.5:  # success feedback: whatever it was, it is done
+            self.request = None
+        room = int(np.argmax(v[observation.ROOM]))
+        holding = int(np.argmax(v[observation.HOLDING])) - 1
+        return self._plan(room, holding)
+
+    def _plan(self, room: int, holding: int) -> int:
+        at_user = room == self.user_room  # speech and placing walk up to the person from there
+        if self.request is None:
+            if self.chatting:
+                if at_user:
+                    self.chatting = False
+                    return index("chat")
+                return index("navigate", self.user_room)
+            if holding >= 0:  # hands full with nothing asked: hand it over
+                return index("place") if at_user else index("navigate", self.user_room)
+            return index("wait")
+        intent, target = self.request
+        if intent == NAVIGATION:
+            if target >= len(ROOMS):
+                return self._finish(index("clarify"))
+            return self._finish(index("navigate", target))
+        if intent == INFORMATION:
+            if target >= 4:
+                return self._finish(index("clarify"))
+            if not at_user:
+                return index("navigate", self.user_room)
+            return self._finish(index("answer", target))
+        if target >= 4:  # action request for an object that does not exist
+            return self._finish(index("clarify"))
+        if holding == target:
+            if at_user:
+                return self._finish(index("place"))
+            return index("navigate", self.user_room)
+        if holding >= 0:
+            return index("place") if at_user else index("navigate", self.user_room)
+        object_room = self.map.room_of(*self.map.approach[target])
+        if room != object_room:
+            return index("navigate", object_room)
+        return index("pick", target)

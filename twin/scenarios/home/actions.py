@@ -1,0 +1,40 @@
+"""The home robot's discrete actions: speech acts, gestures, navigation, manipulation, waiting.
+
+Each action is (kind, argument); kinds are the FMU's ActionKind numbers.
+An action runs until it finishes: speech and gestures take their time to
+say or do, a drive until it arrives, a pick or a place until the object is
+in or out of the gripper.
+"""
+
+from __future__ import annotations
+
+from twin.scenarios.home.world import OBJECTS, ROOMS, TOPICS
+
+KINDS = ("none", "wait", "answer", "acknowledge", "clarify", "chat", "nod", "wave", "point", "navigate", "pick", "place")
+K = {name: i for i, name in enumerate(KINDS)}
+
+ACTIONS: tuple[tuple[int, int], ...] = (
+    (K["wait"], -1),
+    *((K["answer"], t) for t in range(len(TOPICS))),
+    (K["acknowledge"], -1), (K["clarify"], -1), (K["chat"], -1),
+    (K["nod"], -1), (K["wave"], -1), (K["point"], -1),
+    *((K["navigate"], r) for r in range(len(ROOMS))),
+    *((K["pick"], o) for o in range(len(OBJECTS))),
+    (K["place"], -1),
+)
+DURATION_S = {K["wait"]: 1.0, K["answer"]: 2.0, K["acknowledge"]: 1.0, K["clarify"]: 2.0, K["chat"]: 2.0,
+              K["nod"]: 1.0, K["wave"]: 1.0, K["point"]: 1.0}
+
+
+def name(action: int) -> str:
+    kind, arg = ACTIONS[action]
+    label = {K["answer"]: TOPICS, K["navigate"]: ROOMS, K["pick"]: OBJECTS}.get(kind)
+    return f"{KINDS[kind]}({label[arg]})" if label else KINDS[kind]
+
+
+def index(kind: str, arg: int = -1) -> int:
+    return ACTIONS.index((K[kind], arg))
+
+
+# Which action kinds serve which intent (in the FMU's intent order): how intent-change latency is judged.
+FITS = ({K["navigate"]}, {K["answer"]}, {K["pick"], K["place"]})

@@ -1,0 +1,56 @@
+"""What a home run reports: task completion per type, intent-change latency, feedback fraction, return."""
+
+from __future__ import annotations
+
+from statistics import fmean
+
+from twin.master import Master
+from twin.scenarios.core import Metrics
+from twin.scenarios.home.actions import FITS
+from twin.scenarios.home.config import TASKS
+from twin.scenarios.home.reward import EmotionReading, reward
+
+
+class HomeMetrics(Metrics):
+    """Intent-change latency: from a change of intent that brings a new request until the robot first
+    starts an action that serves the new intent (FITS); a change overtaken by the next one counts not."""
+
+    def __init__(self, config) -> None:
+        self.config = config
+        self.emotion = EmotionReading(config.emotion_window, config.emotion_weights)
+        self.episode_return = 0.0
+        self.feedback_steps = self.steps = 0
+        self.latencies: list[float] = []
+        self._changes = 0
+        self._changed_at: float | None = None
+
+    def on_start(self, master: Master) -> None:
+        self._changes = master.outputs["user"]["home.intent_changes"]
+
+    def on_tick(self, master: Master, tick: int) -> None:
+        user, policy = master.outputs["user"], master.outputs["policy"]
+        self.steps += 1
+        self.feedback_steps += bool(user["home.feedback_present"])
+        self.episode_return += reward(self.config, user, self.emotion.update(user))
+        if user["home.intent_changes"] > self._changes:
+            self._changes = user["home.intent_changes"]
+            self._changed_at = master.time if user["home.request_active"] else None
+        if self._changed_at is not None and policy["action_started"] and \
+                policy["action_kind"] in FITS[user["home.intent"]]:
+            self.latencies.append(master.time - self._changed_at)
+            self._changed_at = None
+
+    def summary(self, master: Master) -> dict:
+        user = master.outputs["user"]
+        requested = {t: user[f"home.tasks_requested_{t}"] for t in TASKS}
+        completed = {t: user[f"home.tasks_completed_{t}"] for t in TASKS}
+        return {
+            "episode_return": self.episode_return,
+            "sparsity": self.config.sparsity,
+            "tasks_requested": requested,
+            "tasks_completed": completed,
+            "completion_rate": {t: (completed[t] / requested[t] if requested[t] else None) for t in TASKS},
+            "intent_change_latency_s": fmean(self.latencies) if self.latencies else None,
+            "intent_changes_followed": len(self.latencies),
+            "feedback_fraction": self.feedback_steps / self.steps if self.steps else 0.0,
+        }
