@@ -120,10 +120,10 @@ def _cmd_config_show(args) -> int:
 
 
 def _cmd_config_check(args) -> int:
-    from twin.run import RunOptions, make_scenario
+    from twin.run import RunOptions, configure
 
-    scenario = make_scenario(RunOptions(scenario=None, config=args.file))
-    print(f"{args.file}: a valid {scenario.name} configuration")
+    cls, _ = configure(RunOptions(scenario=None, config=args.file))
+    print(f"{args.file}: a valid {cls.name} configuration")
     return 0
 
 

@@ -50,8 +50,8 @@ class RunOptions:
         return cls(**{f.name: getattr(args, f.name) for f in fields(cls) if hasattr(args, f.name)})
 
 
-def make_scenario(args: RunOptions):
-    """The scenario and its configuration from a scenario name, a config file and flags."""
+def configure(args: RunOptions):
+    """The scenario class and its configuration from a scenario name, a config file and flags."""
     name = args.scenario
     if args.config:
         named = configuration.scenario_of(args.config)
@@ -61,10 +61,14 @@ def make_scenario(args: RunOptions):
     if not name:
         raise TwinError("name a scenario, or a config file with a 'scenario' field")
     cls = scenario_class(name)
-    config = cls.configure(args.config, steps=args.steps, seed=args.seed, p_right=args.p_right,
-                           pedestrians=args.pedestrians, sparsity=args.sparsity)
-    fmu = Path(args.fmu) if args.fmu else built_fmu()
-    return cls(config, fmu, args.policy)
+    return cls, cls.configure(args.config, steps=args.steps, seed=args.seed, p_right=args.p_right,
+                              pedestrians=args.pedestrians, sparsity=args.sparsity)
+
+
+def make_scenario(args: RunOptions):
+    """The scenario to run, its configuration and FMU."""
+    cls, config = configure(args)
+    return cls(config, Path(args.fmu) if args.fmu else built_fmu(), args.policy)
 
 
 def run_scenario(args: RunOptions, quiet: bool = False) -> dict[str, Any]:

@@ -33,7 +33,7 @@ class HallwayBaseline(Policy):
         self.reset(0)
 
     def reset(self, seed: int) -> None:
-        self._blocked_for = 0.0
+        self._blocked_steps = 0
         self._asked = False
         self._greeted_for = 0.0
         self._previous_gap: float | None = None
@@ -71,18 +71,19 @@ class HallwayBaseline(Policy):
             motion = M["stop"]
             if self._greeted_for <= self.dt + 1e-9:
                 sound = S["hello"]
-            self._blocked_for = 0.0
+            self._blocked_steps = 0
         elif blocked and person_ahead and speed < 0.15:
-            self._blocked_for += self.dt
+            self._blocked_steps += 1
             motion = M["stop"]
-            if abs(self._blocked_for - 0.5) < self.dt / 2:
+            if self._blocked_steps == round(0.5 / self.dt):
                 sound = S["oh_surprised_block"]
-            elif self._blocked_for >= 2.0 and (self._blocked_for - 2.0) % 4.0 < self.dt - 1e-9:
+            elif self._blocked_steps >= round(2.0 / self.dt) and \
+                    (self._blocked_steps - round(2.0 / self.dt)) % round(4.0 / self.dt) == 0:
                 sound, self._asked = S["request_assistance"], True
         else:
             if self._asked and not blocked:
                 sound, self._asked = S["thankyou-bye"], False
-            self._blocked_for = 0.0
+            self._blocked_steps = 0
             if person_ahead:
                 motion = M["follow"]
                 if closing > 0.4 and speed > 0.2 and self._steady_for == 0.0 and self._was_steady \

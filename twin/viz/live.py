@@ -50,8 +50,8 @@ class LiveView(Observer):
         self.vis.delete()
         self._scene = PyBulletScene(self.robot.physics.client, self.robot.bodies, self.robot.visible)
         self._scene.draw(self.vis)
-        frame_camera(self.vis, self.robot.camera_target)
-        self._scene.update(self.vis)
+        frame_camera(self.vis, self.robot.camera_view)
+        self._scene.update(self.vis, self.robot.camera_target)
         if self.on_url:
             self.on_url(self.vis.url())
 
@@ -59,7 +59,7 @@ class LiveView(Observer):
         now = time.perf_counter()
         if now - self._last >= self.period:
             self._last = now
-            self._scene.update(self.vis)
+            self._scene.update(self.vis, self.robot.camera_target)
 
     def on_stop(self, master: Master) -> None:
-        self._scene.update(self.vis)  # the last frame; the server lives until the process exits
+        self._scene.update(self.vis, self.robot.camera_target)  # the last frame; the server lives on

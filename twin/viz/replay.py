@@ -11,7 +11,7 @@ from meshcat.servers.tree import SceneTree, find_node, walk
 from meshcat.servers.zmqserver import VIEWER_ROOT, create_command
 
 from twin.master import Master, Observer
-from twin.viz.scene import PyBulletScene, frame_camera
+from twin.viz.scene import ROOT, PyBulletScene, centre, frame_camera
 
 
 class RecordingWindow:
@@ -76,8 +76,8 @@ class HtmlReplay(Observer):
     def on_start(self, master: Master) -> None:
         self._scene = PyBulletScene(self.robot.physics.client, self.robot.bodies, self.robot.visible)
         self._scene.draw(self.vis)
-        frame_camera(self.vis, self.robot.camera_target)
-        self._scene.update(self.vis)
+        frame_camera(self.vis, self.robot.camera_view)
+        self._scene.update(self.vis, self.robot.camera_target)
         control_rate = 1.0 / master.clock.step
         self._every = max(1, round(control_rate / self.fps))
         self._animation = meshcat.animation.Animation(default_framerate=control_rate / self._every)
@@ -89,6 +89,7 @@ class HtmlReplay(Observer):
 
     def _record(self) -> None:
         with self._animation.at_frame(self.vis, self._frame) as frame:
+            frame[ROOT].set_transform(centre(self.robot.camera_target))
             for path, pose in self._scene.poses().items():
                 frame[path].set_transform(pose)
             for path, shown in self._scene.visibility().items():

@@ -93,22 +93,29 @@ class PyBulletScene:
     def visibility(self) -> dict[str, bool]:
         return {f"{ROOT}/{name}": bool(shown()) for name, shown in self.visible.items()}
 
-    def update(self, vis: meshcat.Visualizer) -> None:
+    def update(self, vis: meshcat.Visualizer, target) -> None:
+        vis[ROOT].set_transform(centre(target))
         for path, pose in self.poses().items():
             vis[path].set_transform(pose)
         for path, shown in self.visibility().items():
             vis[path].set_property("visible", shown)
 
 
-def frame_camera(vis: meshcat.Visualizer, target, distance: float = 1.7, height: float = 0.6) -> None:
-    """Centres the view on `target` (world, z up), seen from the front-right, slightly above.
+def centre(target) -> np.ndarray:
+    """The transform of the twin's root that puts `target` (world, z up) at the viewer's origin.
 
     Meshcat's orbit controls always look at the viewer's origin, so the
-    twin's scene is shifted to put `target` there; its floor replaces the
-    viewer's grid, which would cut through the scene at the origin.
+    scene is shifted instead of the camera; following a moving robot is
+    moving this transform.
     """
-    vis[ROOT].set_transform(tf.translation_matrix(-np.asarray(target, dtype=float)))
+    return tf.translation_matrix(-np.asarray(target, dtype=float))
+
+
+def frame_camera(vis: meshcat.Visualizer, offset) -> None:
+    """Puts the camera at `offset` (world axes, z up) from the viewer's origin; the twin's floor replaces
+    the viewer's grid and axes, which would cut through the scene at the origin."""
     vis["/Grid"].set_property("visible", False)
     vis["/Axes"].set_property("visible", False)
+    dx, dy, dz = offset
     # The camera's position is in Meshcat's y-up frame under /Cameras/default/rotated.
-    vis["/Cameras/default/rotated/<object>"].set_property("position", [distance * 0.8, height, distance * 0.6])
+    vis["/Cameras/default/rotated/<object>"].set_property("position", [dx, dz, -dy])

@@ -31,7 +31,8 @@ class Demonstrator:
     def __init__(self, dt: float) -> None:
         self.dt = dt
         self._state = ABSENT
-        self._blocked_for = 0.0
+        self._blocked_steps = 0
+        self._first_request, self._repeat = round(1.5 / dt), round(4.0 / dt)
         self._greetings_handled = 0
         self._goodbye_in: float | None = None
 
@@ -57,11 +58,11 @@ class Demonstrator:
                 return _SOUND["thankyou-bye"]
         if state == BLOCKING:
             if previous != BLOCKING:
-                self._blocked_for = 0.0
+                self._blocked_steps = 0
                 return _SOUND["oh_surprised_block"]
-            self._blocked_for += self.dt
-            since = self._blocked_for - 1.5
-            if since >= 0 and since % 4.0 < self.dt - 1e-9:
+            self._blocked_steps += 1
+            since = self._blocked_steps - self._first_request
+            if since >= 0 and since % self._repeat == 0:
                 return _SOUND["request_assistance"]
             return _SOUND["no_sound"]
         if state == ASIDE and previous == STEPPING_ASIDE:

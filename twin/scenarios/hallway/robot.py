@@ -63,11 +63,15 @@ class HallwayRobot(Participant):
 
     @property
     def visible(self):
-        return {}
+        """People come and go."""
+        return {f"person{i}": (lambda i=i: bool(self._people[i]["present"])) for i in range(len(self.people))}
 
     @property
     def camera_target(self):
+        """The viewer follows the robot down the corridor."""
         return (self.base.pose[0] + 1.5, 0.0, 0.8) if self.base else (0.0, 0.0, 0.8)
+
+    camera_view = (-4.5, -0.8, 3.5)
 
     def initialize(self, clock: Clock) -> Values:
         c = self.config

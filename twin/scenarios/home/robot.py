@@ -69,6 +69,7 @@ class HomeRobot(Participant):
         return {}
 
     camera_target = (5.0, 4.0, 0.0)
+    camera_view = (0.0, -6.5, 10.0)
 
     def initialize(self, clock: Clock) -> Values:
         c = self.config

@@ -55,6 +55,7 @@ class ReachingRobot(Participant):
         return {"target": lambda: self.target_present}
 
     camera_target = (0.0, 0.0, SHOULDER[2] + 0.15)
+    camera_view = (1.36, -1.02, 0.6)  # where the viewer's camera is, from the target, m
 
     def initialize(self, clock: Clock) -> Values:
         self._clock = clock

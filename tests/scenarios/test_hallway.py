@@ -1,0 +1,83 @@
+"""The hallway scenario end to end, and its demonstrator and metrics."""
+
+import json
+
+import pytest
+
+from tests.helpers import run_twin
+from twin.scenarios.hallway.demonstrator import BLOCKING, GREETING, STEPPING_ASIDE, ASIDE, Demonstrator
+from twin.scenarios.hallway.metrics import match
+
+EVENTS = ("block", "guide", "greet")
+
+
+def run(tmp_path, *args):
+    out = tmp_path / "summary.json"
+    run_twin("run", "hallway", "--summary-json", str(out), *args, check=True)
+    return json.loads(out.read_text())
+
+
+@pytest.fixture(scope="module")
+def scripted(tmp_path_factory, user_fmu):
+    return [run(tmp_path_factory.mktemp(f"hallway{seed}"), "--seed", str(seed)) for seed in (1, 2)]
+
+
+def test_scripted_policy_gets_down_the_corridor_and_handles_the_events(scripted):
+    for summary in scripted:
+        assert summary["time_to_goal_s"] is not None and summary["time_to_goal_s"] < 90
+        assert summary["collisions"] == 0
+        assert summary["events_presented"] == {e: 1 for e in EVENTS}
+        assert sum(summary["events_handled"].values()) >= 2
+
+
+def test_summary_reports_sounds_against_the_demonstrator(scripted):
+    summary = scripted[0]
+    for field in ("events_presented", "events_handled", "sound_precision", "sound_recall", "collisions",
+                  "time_to_goal_s", "steps", "real_time_factor", "episode_return", "can_frames_sent",
+                  "policy_timeouts", "trajectory_sha256"):
+        assert field in summary
+    assert set(summary["sound_recall"]) == {"no_sound", "happy", "hello", "oops", "oh_surprised_block",
+                                            "request_assistance", "thankyou-bye"}
+    assert summary["sound_recall"]["no_sound"] > 0.9  # mostly silent, like the study's researcher
+    # wheel commands and encoder frames: 2 + 2 a tick
+    assert summary["can_frames_sent"] == 4 * summary["steps"] + 2 and summary["can_frames_rejected"] == 0
+
+
+def test_random_policy_does_worse(tmp_path, scripted, user_fmu):
+    summary = run(tmp_path, "--seed", "1", "--policy", "random")
+    assert summary["episode_return"] < scripted[0]["episode_return"]
+    assert summary["time_to_goal_s"] is None or summary["time_to_goal_s"] > scripted[0]["time_to_goal_s"]
+    # it plays a sound nearly every step: precisely wrong
+    for sound in ("hello", "request_assistance", "oops"):
+        assert summary["sound_precision"][sound] < 0.2
+
+
+def test_pedestrians_flag_sets_the_count(tmp_path, user_fmu):
+    assert run(tmp_path, "--pedestrians", "4", "--steps", "50")["pedestrians"] == 4
+
+
+def test_match_pairs_sounds_within_the_window():
+    assert match([10, 50], [12, 80], window=3) == 1
+    assert match([10, 11], [10], window=5) == 1  # one label, matched once
+    assert match([], [5], window=5) == 0
+
+
+def user(state, x=5.0, stop=False, greets=0):
+    return {"hallway.person0.state": state, "hallway.person0.x": x, "hallway.person0.y": 0.0,
+            "hallway.sudden_stop": stop, "hallway.events_handled_greet": greets}
+
+
+def test_demonstrator_labels_the_events_like_the_studys_researcher():
+    robot = {"pose_x": 4.0, "pose_y": 0.0}
+    d = Demonstrator(0.1)
+    assert d.label(user(GREETING), robot) == 2  # hello
+    labels = [d.label(user(9, greets=1), robot) for _ in range(25)]
+    assert labels.count(6) == 1 and labels.index(6) == 19  # thankyou-bye 2 s later
+    d = Demonstrator(0.1)
+    assert d.label(user(BLOCKING, x=8.0), robot) == 0  # not met yet
+    assert d.label(user(BLOCKING, x=5.5), robot) == 4  # oh_surprised_block on meeting
+    labels = [d.label(user(BLOCKING, x=5.5), robot) for _ in range(60)]
+    assert [i for i, s in enumerate(labels) if s == 5] == [14, 54]  # request_assistance at 1.5 s, then every 4 s
+    d.label(user(STEPPING_ASIDE, x=5.5), robot)
+    assert d.label(user(ASIDE, x=5.5), robot) == 6
+    assert Demonstrator(0.1).label(user(7, stop=True), robot) == 3  # oops

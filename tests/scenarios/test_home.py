@@ -1,0 +1,92 @@
+"""The home-assistant scenario end to end, and eq. (2)."""
+
+import json
+
+import pytest
+
+from tests.helpers import run_twin
+from twin.scenarios.home.config import HomeConfig
+from twin.scenarios.home.reward import EmotionReading, face_positivity, fuse, reward
+
+TASKS = ("navigation", "question", "delivery")
+
+
+def run(tmp_path, *args):
+    out = tmp_path / "summary.json"
+    run_twin("run", "home", "--summary-json", str(out), *args, check=True)
+    return json.loads(out.read_text())
+
+
+@pytest.fixture(scope="module")
+def scripted(tmp_path_factory, user_fmu):
+    return [run(tmp_path_factory.mktemp(f"home{seed}"), "--seed", str(seed)) for seed in (2, 5)]
+
+
+def overall(summary):
+    return sum(summary["tasks_completed"].values()) / max(1, sum(summary["tasks_requested"].values()))
+
+
+def test_scripted_policy_completes_most_tasks(scripted):
+    for summary in scripted:
+        assert sum(summary["tasks_requested"].values()) >= 5
+        assert overall(summary) >= 0.5
+    assert {t for s in scripted for t in TASKS if s["tasks_completed"][t]} == set(TASKS)  # every kind of task
+
+
+def test_summary_fields(scripted):
+    s = scripted[0]
+    assert set(s["completion_rate"]) == set(TASKS)
+    assert s["intent_change_latency_s"] is None or s["intent_change_latency_s"] >= 0
+    assert abs(s["feedback_fraction"] - 0.4) < 0.05  # moderate: 60 % of the feedback is lost
+    for field in ("steps", "real_time_factor", "episode_return", "can_frames_sent", "policy_timeouts",
+                  "trajectory_sha256"):
+        assert field in s
+
+
+def test_random_policy_completes_less(tmp_path, scripted, user_fmu):
+    summary = run(tmp_path, "--seed", "2", "--policy", "random")
+    assert overall(summary) < overall(scripted[0])
+
+
+@pytest.mark.parametrize("level, kept", [("light", 0.75), ("heavy", 0.15)])
+def test_sparsity_flag(tmp_path, user_fmu, level, kept):
+    summary = run(tmp_path, "--sparsity", level, "--steps", "600")
+    assert summary["sparsity"] == level and abs(summary["feedback_fraction"] - kept) < 0.08
+
+
+def test_fusion_renormalises_over_the_modalities_present():
+    assert fuse(0.8, 0.2, 0.5) == pytest.approx(0.5 * 0.8 + 0.3 * 0.2 + 0.2 * 0.5)
+    assert fuse(0.8, None, 0.5) == pytest.approx((0.5 * 0.8 + 0.2 * 0.5) / 0.7)
+    assert fuse(None, None, 0.3) == pytest.approx(0.3)
+    assert fuse(None, None, None) is None
+
+
+def test_face_positivity_rises_with_a_smile():
+    neutral = face_positivity([0, 0, 0, 0, 0, 0, 0])
+    assert neutral == pytest.approx(0.5)
+    assert face_positivity([0, 0, 0, 3, 4, 0, 0]) > 0.9 > neutral > face_positivity([0, 0, 3, 0, 0, 3, 0])
+
+
+def observed(speech=None, face=None, semantic=None, **feedback):
+    u = {"home.speech_missing": speech is None, "home.speech_emotion": speech or 0.0,
+         "home.face_missing": face is None, "home.semantic_missing": semantic is None,
+         "home.semantic_sentiment": semantic or 0.0,
+         "home.feedback_present": feedback.get("present", True), "home.feedback_success": feedback.get("success", False),
+         "home.feedback_load_change": feedback.get("load", 0.0), "home.feedback_idle": feedback.get("idle", False)}
+    aus = face or [0.0] * 7
+    u.update({f"home.{a}": v for a, v in zip(("au1", "au2", "au4", "au6", "au12", "au15", "au25"), aus)})
+    return u
+
+
+def test_emotion_is_smoothed_over_the_window():
+    reading = EmotionReading(window=4)
+    values = [reading.update(observed(speech=s)) for s in (1.0, 0.0, 1.0, 0.0, 0.0)]
+    assert values == pytest.approx([1.0, 0.5, 2 / 3, 0.5, 0.25])
+    assert reading.update(observed()) == pytest.approx(0.25)  # nothing observed: the reading holds
+
+
+def test_reward_is_eq_2_on_the_steps_feedback_arrives():
+    c = HomeConfig()
+    u = observed(speech=0.9, success=True, load=0.2, idle=True)
+    assert reward(c, u, 0.8) == pytest.approx(1.0 * 1 + 0.3 * 0.8 - 0.5 * 0.2 - 0.1 * 1)
+    assert reward(c, observed(speech=0.9, present=False, success=True), 0.8) == 0.0
