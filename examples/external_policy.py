@@ -1,13 +1,19 @@
-"""An external reaching policy that talks to a twin with nothing but zenoh and Python's standard library.
+"""An external policy that talks to a twin with nothing but zenoh and Python's standard library.
 
-    twin run reaching --policy external        # in one terminal
+    twin run reaching --policy external        # in one terminal (or hallway, or home)
     python examples/external_policy.py         # in another
 
 It answers the twin's participant protocol (docs/protocol.md) as participant
-"policy": for every step query it reads the observation and joint state and
-replies with four joint torques. The controller is a task-space PD with
-gravity compensation written out by hand for the study's arm: shoulder and
-elbow each turn about x and then y; segments 0.32 m long along z.
+"policy"; the init query says which scenario it is in. For every step query
+it reads the inputs and replies with a decision:
+
+    reaching   four joint torques from a task-space PD with gravity compensation, written out by
+               hand for the study's arm (shoulder and elbow each turn about x and then y; segments
+               0.32 m long along z)
+    hallway    a sound and a motion: go; when the path is blocked, stop and ask for assistance
+               every 4 s; thank the person once it clears
+    home       an action: do what the person's last understood request asks (the semantic input's
+               largest intent axis and target slot), from the action names the init query lists
 
 Usage: external_policy.py [--endpoint tcp/127.0.0.1:7447] [--twin-id 0]
 """
@@ -78,6 +84,68 @@ def torques(observation, q, qd):
     return [max(-limit, min(limit, t - 0.1 * v)) for t, v, limit in zip(tau, qd, LIMITS)]
 
 
+def hallway(observation, state):
+    """(sound, motion) names; observation[500] is blocked_path, [507] speaking (docs/protocol.md)."""
+    blocked, speaking = observation[500] > 0.5, observation[507] > 0.5
+    if blocked:
+        state["blocked"] = state.get("blocked", 0) + 1
+        asking = state["blocked"] % 40 == 10 and not speaking  # every 4 s at 10 steps/s
+        return ("request_assistance" if asking else "no_sound"), "stop"
+    was_blocked, state["blocked"] = state.get("blocked", 0) >= 10, 0
+    return ("thankyou-bye" if was_blocked else "no_sound"), "go"
+
+
+HOME_ROOMS = ("living_room", "kitchen", "bedroom", "bathroom", "study")
+HOME_TOPICS = ("weather", "schedule", "medication", "news")
+HOME_OBJECTS = {"cup": "kitchen", "book": "study", "remote": "living_room", "medicine": "bathroom"}  # where each is
+USER_ROOM = "living_room"
+
+
+def home(observation, state):
+    """An action name; the observation's layout is in docs/protocol.md."""
+    argmax = lambda values: max(range(len(values)), key=values.__getitem__)  # noqa: E731
+    if observation[13] < 0.5:  # the person said something we understood
+        embedding = observation[14:23]
+        intent = argmax(embedding[:3])
+        if embedding[intent] > 0.5:
+            state["request"] = (intent, argmax(embedding[3:8]))
+    room = HOME_ROOMS[argmax(observation[29:34])]
+    holding = argmax(observation[34:39]) - 1
+    request = state.get("request")
+    if request is None:
+        return "wait"
+    intent, target = request
+
+    def done(action):  # the request's last action: forget it
+        del state["request"]
+        return action
+
+    if intent == 0:  # navigation instruction
+        return done(f"navigate({HOME_ROOMS[target]})") if target < len(HOME_ROOMS) else done("clarify")
+    if target >= 4:  # no such topic or object
+        return done("clarify")
+    if intent == 1:  # information request: answered face to face
+        return done(f"answer({HOME_TOPICS[target]})") if room == USER_ROOM else f"navigate({USER_ROOM})"
+    wanted = list(HOME_OBJECTS)[target]  # action request: fetch it
+    if holding == target:
+        return done("place") if room == USER_ROOM else f"navigate({USER_ROOM})"
+    if holding >= 0:
+        return "place" if room == USER_ROOM else f"navigate({USER_ROOM})"
+    return f"pick({wanted})" if room == HOME_OBJECTS[wanted] else f"navigate({HOME_OBJECTS[wanted]})"
+
+
+def decide(scenario, description, inputs, state):
+    """The step's outputs."""
+    if scenario == "reaching":
+        return {"torque": torques(inputs["observation"], inputs["joint_position"], inputs["joint_velocity"])}
+    if scenario == "hallway":
+        sound, motion = hallway(inputs["observation"], state)
+        return {"sound": description["sounds"].index(sound), "motion": description["motions"].index(motion)}
+    if scenario == "home":
+        return {"action": description["actions"].index(home(inputs["observation"], state))}
+    raise ValueError(f"this client has no policy for scenario {scenario!r}")
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--endpoint", default="tcp/127.0.0.1:7447")
@@ -94,7 +162,7 @@ def main():
     with zenoh.open(config) as session:
         queryable = session.declare_queryable(prefix + "/*", queries.put)
         token = session.liveliness().declare_token(prefix + "/alive")
-        steps = 0
+        steps, description, state = 0, {}, {}
         while True:
             try:
                 query = queries.get(timeout=30.0)
@@ -105,17 +173,17 @@ def main():
                 operation = str(query.key_expr).rsplit("/", 1)[-1]
                 message = json.loads(query.payload.to_bytes())
                 if operation == "step":
-                    inputs = message["inputs"]
-                    tau = torques(inputs["observation"], inputs["joint_position"], inputs["joint_velocity"])
-                    reply = {"v": 1, "type": "outputs", "tick": message["tick"] + 1, "outputs": {"torque": tau}}
+                    outputs = decide(description["scenario"], description, message["inputs"], state)
+                    reply = {"v": 1, "type": "outputs", "tick": message["tick"] + 1, "outputs": outputs}
                     steps += 1
                 elif operation == "init":
+                    description = message["spec"]["config"]
                     reply = {"v": 1, "type": "outputs", "tick": 0, "outputs": {}}
                 else:  # terminate
                     reply = {"v": 1, "type": "report", "report": {"steps": steps}}
                 query.reply(query.key_expr, json.dumps(reply), encoding=zenoh.Encoding.APPLICATION_JSON)
             if operation == "terminate":
-                print(f"episode over after {steps} steps")
+                print(f"episode over after {steps} decisions")
                 token.undeclare()
                 queryable.undeclare()
                 return 0

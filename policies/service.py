@@ -105,7 +105,7 @@ def make_policy(kind: str, scenario: str, controller: Controller, config: dict[s
         return ExternalPolicy(controller, session, config["twin_id"], config.get("external_name", "policy"),
                               config.get("step_timeout", 2.0), config.get("connect_timeout", 60.0),
                               {"scenario": scenario, "observation_shape": list(controller.observation_space.shape or ()),
-                               "joints": list(controller.joints)})
+                               "joints": list(controller.joints), **controller.external_description()})
     raise TwinError(f"unknown policy '{kind}' (known: {', '.join(POLICIES)})")
 
 
@@ -125,6 +125,7 @@ class PolicyParticipant(Participant):
         self.can: ControllerSide | None = None
         self.observation: Observation | None = None
         self._prepared = -1
+        self.decisions = 0
 
     @classmethod
     def from_spec(cls, spec: ParticipantSpec, session=None) -> "PolicyParticipant":
@@ -156,6 +157,7 @@ class PolicyParticipant(Participant):
         self.prepare(tick, inputs)
         if self.controller.needs_decision():
             self.controller.decide(self.policy.act(self.observation))
+            self.decisions += 1
         setpoints, outputs = self.controller.command(tick, self.observation)
         frames = self.can.send_commands(tick, setpoints)
         return {**outputs, "can_frames": frames, "safe": False}
@@ -164,7 +166,7 @@ class PolicyParticipant(Participant):
         return {**self.controller.idle_outputs(), "can_frames": 0, "safe": True}
 
     def terminate(self) -> dict[str, Any]:
-        report: dict[str, Any] = {}
+        report: dict[str, Any] = {"decisions": self.decisions}
         if self.can:
             report["can"] = self.can.node.report()
             report["missing_state_frames"] = self.can.missing_state_frames

@@ -14,18 +14,28 @@ PLACEMENTS = {
 }
 
 
-def trajectory(tmp_path, port, *args):
+# Runs long enough for the people's events (hallway) and several intent changes (home).
+RUNS = {
+    "reaching-scripted": ["reaching", "--policy", "scripted"],
+    "reaching-random": ["reaching", "--policy", "random"],
+    "hallway": ["hallway", "--pedestrians", "3"],
+    "home": ["home", "--sparsity", "heavy"],
+}
+
+
+def trajectory(tmp_path, port, *args, scenario="reaching"):
     out = tmp_path / f"summary-{port}.json"
-    run_twin("run", "reaching", "--steps", "300", "--zenoh-port", str(port), "--summary-json", str(out), *args,
+    run_twin("run", scenario, "--steps", "300", "--zenoh-port", str(port), "--summary-json", str(out), *args,
              check=True)
     return json.loads(out.read_text())
 
 
-@pytest.mark.parametrize("policy", ["scripted", "random"])
-def test_hash_is_placement_independent(tmp_path, user_fmu, policy):
+@pytest.mark.parametrize("run", RUNS)
+def test_hash_is_placement_independent(tmp_path, user_fmu, run):
     from twin.transport.session import free_port
 
-    summaries = {name: trajectory(tmp_path, free_port(), "--seed", "11", "--policy", policy, *flags)
+    scenario, *args = RUNS[run]
+    summaries = {name: trajectory(tmp_path, free_port(), "--seed", "11", *args, *flags, scenario=scenario)
                  for name, flags in PLACEMENTS.items()}
     hashes = {name: s["trajectory_sha256"] for name, s in summaries.items()}
     assert len(set(hashes.values())) == 1, hashes

@@ -222,7 +222,7 @@ def build_parser() -> argparse.ArgumentParser:
     record.set_defaults(func=_cmd_record)
 
     bench = commands.add_parser("bench", help="measure control steps per second")
-    bench.add_argument("scenario", choices=["reaching"])
+    bench.add_argument("scenario", choices=NAMES)
     bench.add_argument("--steps", type=_positive_int, default=2000, help="steps per measurement (default 2000)")
     bench.add_argument("--seed", type=_non_negative_int, default=0)
     bench.set_defaults(func=_cmd_bench)

@@ -139,6 +139,7 @@ def _summary(master: Master, scenario_metrics: dict, reports: dict, hasher: Traj
         "can_frames_sent": sum(r["frames_sent"] for r in can_reports),
         "can_frames_rejected": sum(r["frames_rejected"] for r in can_reports),
         "can_bus_load": bus_load(bits, sim),
+        "policy_decisions": reports.get("policy", {}).get("decisions"),
         "policy_timeouts": master.misses.get("policy", 0),
         "participant_misses": master.misses,
         "trajectory_sha256": hasher.hexdigest,

@@ -51,6 +51,10 @@ class Controller(ABC):
     def idle_outputs(self) -> Values:
         """Outputs before the first decision (and after a missed one)."""
 
+    def external_description(self) -> dict[str, Any]:
+        """What an external policy is told at init about the decisions it makes (names, limits)."""
+        return {}
+
     def external_inputs(self, observation: Observation) -> Values:
         """What an external policy is sent for a decision."""
         return {"observation": [float(x) for x in np.ravel(observation.vector)],

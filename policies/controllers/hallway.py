@@ -78,8 +78,8 @@ class HallwayController(Controller):
     def idle_outputs(self):
         return {"sound": 0, "motion": MOTIONS.index("stop")}
 
-    def external_inputs(self, obs):
-        return {**super().external_inputs(obs), "sounds": list(SOUNDS), "motions": list(MOTIONS)}
+    def external_description(self):
+        return {"sounds": list(SOUNDS), "motions": list(MOTIONS)}
 
     def external_decision(self, outputs):
         try:

@@ -149,10 +149,10 @@ class HomeController(Controller):
         return {"action": -1, "action_kind": K["none"], "action_arg": -1, "action_done": False,
                 "action_started": False, "pick": -1, "place": False}
 
-    def external_inputs(self, obs):
+    def external_description(self):
         from twin.scenarios.home.actions import name
 
-        return {**super().external_inputs(obs), "actions": [name(a) for a in range(len(ACTIONS))]}
+        return {"actions": [name(a) for a in range(len(ACTIONS))]}
 
     def external_decision(self, outputs):
         try:

@@ -37,6 +37,9 @@ class ReachingController(Controller):
     def idle_outputs(self):
         return {"torque": [0.0] * len(self.joints)}
 
+    def external_description(self):
+        return {"torque_limits": list(TORQUE_LIMITS)}
+
     def external_decision(self, outputs):
         try:
             torque = np.asarray(outputs["torque"], dtype=float)

@@ -5,6 +5,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from tests.helpers import REPO, run_twin
 
 CLIENT = REPO / "examples" / "external_policy.py"
@@ -22,9 +24,23 @@ def test_the_client_needs_nothing_of_twin():
     assert imported - {"zenoh"} <= set(sys.stdlib_module_names), imported
 
 
-def test_external_client_drives_a_whole_episode(tmp_path, port, user_fmu):
+def reaching_went_well(result):
+    return result["steps"] == 4000 and result["targets_touched"] >= 0.8 * result["targets_presented"] > 0
+
+
+def hallway_went_well(result):
+    return result["collisions"] == 0 and result["time_to_goal_s"] is not None
+
+
+def home_went_well(result):
+    return sum(result["tasks_completed"].values()) >= 0.4 * sum(result["tasks_requested"].values()) > 0
+
+
+@pytest.mark.parametrize("scenario, went_well", [("reaching", reaching_went_well), ("hallway", hallway_went_well),
+                                                  ("home", home_went_well)])
+def test_external_client_drives_a_whole_episode(tmp_path, port, user_fmu, scenario, went_well):
     summary = tmp_path / "summary.json"
-    twin = subprocess.Popen([sys.executable, "-m", "twin", "run", "reaching", "--policy", "external",
+    twin = subprocess.Popen([sys.executable, "-m", "twin", "run", scenario, "--policy", "external",
                              "--zenoh-port", str(port), "--summary-json", str(summary)], cwd=REPO,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
@@ -35,11 +51,11 @@ def test_external_client_drives_a_whole_episode(tmp_path, port, user_fmu):
     finally:
         twin.kill()
     assert client.returncode == 0, client.stderr
-    assert "episode over after 4000 steps" in client.stdout
     assert twin.returncode == 0, err
     result = json.loads(summary.read_text())
-    assert result["steps"] == 4000 and result["policy_timeouts"] == 0
-    assert result["targets_touched"] >= 0.8 * result["targets_presented"] > 0
+    assert result["policy_timeouts"] == 0
+    assert f"episode over after {result['policy_decisions']} decisions" in client.stdout
+    assert went_well(result), result
 
 
 def test_external_policy_that_never_comes_is_a_clear_error(port, user_fmu):

@@ -1,64 +1,91 @@
-"""A real headless Chromium draws the twin: the live Meshcat view and the HTML replay."""
+"""A real headless Chromium draws each twin: the live Meshcat view and the HTML replay."""
 
 import re
-import shutil
 import subprocess
 import sys
 import time
 
 import numpy as np
-from PIL import Image
+import pytest
 
 from tests.helpers import REPO
-
-CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--use-gl=swiftshader", "--enable-unsafe-swiftshader",
-         "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync",
-         "--window-size=800,600"]
-
-
-def screenshot(url, path, profile, wait_ms=8000):
-    assert CHROMIUM, "Chromium is not installed: apt-get install chromium (see README)"
-    path.unlink(missing_ok=True)
-    subprocess.run([CHROMIUM, *FLAGS, f"--user-data-dir={profile}", f"--timeout={wait_ms}", f"--screenshot={path}", url],
-                   capture_output=True, timeout=120)
-    assert path.is_file(), "Chromium wrote no screenshot"
-    return np.asarray(Image.open(path).convert("RGB")).astype(int)
+from tests.viz.browser import Browser
+from twin.scenarios.hallway.robot import HallwayRobot
+from twin.scenarios.home.robot import HomeRobot
+from twin.scenarios.reaching.robot import ReachingRobot
 
 
-def arm_pixels(image) -> int:
-    """Pixels of the arm's orange segments: nothing else in the scene is that hue."""
+def orange(image):
+    """The arm's segments: nothing else in the reaching scene is that hue."""
     r, g, b = image[..., 0], image[..., 1], image[..., 2]
-    return int(np.count_nonzero((r > 150) & (g > 50) & (g < 150) & (b < 80) & (r - b > 120)))
+    return (r > 150) & (g > 50) & (g < 150) & (b < 80) & (r - b > 120)
 
 
-def test_live_view_draws_the_arm(tmp_path, user_fmu):
-    run = subprocess.Popen([sys.executable, "-m", "twin", "run", "reaching", "--viz", "--realtime", "--steps", "4000"],
+def teal(image):
+    """The mobile robot's body."""
+    r, g, b = image[..., 0], image[..., 1], image[..., 2]
+    return (r < 80) & (g > 120) & (b > 140) & (abs(g - b) < 60)
+
+
+def not_sky(image):
+    """Anything but Meshcat's blue background gradient: floor, walls, furniture, bodies."""
+    r, g, b = image[..., 0], image[..., 1], image[..., 2]
+    return ~((b > r + 60) & (b > g + 10))
+
+
+# scenario -> (robot class, (mask, fewest pixels) the view must show)
+SCENES = {
+    "reaching": (ReachingRobot, [(orange, 500), (not_sky, 0.2)]),
+    "hallway": (HallwayRobot, [(teal, 50), (not_sky, 0.25)]),
+    "home": (HomeRobot, [(teal, 15), (not_sky, 0.15)]),
+}
+
+
+def check_view(browser: Browser, scenario: str) -> None:
+    robot, expectations = SCENES[scenario]
+    dx, dy, dz = robot.camera_view
+    camera = browser.evaluate("[viewer.camera.position.x, viewer.camera.position.y, viewer.camera.position.z]")
+    np.testing.assert_allclose(camera, [dx, dz, -dy], atol=1e-6)  # Meshcat is y-up
+    assert browser.evaluate("viewer.scene_tree.find(['Grid']).object.visible") is False
+    image = browser.screenshot()
+    for mask, fewest in expectations:
+        count = int(np.count_nonzero(mask(image)))
+        if fewest < 1:
+            fewest *= image.shape[0] * image.shape[1]
+        assert count > fewest, f"{mask.__name__}: {count} pixels, expected more than {fewest:.0f}"
+
+
+@pytest.mark.parametrize("scenario", SCENES)
+def test_live_view_draws_the_twin(user_fmu, scenario):
+    run = subprocess.Popen([sys.executable, "-m", "twin", "run", scenario, "--viz", "--realtime", "--steps", "20000"],
                            cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     try:
         url = None
         deadline = time.time() + 60
         while url is None and time.time() < deadline:
-            line = run.stderr.readline()
-            match = re.search(r"Meshcat live view: (http://127\.0\.0\.1:\d+/static/)", line)
+            match = re.search(r"Meshcat live view: (http://127\.0\.0\.1:\d+/static/)", run.stderr.readline())
             url = match.group(1) if match else None
         assert url, "no live view URL"
-        for attempt in range(3):  # a loaded machine may need longer for the page to get the scene
-            image = screenshot(url, tmp_path / "live.png", tmp_path / f"profile{attempt}", wait_ms=8000 * (attempt + 1))
-            if arm_pixels(image) > 500:
-                break
+        with Browser() as browser:
+            browser.open(url)
+            # The scene, then a second of the run's updates.
+            browser.wait_for("viewer.num_messages_received > 0")
+            first = browser.evaluate("viewer.num_messages_received")
+            browser.wait_for(f"viewer.num_messages_received > {first} + 20")
+            check_view(browser, scenario)
         assert run.poll() is None, "the run ended before the browser looked"
     finally:
         run.terminate()
         run.wait(30)
-    assert arm_pixels(image) > 500
-    background = image[5, 5]
-    assert np.count_nonzero((image != background).any(axis=-1)) > 0.2 * image.shape[0] * image.shape[1]
 
 
-def test_html_replay_draws_the_arm(tmp_path, user_fmu):
+@pytest.mark.parametrize("scenario", SCENES)
+def test_html_replay_draws_the_twin(tmp_path, user_fmu, scenario):
     replay = tmp_path / "replay.html"
-    subprocess.run([sys.executable, "-m", "twin", "run", "reaching", "--steps", "200", "--html", str(replay)], cwd=REPO,
+    subprocess.run([sys.executable, "-m", "twin", "run", scenario, "--steps", "200", "--html", str(replay)], cwd=REPO,
                    check=True, capture_output=True)
-    image = screenshot(replay.as_uri(), tmp_path / "replay.png", tmp_path / "profile")
-    assert arm_pixels(image) > 500
+    with Browser() as browser:
+        browser.open(replay.as_uri())
+        browser.wait_for("viewer.animator.actions.length > 0")  # the animation is the file's last command
+        browser.wait_for("viewer.animator.mixer.time > 0.5")
+        check_view(browser, scenario)

@@ -57,6 +57,7 @@ class PyBulletScene:
     def __init__(self, client, bodies: dict[str, int], visible: dict[str, Callable[[], bool]] | None = None) -> None:
         self.client, self.bodies, self.visible = client, dict(bodies), dict(visible or {})
         self.links: list[tuple[str, int, int]] = []  # (path, body, link)
+        self._shown: dict[str, bool] = {}  # what the viewer was last told
         self._shapes: list[tuple[str, g.Geometry, g.Material, np.ndarray]] = []
         for name, body in self.bodies.items():
             seen = set()
@@ -97,8 +98,12 @@ class PyBulletScene:
         vis[ROOT].set_transform(centre(target))
         for path, pose in self.poses().items():
             vis[path].set_transform(pose)
+        # Only changes: Meshcat's server keeps every property it is sent and replays them all to each new
+        # browser, so resending visibility every frame would grow that list without bound.
         for path, shown in self.visibility().items():
-            vis[path].set_property("visible", shown)
+            if self._shown.get(path) != shown:
+                self._shown[path] = shown
+                vis[path].set_property("visible", shown)
 
 
 def centre(target) -> np.ndarray:

@@ -69,9 +69,10 @@ class HallwayRobot(Participant):
     @property
     def camera_target(self):
         """The viewer follows the robot down the corridor."""
-        return (self.base.pose[0] + 1.5, 0.0, 0.8) if self.base else (0.0, 0.0, 0.8)
+        return (self.base.pose[0] + 1.2, 0.0, 0.8) if self.base else (0.0, 0.0, 0.8)
 
-    camera_view = (-4.5, -0.8, 3.5)
+    # Steep enough to look over the end wall behind the robot at its start.
+    camera_view = (-2.0, -0.7, 4.0)
 
     def initialize(self, clock: Clock) -> Values:
         c = self.config

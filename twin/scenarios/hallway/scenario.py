@@ -55,6 +55,7 @@ class HallwayScenario(Scenario):
         handled = ", ".join(f"{e} {s['events_handled'][e]}/{s['events_presented'][e]}" for e in EVENTS)
         goal = "not reached" if s["time_to_goal_s"] is None else f"{s['time_to_goal_s']:.1f} s"
         recall = ", ".join(f"{k} {v:.2f}" for k, v in s["sound_recall"].items() if v is not None and k != SOUNDS[0])
-        return [f"  {s['pedestrians']} people; events handled {handled}; collisions {s['collisions']}; "
+        people = "1 person" if s["pedestrians"] == 1 else f"{s['pedestrians']} people"
+        return [f"  {people}; events handled {handled}; collisions {s['collisions']}; "
                 f"goal {goal}; return {s['episode_return']:.2f}",
                 f"  sound recall against the demonstrator: {recall or 'n/a'}"]

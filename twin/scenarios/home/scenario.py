@@ -58,4 +58,4 @@ class HomeScenario(Scenario):
         latency = s["intent_change_latency_s"]
         return [f"  tasks completed {rates} ({s['sparsity']} feedback, {100 * s['feedback_fraction']:.0f}% of steps)",
                 f"  intent-change latency {'n/a' if latency is None else f'{latency:.2f} s'} over "
-                f"{s['intent_changes_followed']} changes; return {s['episode_return']:.2f}"]
+                f"{s['intent_changes_followed']} change(s); return {s['episode_return']:.2f}"]
