@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -16,3 +17,10 @@ def run_twin(*args: str, timeout: float = 300, check: bool = False, **kwargs) ->
     if check and result.returncode != 0:
         raise AssertionError(f"twin {' '.join(args)} failed ({result.returncode}):\n{result.stderr}")
     return result
+
+
+def run_summary(folder: Path, *args: str) -> dict:
+    """Runs `twin run ARGS` and returns its summary JSON."""
+    out = folder / "summary.json"
+    run_twin("run", *args, "--summary-json", str(out), check=True)
+    return json.loads(out.read_text())

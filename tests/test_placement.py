@@ -1,10 +1,8 @@
 """The same seed gives the same trajectory, bit for bit, wherever the participants run."""
 
-import json
-
 import pytest
 
-from tests.helpers import run_twin
+from tests.helpers import run_summary
 
 PLACEMENTS = {
     "in-process": [],
@@ -24,10 +22,7 @@ RUNS = {
 
 
 def trajectory(tmp_path, port, *args, scenario="reaching"):
-    out = tmp_path / f"summary-{port}.json"
-    run_twin("run", scenario, "--steps", "300", "--zenoh-port", str(port), "--summary-json", str(out), *args,
-             check=True)
-    return json.loads(out.read_text())
+    return run_summary(tmp_path, scenario, "--steps", "300", "--zenoh-port", str(port), *args)
 
 
 @pytest.mark.parametrize("run", RUNS)

@@ -1,25 +1,17 @@
 """The hallway scenario end to end, and its demonstrator and metrics."""
 
-import json
-
 import pytest
 
-from tests.helpers import run_twin
+from tests.helpers import run_summary
 from twin.scenarios.hallway.demonstrator import BLOCKING, GREETING, STEPPING_ASIDE, ASIDE, Demonstrator
 from twin.scenarios.hallway.metrics import match
 
 EVENTS = ("block", "guide", "greet")
 
 
-def run(tmp_path, *args):
-    out = tmp_path / "summary.json"
-    run_twin("run", "hallway", "--summary-json", str(out), *args, check=True)
-    return json.loads(out.read_text())
-
-
 @pytest.fixture(scope="module")
 def scripted(tmp_path_factory, user_fmu):
-    return [run(tmp_path_factory.mktemp(f"hallway{seed}"), "--seed", str(seed)) for seed in (1, 2)]
+    return [run_summary(tmp_path_factory.mktemp(f"hallway{seed}"), "hallway", "--seed", str(seed)) for seed in (1, 2)]
 
 
 def test_scripted_policy_gets_down_the_corridor_and_handles_the_events(scripted):
@@ -44,7 +36,7 @@ def test_summary_reports_sounds_against_the_demonstrator(scripted):
 
 
 def test_random_policy_does_worse(tmp_path, scripted, user_fmu):
-    summary = run(tmp_path, "--seed", "1", "--policy", "random")
+    summary = run_summary(tmp_path, "hallway", "--seed", "1", "--policy", "random")
     assert summary["episode_return"] < scripted[0]["episode_return"]
     assert summary["time_to_goal_s"] is None or summary["time_to_goal_s"] > scripted[0]["time_to_goal_s"]
     # it plays a sound nearly every step: precisely wrong
@@ -53,7 +45,7 @@ def test_random_policy_does_worse(tmp_path, scripted, user_fmu):
 
 
 def test_pedestrians_flag_sets_the_count(tmp_path, user_fmu):
-    assert run(tmp_path, "--pedestrians", "4", "--steps", "50")["pedestrians"] == 4
+    assert run_summary(tmp_path, "hallway", "--pedestrians", "4", "--steps", "50")["pedestrians"] == 4
 
 
 def test_match_pairs_sounds_within_the_window():

@@ -1,25 +1,17 @@
 """The home-assistant scenario end to end, and eq. (2)."""
 
-import json
-
 import pytest
 
-from tests.helpers import run_twin
+from tests.helpers import run_summary
 from twin.scenarios.home.config import HomeConfig
 from twin.scenarios.home.reward import EmotionReading, face_positivity, fuse, reward
 
 TASKS = ("navigation", "question", "delivery")
 
 
-def run(tmp_path, *args):
-    out = tmp_path / "summary.json"
-    run_twin("run", "home", "--summary-json", str(out), *args, check=True)
-    return json.loads(out.read_text())
-
-
 @pytest.fixture(scope="module")
 def scripted(tmp_path_factory, user_fmu):
-    return [run(tmp_path_factory.mktemp(f"home{seed}"), "--seed", str(seed)) for seed in (2, 5)]
+    return [run_summary(tmp_path_factory.mktemp(f"home{seed}"), "home", "--seed", str(seed)) for seed in (2, 5)]
 
 
 def overall(summary):
@@ -44,13 +36,13 @@ def test_summary_fields(scripted):
 
 
 def test_random_policy_completes_less(tmp_path, scripted, user_fmu):
-    summary = run(tmp_path, "--seed", "2", "--policy", "random")
+    summary = run_summary(tmp_path, "home", "--seed", "2", "--policy", "random")
     assert overall(summary) < overall(scripted[0])
 
 
 @pytest.mark.parametrize("level, kept", [("light", 0.75), ("heavy", 0.15)])
 def test_sparsity_flag(tmp_path, user_fmu, level, kept):
-    summary = run(tmp_path, "--sparsity", level, "--steps", "600")
+    summary = run_summary(tmp_path, "home", "--sparsity", level, "--steps", "600")
     assert summary["sparsity"] == level and abs(summary["feedback_fraction"] - kept) < 0.08
 
 

@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from tests.helpers import run_twin
+from tests.helpers import run_summary, run_twin
 
 SUMMARY_FIELDS = {
     "steps", "sim_time_s", "wall_time_s", "real_time_factor", "episode_return", "targets_presented", "targets_touched",
@@ -65,8 +65,6 @@ def test_html_replay_is_self_contained(episode):
 
 
 def test_random_policy_touches_few_targets(user_fmu, tmp_path):
-    out = tmp_path / "summary.json"
-    run_twin("run", "reaching", "--policy", "random", "--steps", "1000", "--summary-json", str(out), check=True)
-    summary = json.loads(out.read_text())
+    summary = run_summary(tmp_path, "reaching", "--policy", "random", "--steps", "1000")
     assert summary["targets_touched"] <= 0.5 * summary["targets_presented"]
     assert summary["episode_return"] < 2.0

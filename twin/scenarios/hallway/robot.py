@@ -17,18 +17,16 @@ from typing import Any
 import numpy as np
 
 import robots
-from twin.can import database
-from twin.can.bus import open_bus
-from twin.can.joints import WHEEL_SPEED, DriverSide
-from twin.can.node import CanNode
+from twin.can.joints import WHEEL_SPEED
 from twin.clock import Clock
-from twin.participant import Participant, ParticipantSpec, Values
+from twin.participant import Values
 from twin.people.body import PersonBody
 from twin.people.skeleton import keypoints
 from twin.physics.pybullet import Physics
 from twin.robots.mobile import BASE_RADIUS, CAN_JOINTS, MAX_WHEEL_SPEED, MobileBase
 from twin.scenarios.hallway import world
 from twin.scenarios.hallway.config import HallwayConfig
+from twin.scenarios.physics_twin import PhysicsTwin
 from twin.sensors.camera import KeypointDetector, PinholeCamera
 from twin.sensors.lidar import Lidar, blocked_path
 
@@ -37,23 +35,18 @@ SOUND_DURATION_S = 1.2
 PERSON_FIELDS = ("x", "y", "heading", "present", "gesture")
 
 
-class HallwayRobot(Participant):
-    """config: the run's HallwayConfig; can: the CAN bus spec (see twin.can.bus)."""
+class HallwayRobot(PhysicsTwin):
+    """config: the run's HallwayConfig."""
+
+    config_class, config_key = HallwayConfig, "hallway"
 
     def __init__(self, name: str, config: HallwayConfig, can: dict[str, Any], session=None) -> None:
-        self.name, self.config, self.can_spec, self._session = name, config, dict(can), session
-        self.physics: Physics | None = None
+        super().__init__(name, config, can, session)
         self.base: MobileBase | None = None
         self.people: list[PersonBody] = []
-        self.drivers: DriverSide | None = None
         self.sounds_dropped = 0
         self._speaking_left = 0.0
         self._touching = False
-        self._clock: Clock | None = None
-
-    @classmethod
-    def from_spec(cls, spec: ParticipantSpec, session=None) -> "HallwayRobot":
-        return cls(spec.name, HallwayConfig(**spec.config["hallway"]), spec.config["can"], session)
 
     @property
     def bodies(self) -> dict[str, int]:
@@ -88,9 +81,7 @@ class HallwayRobot(Participant):
         # Its own stream, so that the detector's noise is the same wherever the other participants run.
         self.detector = KeypointDetector(camera, self.physics.client, np.random.default_rng([c.seed, 2]),
                                          noise=c.keypoint_noise)
-        node = CanNode(open_bus(self.can_spec, session=self._session), database.load(robots.path("mobile_base.dbc")),
-                       consumes={WHEEL_SPEED.command_of(j) for j in CAN_JOINTS})
-        self.drivers = DriverSide(node, CAN_JOINTS, [MAX_WHEEL_SPEED] * 2, c.watchdog_s, WHEEL_SPEED)
+        self.drivers = self._join_bus(robots.path("mobile_base.dbc"), CAN_JOINTS, [MAX_WHEEL_SPEED] * 2, WHEEL_SPEED)
         self._people = [dict(x=0.0, y=0.0, heading=0.0, present=False, gesture=0) for _ in range(MAX_PEOPLE)]
         frames = self._report_wheels(0)
         return self._outputs(frames, collision=False, contact=False, sound=0)
@@ -98,10 +89,7 @@ class HallwayRobot(Participant):
     def step(self, tick: int, inputs: Values) -> Values:
         c = self.config
         self._place_people(inputs)
-        now = self._clock.time(tick)
-        setpoints = self.drivers.receive_commands(tick, now, int(inputs.get("command_frames", 0)),
-                                                  bool(inputs.get("safe_torque_off", False)), c.can_timeout_s)
-        bumped = self.base.drive(setpoints, self._clock.step, c.physics_substeps)
+        bumped = self.base.drive(self._receive_commands(tick, inputs), self._clock.step, c.physics_substeps)
         touching = self._touches_person()
         contact = touching and not self._touching
         self._touching = touching
@@ -110,14 +98,7 @@ class HallwayRobot(Participant):
         return self._outputs(frames, collision=bumped or contact, contact=contact, sound=sound)
 
     def terminate(self) -> dict[str, Any]:
-        report = {"can": self.drivers.node.report(), "sounds_dropped": self.sounds_dropped} if self.drivers else {}
-        if self.drivers:
-            self.drivers.node.close()
-            self.drivers = None
-        if self.physics:
-            self.physics.close()
-            self.physics = None
-        return report
+        return {**super().terminate(), "sounds_dropped": self.sounds_dropped}
 
     def _place_people(self, inputs: Values) -> None:
         for i, body in enumerate(self.people):

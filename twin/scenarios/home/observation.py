@@ -15,8 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from twin.scenarios.home.actions import KINDS
-from twin.scenarios.home.world import OBJECTS, ROOMS
+from twin.scenarios.home.world import ROOMS
 
 AUS = ("au1", "au2", "au4", "au6", "au12", "au15", "au25")
 SEMANTIC = slice(14, 23)

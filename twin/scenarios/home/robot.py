@@ -18,17 +18,15 @@ import math
 from typing import Any
 
 import robots
-from twin.can import database
-from twin.can.bus import open_bus
-from twin.can.joints import WHEEL_SPEED, DriverSide
-from twin.can.node import CanNode
+from twin.can.joints import WHEEL_SPEED
 from twin.clock import Clock
-from twin.participant import Participant, ParticipantSpec, Values
+from twin.participant import Values
 from twin.people.body import PersonBody
 from twin.physics.pybullet import Physics, pybullet
 from twin.robots.mobile import CAN_JOINTS, MAX_WHEEL_SPEED, MobileBase
 from twin.scenarios.home.config import HomeConfig
 from twin.scenarios.home.world import OBJECTS, HomeMap
+from twin.scenarios.physics_twin import PhysicsTwin
 
 OBJECT_RGBA = ((0.9, 0.2, 0.2, 1.0), (0.2, 0.5, 0.9, 1.0), (0.15, 0.15, 0.15, 1.0), (0.95, 0.85, 0.2, 1.0))
 TRAY = (0.05, 0.0, 0.99)  # where a held object rides, in the base frame
@@ -42,20 +40,16 @@ def _box(client, box, collides=True) -> int:
     return client.createMultiBody(0.0, shape, visual, [(box.x0 + box.x1) / 2, (box.y0 + box.y1) / 2, box.height / 2])
 
 
-class HomeRobot(Participant):
-    """config: the run's HomeConfig; can: the CAN bus spec (see twin.can.bus)."""
+class HomeRobot(PhysicsTwin):
+    """config: the run's HomeConfig."""
+
+    config_class, config_key = HomeConfig, "home"
 
     def __init__(self, name: str, config: HomeConfig, can: dict[str, Any], session=None) -> None:
-        self.name, self.config, self.can_spec, self._session = name, config, dict(can), session
+        super().__init__(name, config, can, session)
         self.map = HomeMap()
-        self.physics: Physics | None = None
-        self.drivers: DriverSide | None = None
         self.holding = -1
         self._returns: dict[int, float] = {}
-
-    @classmethod
-    def from_spec(cls, spec: ParticipantSpec, session=None) -> "HomeRobot":
-        return cls(spec.name, HomeConfig(**spec.config["home"]), spec.config["can"], session)
 
     @property
     def bodies(self) -> dict[str, int]:
@@ -63,10 +57,6 @@ class HomeRobot(Participant):
                 **{f"furniture{i}": b for i, b in enumerate(self.furniture)},
                 **{name: b for name, b in zip(OBJECTS, self.objects)}, "person": self.person.body,
                 "robot": self.base.body}
-
-    @property
-    def visible(self):
-        return {}
 
     camera_target = (5.0, 4.0, 0.0)
     camera_view = (0.0, -6.5, 10.0)
@@ -90,31 +80,16 @@ class HomeRobot(Participant):
         x, y, yaw = self.map.start
         self.base = MobileBase(self.physics, x, y, yaw)
         self.base.fixtures = self.walls + self.furniture + [self.person.body]
-        node = CanNode(open_bus(self.can_spec, session=self._session), database.load(robots.path("mobile_base.dbc")),
-                       consumes={WHEEL_SPEED.command_of(j) for j in CAN_JOINTS})
-        self.drivers = DriverSide(node, CAN_JOINTS, [MAX_WHEEL_SPEED] * 2, c.watchdog_s, WHEEL_SPEED)
+        self.drivers = self._join_bus(robots.path("mobile_base.dbc"), CAN_JOINTS, [MAX_WHEEL_SPEED] * 2, WHEEL_SPEED)
         self.holding, self._returns = -1, {}
         return self._outputs(self._report_wheels(0), collision=False, placed=-1)
 
     def step(self, tick: int, inputs: Values) -> Values:
         c = self.config
-        now = self._clock.time(tick)
-        setpoints = self.drivers.receive_commands(tick, now, int(inputs.get("command_frames", 0)),
-                                                  bool(inputs.get("safe_torque_off", False)), c.can_timeout_s)
-        bumped = self.base.drive(setpoints, self._clock.step, c.physics_substeps)
-        placed = self._manipulate(int(inputs.get("pick", -1)), bool(inputs.get("place", False)), now)
+        bumped = self.base.drive(self._receive_commands(tick, inputs), self._clock.step, c.physics_substeps)
+        placed = self._manipulate(int(inputs.get("pick", -1)), bool(inputs.get("place", False)), self._clock.time(tick))
         self._carry()
         return self._outputs(self._report_wheels(tick + 1), collision=bumped, placed=placed)
-
-    def terminate(self) -> dict[str, Any]:
-        report = {"can": self.drivers.node.report()} if self.drivers else {}
-        if self.drivers:
-            self.drivers.node.close()
-            self.drivers = None
-        if self.physics:
-            self.physics.close()
-            self.physics = None
-        return report
 
     def _object_position(self, o: int):
         return self.physics.client.getBasePositionAndOrientation(self.objects[o])[0]

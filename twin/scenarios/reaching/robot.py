@@ -14,35 +14,29 @@ from typing import Any
 
 import numpy as np
 
-from twin.can import database
-from twin.can.bus import open_bus
-from twin.can.joints import DriverSide
-from twin.can.node import CanNode
+import robots
+from twin.can.joints import TORQUE
 from twin.clock import Clock
-from twin.participant import Participant, ParticipantSpec, Values
+from twin.participant import Values
 from twin.physics.pybullet import Physics
 from twin.robots.arm import CAN_JOINTS, REST_POSE, TORQUE_LIMITS, ReachingArm
+from twin.scenarios.physics_twin import PhysicsTwin
 from twin.scenarios.reaching.config import SHOULDER, ReachingConfig, study_to_world, world_to_study
 
 TARGET_RGBA = (0.15, 0.8, 0.2, 1.0)
 _HIDDEN = (0.0, 0.0, -10.0)  # where an absent target waits, out of reach and out of view
 
 
-class ReachingRobot(Participant):
-    """The arm twin. config: the run's ReachingConfig; can: the CAN bus spec (see twin.can.bus)."""
+class ReachingRobot(PhysicsTwin):
+    """The arm twin; config is the run's ReachingConfig."""
+
+    config_class, config_key = ReachingConfig, "reaching"
 
     def __init__(self, name: str, config: ReachingConfig, can: dict[str, Any], session=None) -> None:
-        self.name, self.config, self.can_spec, self._session = name, config, dict(can), session
-        self.physics: Physics | None = None
+        super().__init__(name, config, can, session)
         self.arm: ReachingArm | None = None
         self.target: int | None = None
         self.target_present = False
-        self.drivers: DriverSide | None = None
-        self._clock: Clock | None = None
-
-    @classmethod
-    def from_spec(cls, spec: ParticipantSpec, session=None) -> "ReachingRobot":
-        return cls(spec.name, ReachingConfig(**spec.config["reaching"]), spec.config["can"], session)
 
     @property
     def bodies(self) -> dict[str, int]:
@@ -68,33 +62,18 @@ class ReachingRobot(Participant):
         # The target is a stimulus, not an obstacle: the hand passes through it and only the touch counts.
         for link in range(-1, client.getNumJoints(self.arm.body)):
             client.setCollisionFilterPair(self.arm.body, self.target, link, -1, 0)
-        db = database.load()
-        node = CanNode(open_bus(self.can_spec, session=self._session), db,
-                       consumes={f"TorqueCommand_{j}" for j in CAN_JOINTS})
-        self.drivers = DriverSide(node, CAN_JOINTS, TORQUE_LIMITS, self.config.watchdog_s)
+        self.drivers = self._join_bus(robots.path("arm.dbc"), CAN_JOINTS, TORQUE_LIMITS, TORQUE)
         frames = self._report_state(0)
         return self._outputs(touch=False, frames=frames, torque=np.zeros(len(CAN_JOINTS)))
 
     def step(self, tick: int, inputs: Values) -> Values:
         self._place_target(inputs)
-        now = self._clock.time(tick)
-        torque = self.drivers.receive_commands(tick, now, int(inputs.get("command_frames", 0)),
-                                               bool(inputs.get("safe_torque_off", False)), self.config.can_timeout_s)
+        torque = self._receive_commands(tick, inputs)
         for _ in range(self.config.physics_substeps):
             self.arm.apply_torques(torque)
             self.physics.step()
         frames = self._report_state(tick + 1)
         return self._outputs(touch=self._touching(), frames=frames, torque=torque)
-
-    def terminate(self) -> dict[str, Any]:
-        report = {"can": self.drivers.node.report()} if self.drivers else {}
-        if self.drivers:
-            self.drivers.node.close()
-            self.drivers = None
-        if self.physics:
-            self.physics.close()
-            self.physics = None
-        return report
 
     def _place_target(self, inputs: Values) -> None:
         self.target_present = bool(inputs.get("target_present", False))
