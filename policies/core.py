@@ -30,6 +30,10 @@ class Policy(ABC):
     def reset(self, seed: int) -> None:
         """Called once before the first observation of a run."""
 
+    def observe(self, observation: Observation) -> None:
+        """Called with every tick's observation, whether or not a decision is due (a belief
+        over the person's intent follows every tick)."""
+
     @abstractmethod
     def act(self, observation: Observation) -> Any:
         """The decision for this observation."""

@@ -151,6 +151,7 @@ class PolicyParticipant(Participant):
             positions, velocities = self.can.read_state(tick, int(inputs.get("joint_frames", 0)), self.can_timeout)
             self.observation = self.controller.observe(tick, inputs, positions, velocities)
             self._prepared = tick
+            self.policy.observe(self.observation)
         return self.observation
 
     def step(self, tick: int, inputs: Values) -> Values:

@@ -134,6 +134,31 @@ def _cmd_record(args) -> int:
     return 0
 
 
+def _cmd_belief_fit(args) -> int:
+    from policies.belief.fit import fit_belief, plot_confusion
+
+    if not 50 <= args.particles <= 200:
+        raise TwinError(f"--particles must be within 50-200 (the filter adapts within that range), got {args.particles}")
+    if args.beta is not None and not 0.0 < args.beta < 1.0:
+        raise TwinError(f"--beta must be within (0, 1), got {args.beta}")
+    options = {"particles": args.particles, **({"beta": args.beta} if args.beta is not None else {})}
+    belief = fit_belief(args.scenario, args.target, args.episodes, args.held_out, args.seed, args.steps,
+                        args.epochs, options)
+    suffix = "" if args.target == "intent" else f"-{args.target}"
+    out = Path(args.out or f"belief-{args.scenario}{suffix}.pt")
+    belief.save(out)
+    picture = out.with_name(out.stem + "-confusion.png")
+    plot_confusion(belief, picture)
+    m = belief.metrics
+    print(f"{args.scenario} {args.target} belief over {', '.join(belief.names)}: "
+          f"{m['train_ticks']} logged ticks ({m['evidence_ticks']} with evidence), "
+          f"{m['ticks']} held-out ticks")
+    for name in ("prior", "network", "belief"):
+        print(f"  {name + ' accuracy':<18} {m[name + '_accuracy']:.3f}")
+    print(f"  wrote {out} and {picture}")
+    return 0
+
+
 def _cmd_bench(args) -> int:
     from twin.bench import bench
 
@@ -220,6 +245,22 @@ def build_parser() -> argparse.ArgumentParser:
     record.add_argument("--pedestrians", type=_pedestrians, default=None, help="people in the corridor, 1-5")
     record.add_argument("--config", default=None, help="hallway configuration file")
     record.set_defaults(func=_cmd_record)
+
+    belief = commands.add_parser("belief", help="the intent belief: particle filter with a learned likelihood")
+    belief_commands = belief.add_subparsers(dest="belief_command", required=True, parser_class=_Parser)
+    fit = belief_commands.add_parser("fit", help="log FMU episodes, fit the likelihood and transitions, evaluate")
+    fit.add_argument("scenario", choices=NAMES)
+    fit.add_argument("--target", choices=["intent", "category"], default="intent",
+                     help="what to track (home also has the behaviour category)")
+    fit.add_argument("--episodes", type=_positive_int, default=16, help="logged episodes to fit on (default 16)")
+    fit.add_argument("--held-out", type=_positive_int, default=5, help="episodes to evaluate on (default 5)")
+    fit.add_argument("--seed", type=_non_negative_int, default=0, help="seed of the first logged episode")
+    fit.add_argument("--steps", type=_positive_int, default=None, help="steps per episode (default: the scenario's)")
+    fit.add_argument("--epochs", type=_positive_int, default=100, help="training epochs of the likelihood network")
+    fit.add_argument("--particles", type=_positive_int, default=128, help="particles at the start (50-200)")
+    fit.add_argument("--beta", type=float, default=None, help="resample when ESS < beta * M (default 0.5)")
+    fit.add_argument("--out", default=None, help="file to write (default belief-SCENARIO.pt)")
+    fit.set_defaults(func=_cmd_belief_fit)
 
     bench = commands.add_parser("bench", help="measure control steps per second")
     bench.add_argument("scenario", choices=NAMES)

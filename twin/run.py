@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, fields
 from pathlib import Path
-from typing import Any
+from typing import Any, Sequence
 
 from twin import config as configuration
 from twin.can.bus import bus_spec
@@ -14,7 +14,7 @@ from twin.clock import Clock
 from twin.deploy import Deployment, note
 from twin.errors import TwinError
 from twin.fmu.build import built_fmu
-from twin.master import Master
+from twin.master import Master, Observer
 from twin.observers import Progress, TrajectoryHash
 from twin.pacing import Realtime
 from twin.scenarios import scenario_class
@@ -71,8 +71,11 @@ def make_scenario(args: RunOptions):
     return cls(config, Path(args.fmu) if args.fmu else built_fmu(), args.policy)
 
 
-def run_scenario(args: RunOptions, quiet: bool = False) -> dict[str, Any]:
-    """Runs a scenario as `twin run` does; prints (unless quiet) and returns the summary."""
+def run_scenario(args: RunOptions, quiet: bool = False, observers: Sequence[Observer] = ()) -> dict[str, Any]:
+    """Runs a scenario as `twin run` does; prints (unless quiet) and returns the summary.
+
+    observers: more observers of the run (after the built-in ones).
+    """
     if args.policy == "external" and args.policy_process:
         raise TwinError("--policy external already runs outside twin; drop --policy-process")
     scenario = make_scenario(args)
@@ -95,19 +98,19 @@ def run_scenario(args: RunOptions, quiet: bool = False) -> dict[str, Any]:
         robot = next(p for p in participants if p.name == "robot")
         hasher, metrics = TrajectoryHash(), scenario.metrics()
         pacer = Realtime(args.speed) if args.realtime else None
-        observers = [hasher, metrics,
+        watchers = [hasher, metrics,
                      Progress(scenario.steps, scenario.name, (lambda: pacer.rolling_rtf) if pacer else None)]
         if deployment.session is not None:
-            observers.append(ZenohPublisher(deployment.session, args.twin_id, scenario.topics))
+            watchers.append(ZenohPublisher(deployment.session, args.twin_id, scenario.topics))
         if args.viz:
             from twin.viz.live import LiveView
 
-            observers.append(LiveView(robot, on_url=lambda url: note(f"Meshcat live view: {url}")))
+            watchers.append(LiveView(robot, on_url=lambda url: note(f"Meshcat live view: {url}")))
         if args.html:
             from twin.viz.replay import HtmlReplay
 
-            observers.append(HtmlReplay(robot, Path(args.html)))
-        master = Master(participants, scenario.connections(), clock, observers, pacer)
+            watchers.append(HtmlReplay(robot, Path(args.html)))
+        master = Master(participants, scenario.connections(), clock, [*watchers, *observers], pacer)
         started = time.perf_counter()
         try:
             master.initialize()

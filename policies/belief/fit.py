@@ -1,0 +1,139 @@
+"""`twin belief fit`: log FMU episodes, estimate the intent chain, fit the likelihood, judge on held-out runs.
+
+Logs come from co-simulation runs with the scenario's scripted policy (for
+reaching over a range of p_right, so that every preference is seen): each
+tick gives the evidence of the policy's observation and the FMU's true
+intent. The transition model is counted from the true-intent sequences; the
+likelihood network is fitted by maximum likelihood; then held-out episodes
+(other seeds) measure the accuracy of three guesses of the intent per tick:
+the prior (the most frequent intent), the network alone (argmax q(I | O)),
+and the belief (argmax of the particle filter).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from tqdm import tqdm
+
+from policies.belief.intents import intents_for
+from policies.belief.likelihood import fit as fit_likelihood
+from policies.belief.model import IntentBelief, estimate_transitions
+from twin.master import Observer
+from twin.run import RunOptions, configure, run_scenario
+
+REACHING_P_RIGHT = (0.0, 0.25, 0.5, 0.75, 1.0)
+
+
+@dataclass
+class Episode:
+    vectors: np.ndarray  # ticks x observation size
+    truth: np.ndarray  # ticks
+    p_right: float | None = None
+
+
+class _Logger(Observer):
+    def __init__(self, intents) -> None:
+        self.intents, self.vectors, self.truth = intents, [], []
+
+    def on_tick(self, master, tick: int) -> None:
+        self.vectors.append(np.array(master.participant("policy").observation.vector, dtype=np.float64))
+        self.truth.append(self.intents.truth(master.outputs["user"]))
+
+
+def record(scenario: str, seed: int, target: str = "intent", steps: int | None = None,
+           p_right: float | None = None) -> Episode:
+    """One episode of the scripted policy, logged tick by tick."""
+    options = RunOptions(scenario=scenario, seed=seed, steps=steps, p_right=p_right)
+    _, config = configure(options)
+    logger = _Logger(intents_for(scenario, config, target))
+    run_scenario(options, quiet=True, observers=[logger])
+    return Episode(np.array(logger.vectors), np.array(logger.truth, dtype=int), p_right)
+
+
+def _episodes(scenario: str, seeds, target: str, steps: int | None, label: str) -> list[Episode]:
+    episodes = []
+    for i, seed in enumerate(tqdm(list(seeds), desc=f"{label} episodes", unit="episode", leave=False)):
+        p_right = REACHING_P_RIGHT[i % len(REACHING_P_RIGHT)] if scenario == "reaching" else None
+        episodes.append(record(scenario, seed, target, steps, p_right))
+    return episodes
+
+
+def _features(scenario: str, episode: Episode, target: str) -> list[np.ndarray | None]:
+    """Each tick's evidence (None: none that tick)."""
+    intents = intents_for(scenario, None, target)  # the evidence does not depend on the configuration
+    intents.reset()
+    return [intents.features(v) for v in episode.vectors]
+
+
+def evaluate(belief: IntentBelief, episodes: list[Episode], prior_guess: int, seed: int = 0) -> dict[str, Any]:
+    """Per-tick accuracy of the prior, the network (the prior's guess on ticks without evidence) and the
+    belief on `episodes`, and the belief's confusion matrix (rows: true intent, columns: believed)."""
+    k = len(belief.names)
+    confusion = np.zeros((k, k), dtype=int)
+    hits = {"prior": 0, "network": 0, "belief": 0}
+    ticks = 0
+    for n, episode in enumerate(episodes):
+        belief.reset(seed + n)
+        for vector, truth in zip(episode.vectors, episode.truth):
+            features = belief.intents.features(vector)
+            guess = prior_guess if features is None else int(np.argmax(belief.net.posterior(features)))
+            belief.update_with(features)
+            believed = int(np.argmax(belief.probabilities()))
+            confusion[truth, believed] += 1
+            hits["belief"] += believed == truth
+            hits["network"] += guess == truth
+            hits["prior"] += prior_guess == truth
+        ticks += len(episode.truth)
+    return {"ticks": ticks, **{f"{name}_accuracy": float(count) / max(1, ticks) for name, count in hits.items()},
+            "confusion": confusion.tolist()}
+
+
+def fit_belief(scenario: str, target: str = "intent", episodes: int = 16, held_out: int = 4, seed: int = 0,
+               steps: int | None = None, epochs: int = 100, filter_options: dict[str, Any] | None = None
+               ) -> IntentBelief:
+    """Records, fits and evaluates a belief; its metrics (accuracies, confusion) travel with it."""
+    train = _episodes(scenario, range(seed, seed + episodes), target, steps, "logging")
+    test = _episodes(scenario, range(seed + 10_000, seed + 10_000 + held_out), target, steps, "held-out")
+    pairs = [(f, t) for e in train for f, t in zip(_features(scenario, e, target), e.truth) if f is not None]
+    x = np.array([f for f, _ in pairs])
+    y = np.array([t for _, t in pairs], dtype=int)
+    intents = intents_for(scenario, None, target)
+    net, losses = fit_likelihood(x, y, len(intents.names), epochs=epochs, seed=seed)
+    transition = estimate_transitions([e.truth for e in train], len(intents.names))
+    belief = IntentBelief(scenario, intents, net, transition, target, filter_options)
+    all_truth = np.concatenate([e.truth for e in train])
+    prior_guess = int(np.bincount(all_truth, minlength=len(intents.names)).argmax())
+    belief.metrics = {"train_ticks": int(len(all_truth)), "evidence_ticks": int(len(y)), "train_episodes": episodes, "held_out_episodes": held_out,
+                      "loss": losses, "prior_guess": intents.names[prior_guess],
+                      **evaluate(belief, test, prior_guess, seed)}
+    return belief
+
+
+def plot_confusion(belief: IntentBelief, path: Path) -> None:
+    """The held-out confusion matrix, row-normalised, as a PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    confusion = np.array(belief.metrics["confusion"], dtype=float)
+    rates = confusion / np.maximum(confusion.sum(axis=1, keepdims=True), 1)
+    figure, axes = plt.subplots(figsize=(1.2 * len(belief.names) + 2.5, 1.0 * len(belief.names) + 2))
+    image = axes.imshow(rates, cmap="Blues", vmin=0, vmax=1)
+    for (i, j), rate in np.ndenumerate(rates):
+        axes.text(j, i, f"{rate:.2f}", ha="center", va="center", color="white" if rate > 0.5 else "black")
+    axes.set_xticks(range(len(belief.names)), belief.names, rotation=30, ha="right")
+    axes.set_yticks(range(len(belief.names)), belief.names)
+    axes.set_xlabel("believed")
+    axes.set_ylabel("true")
+    m = belief.metrics
+    axes.set_title(f"{belief.scenario} {belief.target}: belief {m['belief_accuracy']:.2f}, "
+                   f"prior {m['prior_accuracy']:.2f}")
+    figure.colorbar(image, ax=axes, fraction=0.046)
+    figure.tight_layout()
+    figure.savefig(path, dpi=120)
+    plt.close(figure)
