@@ -38,5 +38,9 @@ class Policy(ABC):
     def act(self, observation: Observation) -> Any:
         """The decision for this observation."""
 
+    def report(self) -> dict[str, Any]:
+        """Figures of the run for the summary (e.g. a policy service's misses)."""
+        return {}
+
     def close(self) -> None:
         """Releases what the policy holds."""

@@ -106,7 +106,22 @@ def make_policy(kind: str, scenario: str, controller: Controller, config: dict[s
                               config.get("step_timeout", 2.0), config.get("connect_timeout", 60.0),
                               {"scenario": scenario, "observation_shape": list(controller.observation_space.shape or ()),
                                "joints": list(controller.joints), **controller.external_description()})
-    raise TwinError(f"unknown policy '{kind}' (known: {', '.join(POLICIES)})")
+    from policies.agents.common.store import is_agent
+
+    if kind.startswith("service:"):
+        from policies.agents.serve import DEFAULT_ENDPOINT, ServedPolicy
+        from twin.scenarios import scenario_class
+
+        # Half the master's step timeout: an answer that comes late still leaves time to apply the safe action.
+        return ServedPolicy(kind.removeprefix("service:"), config.get("service_endpoint", DEFAULT_ENDPOINT), scenario,
+                            scenario_class(scenario).config_class(**config["controller"]),
+                            config.get("step_timeout", 2.0) / 2, config.get("connect_timeout", 60.0))
+    if is_agent(kind):
+        from policies.agents.trained import TrainedPolicy
+        from twin.scenarios import scenario_class
+
+        return TrainedPolicy(kind, scenario, scenario_class(scenario).config_class(**config["controller"]))
+    raise TwinError(f"unknown policy '{kind}' (known: {', '.join(POLICIES)}, service:NAME, or a folder of twin train)")
 
 
 class PolicyParticipant(Participant):
@@ -174,5 +189,6 @@ class PolicyParticipant(Participant):
             report["non_finite_commands"] = self.can.non_finite_commands
             self.can.node.close()
             self.can = None
+        report.update(self.policy.report())
         self.policy.close()
         return report

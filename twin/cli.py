@@ -7,9 +7,11 @@ import json
 import logging
 import signal
 import sys
+import time
 from pathlib import Path
 
 from twin.errors import TwinError
+from twin.transport.session import POLICY_SERVICE_ENDPOINT as DEFAULT_SERVICE_ENDPOINT
 
 
 class _Parser(argparse.ArgumentParser):
@@ -64,6 +66,19 @@ def _pedestrians(text: str) -> int:
     if value > 5:
         raise argparse.ArgumentTypeError(f"must be 1-5, got {value}")
     return value
+
+
+def _policy(text: str) -> str:
+    if text in ("scripted", "random", "external"):
+        return text
+    if text.startswith("service:"):
+        if not text.removeprefix("service:").replace("-", "").replace("_", "").isalnum():
+            raise argparse.ArgumentTypeError(f"a service name is letters, digits, - and _, got '{text}'")
+        return text
+    if (Path(text) / "agent.json").is_file():
+        return str(Path(text).resolve())  # the policy may run in another process, elsewhere in the tree
+    raise argparse.ArgumentTypeError(f"expected scripted, random, external, service:NAME or a trained agent's folder, "
+                                     f"got '{text}'")
 
 
 def _port(text: str) -> int:
@@ -159,6 +174,65 @@ def _cmd_belief_fit(args) -> int:
     return 0
 
 
+def _cmd_train(args) -> int:
+    from policies.agents.train import TrainOptions, resume, train
+
+    if args.resume:
+        folder = resume(Path(args.resume), args.steps)
+    else:
+        if not args.scenario:
+            raise TwinError("name a scenario to train (or --resume DIR)")
+        folder = train(TrainOptions(
+            scenario=args.scenario, algo=args.algo, intent=not args.no_intent, steps=args.steps or 100_000,
+            seed=args.seed, out=args.out, envs=args.envs, config=args.config, belief=args.belief,
+            belief_episodes=args.belief_episodes, safe_kl=args.safe_kl, demo_episodes=args.demo_episodes,
+            masking=not args.no_masking, entropy_schedule=not args.constant_entropy,
+            consistency_discount=None if args.constant_discount else args.gamma_min,
+            eval_every=args.eval_every, eval_episodes=args.eval_episodes, checkpoint_every=args.checkpoint_every))
+    from policies.agents.common.store import AgentInfo
+
+    info = AgentInfo.load(folder)
+    print(f"{folder}: {info.scenario} {info.algo.upper()}{'' if info.intent else ' without intent'}, "
+          f"{info.steps} steps in {info.wall_time_s:.0f} s; learning curve {folder / 'learning_curve.png'}")
+    return 0
+
+
+def _cmd_eval(args) -> int:
+    from policies.agents.evaluate import evaluate, table, write
+
+    result = evaluate(Path(args.folder), args.episodes, args.seed, args.policy)
+    print(table(result))
+    out = Path(args.json) if args.json else Path(args.folder) / ("eval.json" if not args.policy else
+                                                                  f"eval-{Path(args.policy).name}.json")
+    write(result, out)
+    print(f"  wrote {out}")
+    return 0
+
+
+def _cmd_policy_serve(args) -> int:
+    from policies.agents.serve import PolicyServer
+
+    server = PolicyServer(Path(args.folder), args.name, args.listen, args.window_ms / 1000.0)
+    print(f"serving {server.folder} ({server.info.scenario} {server.info.algo.upper()}) as policy service "
+          f"'{server.name}' on {server.endpoint}; twin run {server.info.scenario} --policy service:{server.name}"
+          f"{'' if args.listen == DEFAULT_SERVICE_ENDPOINT else ' --service-endpoint ' + args.listen}", flush=True)
+    try:
+        server.serve(until=time.monotonic() + args.duration if args.duration else None)
+    finally:
+        server.close()
+        print(f"served {server.served} decisions in {server.batches} batches to {len(server.contexts)} twins, "
+              f"rejected {server.rejected} queries", flush=True)
+    return 0
+
+
+def _cmd_report(args) -> int:
+    from policies.agents.report import report
+
+    out = report(args.plan, Path(args.runs), Path(args.out), args.jobs)
+    print(f"wrote {out} (figures in {out.with_suffix('')}/, numbers in {Path(args.runs) / 'report.json'})")
+    return 0
+
+
 def _cmd_bench(args) -> int:
     from twin.bench import bench
 
@@ -180,8 +254,11 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
                    help="hallway: people in the corridor, 1-5 (default: drawn as in the study)")
     p.add_argument("--sparsity", choices=["light", "moderate", "heavy"], default=None,
                    help="home: how sparse the feedback is (default moderate)")
-    p.add_argument("--policy", choices=["scripted", "random", "external"], default="scripted",
-                   help="who controls the robot (default scripted); external waits for a Zenoh client")
+    p.add_argument("--policy", type=_policy, default="scripted",
+                   help="who controls the robot: scripted (default), random, external (waits for a Zenoh client), "
+                        "the folder of a trained agent (twin train --out), or service:NAME (twin policy serve)")
+    p.add_argument("--service-endpoint", default=None,
+                   help="with --policy service:NAME: where the service listens (default tcp/127.0.0.1:7460)")
     p.add_argument("--fmu-process", action="store_true", help="run the user-behaviour FMU in its own process")
     p.add_argument("--policy-process", action="store_true", help="run the policy in its own process")
     p.add_argument("--fmu", default=None, help="user-behaviour FMU to use (default: the one built from fmus/)")
@@ -261,6 +338,64 @@ def build_parser() -> argparse.ArgumentParser:
     fit.add_argument("--beta", type=float, default=None, help="resample when ESS < beta * M (default 0.5)")
     fit.add_argument("--out", default=None, help="file to write (default belief-SCENARIO.pt)")
     fit.set_defaults(func=_cmd_belief_fit)
+
+    train = commands.add_parser("train", help="train an intent-aware PPO or SAC agent in the co-simulation")
+    train.add_argument("scenario", nargs="?", choices=NAMES, default=None)
+    train.add_argument("--algo", choices=["ppo", "sac"], default="ppo", help="ppo (any scenario) or sac (reaching)")
+    train.add_argument("--no-intent", action="store_true", help="the same agent without the intent belief")
+    train.add_argument("--steps", type=_positive_int, default=None, help="training steps (default 100000)")
+    train.add_argument("--seed", type=_non_negative_int, default=0)
+    train.add_argument("--out", default=None, help="folder to write (default runs/SCENARIO-ALGO[-no-intent])")
+    train.add_argument("--envs", type=_positive_int, default=1, help="parallel environments (default 1)")
+    train.add_argument("--resume", default=None, metavar="DIR", help="continue the agent in DIR")
+    train.add_argument("--config", default=None, help="scenario configuration file")
+    train.add_argument("--belief", default=None, help="use this belief model (twin belief fit) instead of fitting one")
+    train.add_argument("--belief-episodes", type=_positive_int, default=8, help="FMU episodes to fit the belief on")
+    train.add_argument("--safe-kl", type=_positive_float, default=None, metavar="LAMBDA",
+                       help="PPO: KL penalty towards a cloned safe policy, weight lambda_delta (eqs. 7-9)")
+    train.add_argument("--demo-episodes", type=_positive_int, default=4, help="scripted episodes to clone (--safe-kl)")
+    train.add_argument("--no-masking", action="store_true", help="do not mask unsafe actions")
+    train.add_argument("--constant-entropy", action="store_true", help="PPO: a constant entropy coefficient, not eq. 17")
+    train.add_argument("--constant-discount", action="store_true", help="PPO: a constant discount, not modulated by "
+                                                                        "the belief's consistency")
+    train.add_argument("--gamma-min", type=_probability, default=0.9, help="PPO: the discount at zero consistency")
+    train.add_argument("--eval-every", type=_non_negative_int, default=0, help="steps between evaluations (default: "
+                                                                              "a tenth of the run)")
+    train.add_argument("--eval-episodes", type=_positive_int, default=2, help="episodes per evaluation")
+    train.add_argument("--checkpoint-every", type=_non_negative_int, default=0, help="steps between checkpoints "
+                                                                                    "(default: a fifth of the run)")
+    train.set_defaults(func=_cmd_train)
+
+    evaluate = commands.add_parser("eval", help="a trained agent's scenario metrics over episodes, as a table and JSON")
+    evaluate.add_argument("folder", help="the agent's folder (twin train --out)")
+    evaluate.add_argument("--episodes", type=_positive_int, default=5)
+    evaluate.add_argument("--seed", type=_non_negative_int, default=1000, help="seed of the first episode")
+    evaluate.add_argument("--policy", type=_policy, default=None,
+                          help="run this policy in the agent's place, for comparison (e.g. random)")
+    evaluate.add_argument("--json", default=None, help="file for the JSON (default DIR/eval.json)")
+    evaluate.set_defaults(func=_cmd_eval)
+
+    policy = commands.add_parser("policy", help="serve trained agents over Zenoh")
+    policy_commands = policy.add_subparsers(dest="policy_command", required=True, parser_class=_Parser)
+    serve = policy_commands.add_parser("serve", help="answer any number of twins (twin run --policy service:NAME)")
+    serve.add_argument("folder", help="the agent's folder (twin train --out)")
+    serve.add_argument("--name", default=None, help="the service's name in keys (default: the folder's name)")
+    serve.add_argument("--listen", default=DEFAULT_SERVICE_ENDPOINT,
+                       help=f"Zenoh endpoint to listen on (default {DEFAULT_SERVICE_ENDPOINT})")
+    serve.add_argument("--window-ms", type=_positive_float, default=2.0,
+                       help="ms to wait for other twins' queries of the same tick, to batch them (default 2)")
+    serve.add_argument("--duration", type=_positive_float, default=None, help="stop after this many s (default: "
+                                                                              "run until interrupted)")
+    serve.set_defaults(func=_cmd_policy_serve)
+
+    report = commands.add_parser("report", help="train, evaluate and write up the runs of docs/results.md")
+    report.add_argument("--plan", choices=["full", "quick"], default="full",
+                        help="full: the results' budgets (about 1.5 h on 2 cores); quick: tiny, to check the "
+                             "pipeline")
+    report.add_argument("--runs", default="runs", help="folder of the runs (kept runs are reused; default runs)")
+    report.add_argument("--out", default="docs/results.md", help="the Markdown to write (figures beside it)")
+    report.add_argument("--jobs", type=_positive_int, default=2, help="runs in parallel (default 2)")
+    report.set_defaults(func=_cmd_report)
 
     bench = commands.add_parser("bench", help="measure control steps per second")
     bench.add_argument("scenario", choices=NAMES)

@@ -44,6 +44,7 @@ class RunOptions:
     step_timeout: float = 2.0
     connect_timeout: float = 60.0
     twin_id: str = "0"
+    service_endpoint: str | None = None
 
     @classmethod
     def from_args(cls, args) -> "RunOptions":
@@ -87,8 +88,8 @@ def run_scenario(args: RunOptions, quiet: bool = False, observers: Sequence[Obse
     with Deployment(args.twin_id, args.zenoh_port, remote, zenoh=external, step_timeout=args.step_timeout,
                     connect_timeout=args.connect_timeout) as deployment:
         can = bus_spec(args.twin_id, scenario.name, across_processes="policy" in remote)
-        extra = {"twin_id": args.twin_id, "step_timeout": args.step_timeout,
-                 "connect_timeout": args.connect_timeout} if external else None
+        extra = {"twin_id": args.twin_id, "step_timeout": args.step_timeout, "connect_timeout": args.connect_timeout,
+                 **({"service_endpoint": args.service_endpoint} if args.service_endpoint else {})}
         participants = [deployment.participant(spec, scenario.safe_outputs(spec.name))
                         for spec in scenario.specs(can, extra)]
         deployment.wait_until_ready()
@@ -144,6 +145,7 @@ def _summary(master: Master, scenario_metrics: dict, reports: dict, hasher: Traj
         "can_bus_load": bus_load(bits, sim),
         "policy_decisions": reports.get("policy", {}).get("decisions"),
         "policy_timeouts": master.misses.get("policy", 0),
+        "policy_service_misses": reports.get("policy", {}).get("service_misses"),
         "participant_misses": master.misses,
         "trajectory_sha256": hasher.hexdigest,
     }
@@ -155,5 +157,7 @@ def print_summary(scenario, s: dict) -> None:
     for line in scenario.summary_lines(s):
         print(line)
     print(f"  CAN: {s['can_frames_sent']} frames, {s['can_frames_rejected']} rejected, "
-          f"bus load {100 * s['can_bus_load']:.1f}% of 1 Mbit/s; policy timeouts {s['policy_timeouts']}")
+          f"bus load {100 * s['can_bus_load']:.1f}% of 1 Mbit/s; policy timeouts {s['policy_timeouts']}"
+          + (f"; policy service misses {s['policy_service_misses']}" if s.get("policy_service_misses") is not None
+             else ""))
     print(f"  trajectory sha256 {s['trajectory_sha256']}")

@@ -44,8 +44,15 @@ class LikelihoodNet(nn.Module):
         return torch.softmax(self(torch.as_tensor(x, dtype=torch.float32)), dim=-1).numpy()
 
     def likelihood(self, x: np.ndarray) -> np.ndarray:
-        """P(O | I = k) up to a constant, for one observation vector."""
-        return self.posterior(x) / self.prior.numpy()
+        """P(O | I = k) up to a constant, for one observation vector (in numpy: this runs every tick)."""
+        if getattr(self, "_numpy", None) is None:
+            first, last = self.layers[0], self.layers[2]
+            self._numpy = [t.detach().numpy().astype(np.float64) for t in (
+                self.mean, self.std, first.weight, first.bias, last.weight, last.bias, self.prior)]
+        mean, std, w1, b1, w2, b2, prior = self._numpy
+        scores = np.maximum(w1 @ ((np.asarray(x, dtype=np.float64) - mean) / std) + b1, 0.0) @ w2.T + b2
+        q = np.exp(scores - scores.max())
+        return q / q.sum() / prior
 
 
 def fit(x: np.ndarray, y: np.ndarray, intents: int, hidden: int = 64, epochs: int = 100, batch: int = 256,
@@ -78,4 +85,5 @@ def fit(x: np.ndarray, y: np.ndarray, intents: int, hidden: int = 64, epochs: in
         if progress:
             progress(epoch, losses[-1])
     net.eval()
+    net._numpy = None  # the weights changed
     return net, losses

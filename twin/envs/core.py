@@ -21,16 +21,27 @@ _instances = 0
 
 
 class _Agent(Policy):
-    """Hands the agent's decision to the policy service."""
+    """Hands the agent's decision to the policy service, and every tick's observation to the listeners."""
 
     decision = None
+
+    def __init__(self) -> None:
+        self.listeners: list = []
+
+    def observe(self, observation: Observation) -> None:
+        for listener in self.listeners:
+            listener(observation)
 
     def act(self, observation: Observation):
         return self.decision
 
 
 class CoSimEnv(gymnasium.Env):
-    """scenario_class: the scenario; config: its configuration; fmu: the UserBehaviour FMU (default: built)."""
+    """scenario_class: the scenario; config: its configuration; fmu: the UserBehaviour FMU (default: built).
+
+    tick_listeners: callables told every tick's policy Observation (an agent's belief follows every tick,
+    also those within one step of a long action). last_observation: the latest one.
+    """
 
     metadata = {"render_modes": []}
     scenario_class: type
@@ -44,7 +55,9 @@ class CoSimEnv(gymnasium.Env):
         self.controller = controller_for(self.scenario_class.name, self._config_json(self.config))
         self.master: Master | None = None
         self._agent = _Agent()
+        self.tick_listeners = self._agent.listeners
         self._policy: PolicyParticipant | None = None
+        self.last_observation: Observation | None = None
 
     @staticmethod
     def _config_json(config):
@@ -70,7 +83,8 @@ class CoSimEnv(gymnasium.Env):
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         self._close_master()
-        run_seed = int(self.np_random.integers(0, 2**31 - 1))
+        # options["run_seed"]: the run's seed itself, as `twin run --seed` takes it
+        run_seed = int((options or {}).get("run_seed", self.np_random.integers(0, 2**31 - 1)))
         config = replace(self.config, seed=run_seed)
         scenario = self.scenario_class(config, self.fmu, "scripted")
         specs = scenario.specs(bus_spec(self._twin_id, scenario.name, across_processes=False))
@@ -88,10 +102,13 @@ class CoSimEnv(gymnasium.Env):
         return self.observation(self._prepare()), self.info(self.master)
 
     def _prepare(self) -> Observation:
-        return self._policy.prepare(self.master.tick, self.master.inputs_for("policy"))
+        self.last_observation = self._policy.prepare(self.master.tick, self.master.inputs_for("policy"))
+        return self.last_observation
 
-    def step(self, action):
-        self._agent.decision = self.decision(action)
+    def run_decision(self, decision) -> tuple[Observation, float, bool]:
+        """Runs the controller's `decision` until the next one is due or the episode ends; returns the
+        observation then, the summed reward and whether the episode was truncated."""
+        self._agent.decision = decision
         reward, steps = 0.0, self.config.steps
         while True:
             self.master.advance(until="policy")
@@ -99,7 +116,11 @@ class CoSimEnv(gymnasium.Env):
             observation = self._prepare()
             if self.master.tick >= steps or self._policy.controller.needs_decision():
                 break
-        return self.observation(observation), reward, False, self.master.tick >= steps, self.info(self.master)
+        return observation, reward, self.master.tick >= steps
+
+    def step(self, action):
+        observation, reward, truncated = self.run_decision(self.decision(action))
+        return self.observation(observation), reward, False, truncated, self.info(self.master)
 
     def _close_master(self) -> None:
         if self.master is not None:

@@ -63,17 +63,20 @@ class MobileBase:
         self.wheel_angle = np.zeros(2)
         self.wheel_speed = np.zeros(2)
         self.movers: list[int] = []
-        self._fixtures: list[tuple[int, np.ndarray, np.ndarray]] = []
+        self._fixtures: list[int] = []
+        self._low = self._high = np.zeros((0, 2))
         self._place()
 
     @property
     def fixtures(self) -> list[int]:
-        return [body for body, _, _ in self._fixtures]
+        return list(self._fixtures)
 
     @fixtures.setter
     def fixtures(self, bodies: list[int]) -> None:
         # Their bounding boxes, once: a fixture far from the robot needs no distance query.
-        self._fixtures = [(b, *(np.asarray(corner)[:2] for corner in self.client.getAABB(b))) for b in bodies]
+        self._fixtures = list(bodies)
+        boxes = np.array([[corner[:2] for corner in self.client.getAABB(b)] for b in bodies]).reshape(-1, 2, 2)
+        self._low, self._high = boxes[:, 0], boxes[:, 1]
 
     @property
     def velocity(self) -> tuple[float, float]:
@@ -89,8 +92,8 @@ class MobileBase:
         """Smallest distance from the robot to an obstacle (negative when they overlap), up to 0.5 m."""
         nearest, reach = 0.5, BASE_RADIUS + 0.5
         position = self.pose[:2]
-        near = [b for b, low, high in self._fixtures
-                if np.all(position > low - reach) and np.all(position < high + reach)]
+        close = np.all((position > self._low - reach) & (position < self._high + reach), axis=1)
+        near = [b for b, inside in zip(self._fixtures, close) if inside]
         for other in near + self.movers:
             for point in self.client.getClosestPoints(self.body, other, 0.5):
                 nearest = min(nearest, point[8])

@@ -16,6 +16,10 @@ def endpoint(port: int, host: str = LOOPBACK) -> str:
     return f"tcp/{host}:{port}"
 
 
+# Where `twin policy serve` listens unless told otherwise.
+POLICY_SERVICE_ENDPOINT = "tcp/127.0.0.1:7460"
+
+
 def free_port(host: str = LOOPBACK) -> int:
     """A TCP port nobody listens on right now (for tests and child processes)."""
     with socket.socket() as s:

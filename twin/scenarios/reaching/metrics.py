@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from statistics import fmean
 
+import numpy as np
+
 from twin.master import Master
 from twin.scenarios.core import Metrics
 
@@ -13,11 +15,15 @@ class ReachingMetrics(Metrics):
 
     The centering position is the hand's x (study units) when the
     inter-stimulus interval ends, one step before the next target appears,
-    grouped by curriculum half.
+    grouped by curriculum half; the optimal one is the targets' expected
+    position, (9·(2p − 1), 9, 0) su with p = P(x = +9): 0.5 in the first
+    half, p_right in the second.
     """
 
-    def __init__(self, user: str = "user", robot: str = "robot") -> None:
+    def __init__(self, p_right: float = 0.5, user: str = "user", robot: str = "robot") -> None:
         self.user, self.robot = user, robot
+        self.optimum = {1: optimal_centering(0.5), 2: optimal_centering(p_right)}
+        self.centering_distance: dict[int, list[float]] = {1: [], 2: []}
         self.episode_return = 0.0
         self.steps_to_touch: list[int] = []
         self.hand_x_at_isi_end: dict[int, list[float]] = {1: [], 2: []}
@@ -37,15 +43,27 @@ class ReachingMetrics(Metrics):
             self.steps_to_touch.append(tick - self._onset_tick)
         self._presented, self._touched = user["reaching.targets_presented"], user["reaching.targets_touched"]
         if user["reaching.isi_end"]:
-            self.hand_x_at_isi_end[user["reaching.curriculum_phase"]].append(robot["hand_x"])
+            phase = user["reaching.curriculum_phase"]
+            self.hand_x_at_isi_end[phase].append(robot["hand_x"])
+            hand = np.array([robot["hand_x"], robot["hand_y"], robot["hand_z"]])
+            self.centering_distance[phase].append(float(np.linalg.norm(hand - self.optimum[phase])))
 
     def summary(self, master: Master) -> dict:
         user = master.outputs[self.user]
-        halves = {"first_half": self.hand_x_at_isi_end[1], "second_half": self.hand_x_at_isi_end[2]}
+        def halves(values):
+            return {"first_half": fmean(values[1]) if values[1] else None,
+                    "second_half": fmean(values[2]) if values[2] else None}
+
         return {
             "episode_return": self.episode_return,
             "targets_presented": user["reaching.targets_presented"],
             "targets_touched": user["reaching.targets_touched"],
             "mean_steps_to_touch": fmean(self.steps_to_touch) if self.steps_to_touch else None,
-            "hand_x_at_isi_end": {k: (fmean(v) if v else None) for k, v in halves.items()},
+            "hand_x_at_isi_end": halves(self.hand_x_at_isi_end),
+            "centering_distance": halves(self.centering_distance),
         }
+
+
+def optimal_centering(p_right: float) -> np.ndarray:
+    """The expected target position (su) when P(x = +9) = p_right: the study's optimal waiting place."""
+    return np.array([9.0 * (2.0 * p_right - 1.0), 9.0, 0.0])

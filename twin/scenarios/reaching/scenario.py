@@ -52,7 +52,7 @@ class ReachingScenario(Scenario):
         return super().safe_outputs(name)
 
     def metrics(self) -> ReachingMetrics:
-        return ReachingMetrics()
+        return ReachingMetrics(self.config.p_right)
 
     def summary_lines(self, s):
         halves = s.get("hand_x_at_isi_end", {})
@@ -61,7 +61,10 @@ class ReachingScenario(Scenario):
             return "n/a" if value is None else f"{value:+.2f} su"
 
         mean = s.get("mean_steps_to_touch")
+        second = s.get("centering_distance", {}).get("second_half")
+        distance = "n/a" if second is None else f"{second:.2f} su"
         return [f"  targets touched {s['targets_touched']} of {s['targets_presented']}, mean steps to touch "
                 f"{'n/a' if mean is None else f'{mean:.1f}'}, episode return {s['episode_return']:.3f}",
                 f"  hand x at the end of the ISI: first half {su(halves.get('first_half'))}, "
-                f"second half {su(halves.get('second_half'))}"]
+                f"second half {su(halves.get('second_half'))} (optimum {9 * (2 * self.config.p_right - 1):+.2f} su), "
+                f"distance to the optimal centering {distance}"]

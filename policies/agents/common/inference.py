@@ -1,0 +1,37 @@
+"""Deterministic inference of a trained agent, alone or batched across twins, with the same result.
+
+A matrix product's rounding depends on how many rows it multiplies, so a
+policy asked alone and in a batch of twins would answer a hair apart.
+Every forward pass here therefore multiplies exactly BATCH rows (padding
+the rest), on one thread: a twin's action is then the same bit for bit
+whether it is computed alone, in-process, or in a batch by the policy
+service.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+from gymnasium import spaces
+
+BATCH = 16
+
+
+@torch.no_grad()
+def act(model, observations: list[dict[str, np.ndarray]]) -> list[np.ndarray]:
+    """The deterministic actions of a Stable-Baselines3 model for each observation dict."""
+    torch.set_num_threads(1)
+    policy, actions = model.policy, []
+    for start in range(0, len(observations), BATCH):
+        chunk = observations[start:start + BATCH]
+        batch = {key: np.zeros((BATCH, *np.shape(value)), dtype=np.float32) for key, value in chunk[0].items()}
+        for row, obs in enumerate(chunk):
+            for key, value in obs.items():
+                batch[key][row] = value
+        tensors = {key: torch.as_tensor(value) for key, value in batch.items()}
+        out = policy._predict(tensors, deterministic=True).cpu().numpy()[:len(chunk)]
+        if isinstance(model.action_space, spaces.Box):
+            out = policy.unscale_action(out) if policy.squash_output else np.clip(
+                out, model.action_space.low, model.action_space.high)
+        actions += list(out)
+    return actions

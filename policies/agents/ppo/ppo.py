@@ -1,0 +1,145 @@
+"""Intent-aware PPO: Stable-Baselines3's PPO with the home-assistant study's mechanisms as options.
+
+- the policy and value take [s_t; embed(I_t)] (eqs. 3, 4; policies.agents.common.features) and honour the
+  observation's action mask (policies.agents.common.masking);
+- entropy_schedule: the entropy coefficient β̂_t of eq. (17), updated from the policy entropy HS_t of
+  eq. (15) before each update;
+- safe_policy: the KL penalty α_t · KL[π_θ ‖ π_safe] of eq. (8), α_t from the observation's kl_weight
+  (eq. 9, policies.agents.common.safety);
+- consistency_discount: γ_min of the consistency-modulated discount (policies.agents.common.discount).
+
+Everything else is PPO as Stable-Baselines3 implements it (Schulman et al. 2017).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch as th
+from gymnasium import spaces
+from stable_baselines3 import PPO
+from stable_baselines3.common.utils import explained_variance
+from torch.nn import functional as F
+
+from policies.agents.common.discount import ConsistencyRolloutBuffer
+from policies.agents.common.entropy import EntropySchedule
+from policies.agents.common.masking import MaskedPolicy
+from policies.agents.common.safety import SafePolicy
+
+
+class IntentPPO(PPO):
+    """env, policy_kwargs and the PPO hyperparameters as in Stable-Baselines3; the policy is MaskedPolicy.
+
+    entropy_schedule: eq. (17) in place of a constant ent_coef. safe_policy: π_safe for eq. (8).
+    consistency_discount: γ_min; needs the observation's "consistency" (a belief).
+    """
+
+    def __init__(self, policy=MaskedPolicy, env=None, entropy_schedule: EntropySchedule | None = None,
+                 safe_policy: SafePolicy | None = None, consistency_discount: float | None = None, **kwargs) -> None:
+        if consistency_discount is not None:
+            kwargs["rollout_buffer_class"] = ConsistencyRolloutBuffer
+            kwargs["rollout_buffer_kwargs"] = {"gamma_min": consistency_discount}
+        super().__init__(policy, env, **kwargs)
+        self.entropy_schedule = entropy_schedule
+        self.safe_policy = safe_policy
+        self.consistency_discount = consistency_discount
+
+    def _excluded_save_params(self) -> list[str]:
+        return [*super()._excluded_save_params(), "safe_policy"]  # saved on its own (see agents.common.store)
+
+    @th.no_grad()
+    def rollout_entropy(self) -> float:
+        """HS_t of eq. (15) over the states of the last rollout."""
+        entropies = []
+        for batch in self.rollout_buffer.get(self.batch_size):
+            entropy = self.policy.get_distribution(batch.observations).entropy()
+            entropies.append(entropy.mean().item())
+        return float(np.mean(entropies))
+
+    def train(self) -> None:
+        if self.entropy_schedule is not None:
+            entropy = self.rollout_entropy()
+            self.ent_coef = self.entropy_schedule.update(entropy)
+            self.logger.record("train/policy_entropy", entropy)
+        self.logger.record("train/ent_coef", self.ent_coef)
+        self._train()
+
+    def _train(self) -> None:
+        """Stable-Baselines3's PPO.train with the KL penalty of eq. (8) added to the loss."""
+        self.policy.set_training_mode(True)
+        self._update_learning_rate(self.policy.optimizer)
+        clip_range = self.clip_range(self._current_progress_remaining)
+        if self.clip_range_vf is not None:
+            clip_range_vf = self.clip_range_vf(self._current_progress_remaining)
+
+        entropy_losses, pg_losses, value_losses, kl_losses, clip_fractions = [], [], [], [], []
+        continue_training = True
+        for epoch in range(self.n_epochs):
+            approx_kl_divs = []
+            for rollout_data in self.rollout_buffer.get(self.batch_size):
+                actions = rollout_data.actions
+                if isinstance(self.action_space, spaces.Discrete):
+                    actions = rollout_data.actions.long().flatten()
+
+                values, log_prob, entropy = self.policy.evaluate_actions(rollout_data.observations, actions)
+                values = values.flatten()
+                advantages = rollout_data.advantages
+                if self.normalize_advantage and len(advantages) > 1:
+                    advantages = (advantages - advantages.mean()) / (advantages.std() + 1e-8)
+
+                ratio = th.exp(log_prob - rollout_data.old_log_prob)
+                policy_loss_1 = advantages * ratio
+                policy_loss_2 = advantages * th.clamp(ratio, 1 - clip_range, 1 + clip_range)
+                policy_loss = -th.min(policy_loss_1, policy_loss_2).mean()
+                pg_losses.append(policy_loss.item())
+                clip_fractions.append(th.mean((th.abs(ratio - 1) > clip_range).float()).item())
+
+                if self.clip_range_vf is None:
+                    values_pred = values
+                else:
+                    values_pred = rollout_data.old_values + th.clamp(values - rollout_data.old_values,
+                                                                     -clip_range_vf, clip_range_vf)
+                value_loss = F.mse_loss(rollout_data.returns, values_pred)
+                value_losses.append(value_loss.item())
+
+                entropy_loss = -th.mean(-log_prob) if entropy is None else -th.mean(entropy)
+                entropy_losses.append(entropy_loss.item())
+
+                loss = policy_loss + self.ent_coef * entropy_loss + self.vf_coef * value_loss
+                if self.safe_policy is not None:
+                    obs = rollout_data.observations
+                    kl = self.safe_policy.kl(self.policy.get_distribution(obs), obs["state"].float())
+                    kl_loss = (obs["kl_weight"].flatten() * kl).mean()  # eq. (8), α_t per sample
+                    kl_losses.append(kl_loss.item())
+                    loss = loss + kl_loss
+
+                with th.no_grad():
+                    log_ratio = log_prob - rollout_data.old_log_prob
+                    approx_kl_div = th.mean((th.exp(log_ratio) - 1) - log_ratio).cpu().numpy()
+                    approx_kl_divs.append(approx_kl_div)
+                if self.target_kl is not None and approx_kl_div > 1.5 * self.target_kl:
+                    continue_training = False
+                    break
+
+                self.policy.optimizer.zero_grad()
+                loss.backward()
+                th.nn.utils.clip_grad_norm_(self.policy.parameters(), self.max_grad_norm)
+                self.policy.optimizer.step()
+
+            self._n_updates += 1
+            if not continue_training:
+                break
+
+        explained_var = explained_variance(self.rollout_buffer.values.flatten(), self.rollout_buffer.returns.flatten())
+        self.logger.record("train/entropy_loss", np.mean(entropy_losses))
+        self.logger.record("train/policy_gradient_loss", np.mean(pg_losses))
+        self.logger.record("train/value_loss", np.mean(value_losses))
+        if kl_losses:
+            self.logger.record("train/safe_kl_loss", np.mean(kl_losses))
+        self.logger.record("train/approx_kl", np.mean(approx_kl_divs))
+        self.logger.record("train/clip_fraction", np.mean(clip_fractions))
+        self.logger.record("train/loss", loss.item())
+        self.logger.record("train/explained_variance", explained_var)
+        if hasattr(self.policy, "log_std"):
+            self.logger.record("train/std", th.exp(self.policy.log_std).mean().item())
+        self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
+        self.logger.record("train/clip_range", clip_range)

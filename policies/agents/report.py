@@ -1,0 +1,301 @@
+"""`twin report`: the runs behind docs/results.md — trained, evaluated and written up, from one command.
+
+    twin report [--plan full|quick] [--runs DIR] [--out docs/results.md] [--jobs 2]
+
+1. trains the plan's agents (a run already trained to its steps in DIR is kept, a shorter one is resumed);
+2. evaluates them in the co-simulation, with the scripted and random policies beside them on the same seeds:
+   reaching at p_right 0, 0.5 and 1 (hand x at the end of the ISI against the optimum 9·(2p − 1), distance
+   to the optimal centering position), home at each sparsity level (completion per task type), hallway
+   (events handled);
+3. fits the home belief over the five behaviour categories and plots its confusion matrix;
+4. writes the figures as PNGs beside the Markdown, and every number in DIR/report.json.
+
+The quick plan runs the same pipeline with tiny budgets, to check it end to end; its numbers mean nothing.
+"""
+
+from __future__ import annotations
+
+import json
+import multiprocessing
+import os
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+from tqdm import tqdm
+
+from policies.agents.common.store import AgentInfo, is_agent
+
+P_RIGHT = (0.0, 0.5, 1.0)
+SPARSITY = ("light", "moderate", "heavy")
+TASKS = ("navigation", "question", "delivery")
+# Training steps per second on one core of this machine, to schedule the longest runs first.
+STEPS_PER_SECOND = {("ppo", "reaching"): 500, ("sac", "reaching"): 100, ("ppo", "hallway"): 50, ("ppo", "home"): 11}
+
+
+@dataclass(frozen=True)
+class Run:
+    name: str
+    scenario: str
+    algo: str
+    intent: bool
+    steps: int
+
+
+@dataclass(frozen=True)
+class Plan:
+    runs: tuple[Run, ...]
+    episodes: int  # evaluation episodes per condition
+    belief_episodes: int  # FMU episodes to fit the category belief on (and the agents' beliefs)
+
+
+def _runs(reaching_ppo: int, reaching_sac: int, hallway: int, home: int) -> tuple[Run, ...]:
+    runs = []
+    for algo, steps in (("ppo", reaching_ppo), ("sac", reaching_sac)):
+        for intent in (True, False):
+            runs.append(Run(f"reaching-{algo}{'' if intent else '-no-intent'}", "reaching", algo, intent, steps))
+    runs.append(Run("hallway-ppo", "hallway", "ppo", True, hallway))
+    runs += [Run(f"home-ppo{'' if intent else '-no-intent'}", "home", "ppo", intent, home) for intent in (True, False)]
+    return tuple(runs)
+
+
+# Sized for about an hour and a half on two cores (each run's steps/s is in docs/results.md).
+PLANS = {"full": Plan(_runs(200_000, 80_000, 40_000, 20_000), episodes=3, belief_episodes=8),
+         "quick": Plan(_runs(600, 400, 200, 128), episodes=1, belief_episodes=1)}
+
+
+def _train(run: Run, folder: Path, belief_episodes: int, progress: bool) -> str:
+    from policies.agents.train import TrainOptions, resume, train
+
+    if is_agent(folder):
+        if AgentInfo.load(folder).steps < run.steps:
+            resume(folder, run.steps, progress=progress)
+    else:
+        train(TrainOptions(run.scenario, run.algo, run.intent, run.steps, seed=0, out=str(folder),
+                           belief_episodes=belief_episodes, eval_episodes=1, progress=progress))
+    return run.name
+
+
+def _evaluate(folder: Path, episodes: int, policy: str | None, overrides: dict[str, Any]) -> dict[str, Any]:
+    from policies.agents.evaluate import evaluate
+
+    return evaluate(folder, episodes, seed=2000, policy=policy, overrides=overrides, progress=False)["mean"]
+
+
+def _category_belief(out: Path, episodes: int) -> dict[str, Any]:
+    from policies.belief.fit import fit_belief, plot_confusion
+
+    belief = fit_belief("home", "category", episodes=episodes, held_out=max(1, episodes // 2), seed=0)
+    plot_confusion(belief, out)
+    return {key: value for key, value in belief.metrics.items() if key != "loss"} | {"names": list(belief.names)}
+
+
+def _parallel(jobs: int, calls: list[tuple[str, Callable, tuple]], desc: str) -> dict[str, Any]:
+    """Runs (key, function, args) calls, `jobs` at a time in worker processes; returns key -> result."""
+    results: dict[str, Any] = {}
+    if jobs == 1:
+        for key, function, args in tqdm(calls, desc=desc, unit="job"):
+            results[key] = function(*args)
+        return results
+    with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
+        futures = {pool.submit(function, *args): key for key, function, args in calls}
+        for future in tqdm(as_completed(futures), total=len(futures), desc=desc, unit="job"):
+            results[futures[future]] = future.result()
+    return results
+
+
+def report(plan_name: str = "full", runs_dir: Path = Path("runs"), out: Path = Path("docs/results.md"),
+           jobs: int = 2) -> Path:
+    plan = PLANS[plan_name]
+    runs_dir, out = Path(runs_dir), Path(out)
+    runs_dir.mkdir(parents=True, exist_ok=True)
+    figures = out.with_suffix("")  # docs/results/ beside docs/results.md
+    figures.mkdir(parents=True, exist_ok=True)
+    folders = {run.name: runs_dir / run.name for run in plan.runs}
+
+    # Longest first, so the workers finish together.
+    order = sorted(plan.runs, key=lambda r: -r.steps / STEPS_PER_SECOND[r.algo, r.scenario])
+    _parallel(jobs, [(r.name, _train, (r, folders[r.name], plan.belief_episodes, jobs == 1)) for r in order],
+              "training")
+
+    calls: list[tuple[str, Callable, tuple]] = [
+        ("category", _category_belief, (figures / "home-category-confusion.png", plan.belief_episodes))]
+    for run in plan.runs:
+        baselines = (None, "scripted", "random") if run.intent and run.algo == "ppo" else (None,)
+        for policy in baselines:
+            who = run.name if policy is None else policy
+            if run.scenario == "reaching":
+                for p in P_RIGHT:
+                    calls.append((f"reaching|{who}|{p}", _evaluate, (folders[run.name], plan.episodes, policy,
+                                                                     {"p_right": p})))
+            elif run.scenario == "home":
+                for level in SPARSITY:
+                    calls.append((f"home|{who}|{level}", _evaluate, (folders[run.name], plan.episodes, policy,
+                                                                     {"sparsity": level})))
+            else:
+                calls.append((f"hallway|{who}|", _evaluate, (folders[run.name], plan.episodes, policy, {})))
+    evaluated = _parallel(jobs, calls, "evaluating")
+
+    results: dict[str, Any] = {"plan": plan_name, "episodes": plan.episodes, "cpus": os.cpu_count(),
+                               "runs": {}, "category_belief": evaluated.pop("category")}
+    for run in plan.runs:
+        info = AgentInfo.load(folders[run.name])
+        entry = {**asdict(run), "trained_steps": info.steps, "wall_time_s": info.wall_time_s,
+                 "steps_per_second": info.steps / info.wall_time_s if info.wall_time_s else None}
+        if run.intent:
+            from policies.belief.model import IntentBelief
+
+            metrics = IntentBelief.load(folders[run.name] / "belief.pt").metrics
+            entry["belief_accuracy"], entry["prior_accuracy"] = metrics["belief_accuracy"], metrics["prior_accuracy"]
+        results["runs"][run.name] = entry
+    for key, mean in evaluated.items():
+        scenario, who, condition = key.split("|")
+        results.setdefault(scenario, {}).setdefault(who, {})[condition] = mean
+    (runs_dir / "report.json").write_text(json.dumps(results, indent=2) + "\n")
+    write_markdown(results, folders, out, figures)
+    return out
+
+
+# --- the write-up -------------------------------------------------------------------------------------------
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_learning_curves(folders: dict[str, Path], scenario: str, path: Path) -> None:
+    from policies.agents.train import episodes
+
+    plt = _plt()
+    figure, axes = plt.subplots(figsize=(7, 4))
+    for name, folder in folders.items():
+        if not name.startswith(scenario):
+            continue
+        steps, returns = episodes(folder)
+        if len(returns):
+            window = max(1, len(returns) // 10)
+            smooth = np.convolve(returns, np.ones(window) / window, mode="valid")
+            axes.plot(steps[window - 1:], smooth, label=f"{name} (moving average of {window})")
+    axes.set_xlabel("training steps")
+    axes.set_ylabel("episode return")
+    axes.set_title(f"{scenario}: learning curves")
+    if axes.lines:
+        axes.legend(fontsize=8)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def plot_centering(reaching: dict[str, dict], path: Path) -> None:
+    plt = _plt()
+    figure, axes = plt.subplots(figsize=(6, 4.5))
+    p = np.array(P_RIGHT)
+    axes.plot(p, 9 * (2 * p - 1), "k--", label="optimal 9(2p − 1)")
+    for who, by_p in reaching.items():
+        x = [by_p[str(q)]["hand_x_at_isi_end"]["second_half"] for q in P_RIGHT]
+        axes.plot(p, [np.nan if v is None else v for v in x], "o-", label=who)
+    axes.set_xlabel("p_right (second half)")
+    axes.set_ylabel("hand x at the end of the ISI (su)")
+    axes.set_title("reaching: anticipatory centering")
+    axes.legend(fontsize=8)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def plot_completion(home: dict[str, dict], path: Path) -> None:
+    plt = _plt()
+    figure, panels = plt.subplots(1, len(TASKS), figsize=(11, 3.8), sharey=True)
+    width = 0.8 / max(1, len(home))
+    for i, (who, by_level) in enumerate(home.items()):
+        for panel, task in zip(panels, TASKS):
+            rates = [by_level[level]["completion_rate"].get(task) for level in SPARSITY]
+            panel.bar(np.arange(len(SPARSITY)) + i * width, [0 if r is None else r for r in rates], width, label=who)
+    for panel, task in zip(panels, TASKS):
+        panel.set_xticks(np.arange(len(SPARSITY)) + 0.4 - width / 2, SPARSITY)
+        panel.set_title(task)
+    panels[0].set_ylabel("completed / requested")
+    panels[-1].legend(fontsize=8)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def _f(value, digits: int = 2) -> str:
+    return "n/a" if value is None else f"{value:.{digits}f}"
+
+
+def write_markdown(results: dict[str, Any], folders: dict[str, Path], out: Path, figures: Path) -> None:
+    rel = lambda p: Path(os.path.relpath(p, out.parent)).as_posix()  # noqa: E731
+    lines = ["# Results", "",
+             f"Produced by `twin report --plan {results['plan']}` on this {results['cpus']}-core machine (no GPU); "
+             f"every number is in `runs/report.json`. Evaluations are `twin eval`-style runs of the real "
+             f"co-simulation on seeds 2000–{1999 + results['episodes']} ({results['episodes']} episodes per "
+             f"condition), deterministic policies; the scripted and random policies run on the same seeds.", "",
+             "## Runs", "",
+             "| run | scenario | algorithm | intent | steps | wall time | steps/s | belief accuracy (prior) |",
+             "|---|---|---|---|---:|---:|---:|---|"]
+    for name, run in results["runs"].items():
+        belief = (f"{run['belief_accuracy']:.3f} ({run['prior_accuracy']:.3f})" if run.get("belief_accuracy") is not None
+                  else "—")
+        lines.append(f"| {name} | {run['scenario']} | {run['algo'].upper()} | {'yes' if run['intent'] else 'no'} | "
+                     f"{run['trained_steps']} | {run['wall_time_s'] / 60:.1f} min | {_f(run['steps_per_second'], 0)} | "
+                     f"{belief} |")
+    lines += ["", "## Learning curves", ""]
+    for scenario in ("reaching", "hallway", "home"):
+        path = figures / f"{scenario}-learning-curves.png"
+        plot_learning_curves(folders, scenario, path)
+        lines.append(f"![{scenario} learning curves]({rel(path)})")
+    if "reaching" in results:
+        path = figures / "reaching-centering.png"
+        plot_centering(results["reaching"], path)
+        lines += ["", "## Reaching: anticipatory centering", "",
+                  "Hand x at the end of the inter-stimulus interval in the episode's second half, where "
+                  "P(x = +9) = p_right, against the optimum 9·(2p − 1) su, and the mean Euclidean distance "
+                  "from the hand to the optimal centering position (9·(2p − 1), 9, 0) su.", "",
+                  "| policy | " + " | ".join(f"x at p={p} (opt {9 * (2 * p - 1):+.0f})" for p in P_RIGHT) + " | "
+                  + " | ".join(f"distance p={p}" for p in P_RIGHT) + " | targets touched (p=0.5) |",
+                  "|---|" + "---:|" * (2 * len(P_RIGHT) + 1)]
+        for who, by_p in results["reaching"].items():
+            xs = [_f(by_p[str(p)]["hand_x_at_isi_end"]["second_half"]) for p in P_RIGHT]
+            ds = [_f(by_p[str(p)]["centering_distance"]["second_half"]) for p in P_RIGHT]
+            half = by_p["0.5"]
+            lines.append(f"| {who} | " + " | ".join(xs + ds)
+                         + f" | {_f(half['targets_touched'], 1)} of {_f(half['targets_presented'], 1)} |")
+        lines += ["", f"![reaching centering]({rel(path)})"]
+    if "home" in results:
+        path = figures / "home-completion.png"
+        plot_completion(results["home"], path)
+        lines += ["", "## Home assistant: completion per task type and sparsity level", "",
+                  "Completed / requested tasks summed over the episodes; the agents were trained at moderate "
+                  "sparsity.", "",
+                  "| policy | sparsity | " + " | ".join(TASKS) + " | return |", "|---|---|" + "---:|" * 4]
+        for who, by_level in results["home"].items():
+            for level in SPARSITY:
+                m = by_level[level]
+                lines.append(f"| {who} | {level} | " + " | ".join(_f(m["completion_rate"].get(t)) for t in TASKS)
+                             + f" | {_f(m['episode_return'], 1)} |")
+        lines += ["", f"![home completion]({rel(path)})"]
+    if "hallway" in results:
+        lines += ["", "## Hallway", "", "| policy | block | guide | greet | collisions | time to goal (s) | return |",
+                  "|---|---:|---:|---:|---:|---:|---:|"]
+        for who, by in results["hallway"].items():
+            m = by[""]
+            handled = [f"{_f(m['events_handled'][e], 2)}/{_f(m['events_presented'][e], 2)}"
+                       for e in ("block", "guide", "greet")]
+            lines.append(f"| {who} | " + " | ".join(handled)
+                         + f" | {_f(m['collisions'], 2)} | {_f(m['time_to_goal_s'], 1)} | {_f(m['episode_return'], 2)} |")
+    category = results["category_belief"]
+    lines += ["", "## Intent recognition: the five behaviour categories", "",
+              f"The home belief over {', '.join(category['names'])}, fitted on {category['train_episodes']} FMU "
+              f"episodes and scored on {category['held_out_episodes']} held-out ones: belief accuracy "
+              f"{category['belief_accuracy']:.3f}, likelihood network alone {category['network_accuracy']:.3f}, "
+              f"prior (always '{category['prior_guess']}') {category['prior_accuracy']:.3f}.", "",
+              f"![category confusion]({rel(figures / 'home-category-confusion.png')})", ""]
+    out.write_text("\n".join(lines))

@@ -1,0 +1,219 @@
+"""`twin policy serve DIR`: one trained agent answering any number of twins over Zenoh.
+
+Protocol (JSON, like the participant protocol, docs/protocol.md):
+
+    twin/policy/<name>/act     query: a twin's observations since its last query, and a decision to make
+    twin/policy/<name>/alive   liveliness token of the service
+
+    act     client (an id unique to one run), seed (the run's seed), tick,
+            observations (the observation vectors of every tick since the last query, oldest first)
+    action  action (the agent's action, a list), tick
+
+The service keeps one context (belief, deviation signal) per client; a
+client it does not know yet (a new run, or one that was running when the
+service restarted) gets a fresh one. Queries that arrive together for the
+same tick are answered with one batched forward pass (policies.agents.
+common.inference keeps that bit-identical to answering each alone).
+
+On the twin's side, ServedPolicy sends the queries; when the service does
+not answer within the step timeout, the robot gets the task's safe action
+(zero torque, stop, wait), a warning says so, and the misses are counted
+(`policy_service_misses` in the run summary) until the service answers again.
+"""
+
+from __future__ import annotations
+
+import logging
+import queue
+import threading
+import time
+import uuid
+from collections import deque
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+import zenoh
+
+from policies.agents.common.env import make_context
+from policies.agents.common.inference import BATCH, act
+from policies.agents.common.store import AgentInfo, load_model
+from policies.agents.tasks.core import task_for
+from policies.core import Observation, Policy
+from twin.errors import TwinError
+from twin.scenarios import scenario_class
+from twin.transport import protocol
+from twin.transport.session import POLICY_SERVICE_ENDPOINT as DEFAULT_ENDPOINT, open_session
+
+log = logging.getLogger(__name__)
+MAX_PENDING = 1000  # observations a client keeps for the service while it is away
+
+
+def act_key(name: str) -> str:
+    return f"twin/policy/{name}/act"
+
+
+def alive_key(name: str) -> str:
+    return f"twin/policy/{name}/alive"
+
+
+class PolicyServer:
+    """folder: the trained agent. name: the service's name in keys. listen: its Zenoh endpoint.
+    window: seconds to wait, after a query, for other twins' queries of the same tick."""
+
+    def __init__(self, folder: Path, name: str | None = None, listen: str = DEFAULT_ENDPOINT,
+                 window: float = 0.002) -> None:
+        torch.set_num_threads(1)
+        self.folder = Path(folder)
+        self.info = AgentInfo.load(self.folder)
+        self.name = name or self.folder.name
+        self.config = scenario_class(self.info.scenario).configure(self.folder / "config.toml")
+        self.model = load_model(self.folder, self.info)
+        self.window = window
+        self.contexts: dict[str, Any] = {}
+        self.served = self.batches = self.rejected = 0
+        self._queries: queue.Queue = queue.Queue()
+        self.session = open_session(listen=[listen])
+        self.endpoint = listen
+        self._queryable = self.session.declare_queryable(act_key(self.name), self._queries.put)
+        self._token = self.session.liveliness().declare_token(alive_key(self.name))
+
+    def _context(self, client: str, seed: int):
+        context = self.contexts.get(client)
+        if context is None:
+            belief = self.folder / "belief.pt" if self.info.intent else None
+            context = make_context(self.info.scenario, self.config, belief, self.info.kl_weight, self.info.masking)
+            context.reset(seed)
+            self.contexts[client] = context
+            log.info("policy service %s: new twin %s", self.name, client)
+        return context
+
+    def serve(self, stop: threading.Event | None = None, until: float | None = None) -> None:
+        """Answers queries until `stop` is set or `until` (a time.monotonic()) passes."""
+        stop = stop or threading.Event()
+        while not stop.is_set() and (until is None or time.monotonic() < until):
+            try:
+                first = self._queries.get(timeout=0.1)
+            except queue.Empty:
+                continue
+            batch, deadline = [first], time.monotonic() + self.window
+            while len(batch) < BATCH and (left := deadline - time.monotonic()) > 0:
+                try:
+                    batch.append(self._queries.get(timeout=left))
+                except queue.Empty:
+                    break
+            self._answer(batch)
+
+    def _answer(self, queries) -> None:
+        by_tick: dict[int, list] = {}
+        for query in queries:
+            try:
+                message = protocol.decode(query.payload.to_bytes() if query.payload else None, "act")
+                client, seed, tick = str(message["client"]), int(message["seed"]), int(message["tick"])
+                vectors = [np.asarray(v, dtype=np.float64) for v in message["observations"]]
+                if not vectors:
+                    raise protocol.ProtocolError("an act message needs at least one observation")
+            except (protocol.ProtocolError, KeyError, TypeError, ValueError) as error:
+                self.rejected += 1
+                log.warning("policy service %s: rejected a query: %s", self.name, error)
+                query.reply_err(protocol.encode("error", message=str(error)))
+                query.drop()
+                continue
+            by_tick.setdefault(tick, []).append((query, client, seed, vectors))
+        for tick, group in by_tick.items():
+            observations = []
+            for query, client, seed, vectors in group:
+                context = self._context(client, seed)
+                for vector in vectors:
+                    context.observe(Observation(tick, vector, np.zeros(0), np.zeros(0)))
+                observations.append(context.observation())
+            actions = act(self.model, observations)
+            self.batches += 1
+            for (query, *_), action in zip(group, actions):
+                query.reply(query.key_expr, protocol.encode("action", tick=tick, action=np.ravel(action).tolist()),
+                            encoding=protocol.ENCODING)
+                query.drop()
+                self.served += 1
+
+    def close(self) -> None:
+        self._token.undeclare()
+        self._queryable.undeclare()
+        self.session.close()
+
+
+class ServedPolicy(Policy):
+    """The twin's end of a policy service. name, endpoint: where the service is. scenario, config: the run.
+    timeout: seconds to wait for an answer before the safe action applies. connect_timeout: seconds to wait
+    for the service at the start of a run."""
+
+    def __init__(self, name: str, endpoint: str, scenario: str, config, timeout: float = 1.0,
+                 connect_timeout: float = 60.0) -> None:
+        self.name, self.endpoint, self.timeout, self.connect_timeout = name, endpoint, timeout, connect_timeout
+        self.task = task_for(scenario, config)
+        self.session = open_session(connect=[endpoint])
+        self.client = uuid.uuid4().hex
+        self.misses = self.dropped = 0
+        self._away = False
+        self._pending: deque = deque(maxlen=MAX_PENDING)
+        self._seed = 0
+        # Presence from the service's liveliness token: while it is gone the safe action applies at once,
+        # instead of after a timeout on every tick.
+        self._present = threading.Event()
+        self._liveliness = self.session.liveliness().declare_subscriber(
+            alive_key(name), lambda sample: (self._present.set if sample.kind == zenoh.SampleKind.PUT
+                                             else self._present.clear)(), history=True)
+
+    def reset(self, seed: int) -> None:
+        self._seed = seed
+        self._pending.clear()
+        if not self._present.wait(self.connect_timeout):
+            raise TwinError(f"no policy service '{self.name}' at {self.endpoint} within {self.connect_timeout:g} s "
+                            f"(start it with twin policy serve DIR --name {self.name})")
+
+    def observe(self, observation: Observation) -> None:
+        if len(self._pending) == MAX_PENDING:
+            self.dropped += 1
+        self._pending.append([float(x) for x in np.ravel(observation.vector)])
+
+    def act(self, observation: Observation):
+        action = self._ask(observation.tick)
+        if action is None:
+            self.misses += 1
+            if not self._away:
+                self._away = True
+                log.warning("policy service '%s' at %s is not answering (tick %d): the robot gets the safe "
+                            "action until it is back", self.name, self.endpoint, observation.tick)
+            return self.task.decision(self.task.safe_action)
+        if self._away:
+            self._away = False
+            log.warning("policy service '%s' answers again (tick %d)", self.name, observation.tick)
+        return self.task.decision(np.asarray(action))
+
+    def _ask(self, tick: int):
+        if not self._present.is_set():
+            return None
+        payload = protocol.encode("act", client=self.client, seed=self._seed, tick=tick,
+                                  observations=list(self._pending))
+        try:
+            replies = self.session.get(act_key(self.name), payload=payload, encoding=protocol.ENCODING,
+                                       timeout=self.timeout)
+            for reply in replies:
+                if reply.ok is None:
+                    text = reply.err.payload.to_bytes().decode("utf-8", "replace")
+                    if text == "Timeout":
+                        return None
+                    raise TwinError(f"policy service '{self.name}' refused tick {tick}: {text}")
+                message = protocol.decode(reply.ok.payload.to_bytes(), "action")
+                self._pending.clear()
+                return message["action"]
+        except zenoh.ZError:
+            return None
+        return None  # no service there at all
+
+    def report(self) -> dict[str, Any]:
+        return {"service_misses": self.misses, "service_observations_dropped": self.dropped}
+
+    def close(self) -> None:
+        self._liveliness.undeclare()
+        self.session.close()

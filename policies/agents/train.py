@@ -1,0 +1,296 @@
+"""`twin train`: an intent-aware agent learns a scenario in K co-simulation environments.
+
+The folder it writes is described in policies.agents.common.store. With an
+intent belief the agent sees [s; embed(I)]; `--no-intent` trains the same
+agent on s alone. Before learning, the belief is fitted on FMU logs (unless
+one is given) and, with --safe-kl, π_safe is cloned from the scripted
+policy's demonstrations.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback, EvalCallback
+from stable_baselines3.common.monitor import Monitor
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+from tqdm import tqdm
+
+from policies.agents.common.entropy import EntropySchedule, default_target
+from policies.agents.common.env import AgentEnv
+from policies.agents.common.features import IntentFeatures
+from policies.agents.common.safety import fit_safe_policy
+from policies.agents.common.store import AgentInfo, algorithm, is_agent, load_model, save_safe_policy
+from policies.agents.tasks.core import task_for
+from twin import config as configuration
+from twin.errors import TwinError
+from twin.scenarios import scenario_class
+
+
+@dataclass
+class TrainOptions:
+    """What `twin train` was asked for."""
+
+    scenario: str
+    algo: str = "ppo"
+    intent: bool = True
+    steps: int = 100_000
+    seed: int = 0
+    out: str | None = None
+    envs: int = 1
+    config: str | None = None
+    belief: str | None = None  # a belief model to use instead of fitting one
+    belief_episodes: int = 8
+    safe_kl: float | None = None  # λ_δ of eq. (9); None: no KL penalty
+    demo_episodes: int = 4
+    masking: bool = True
+    entropy_schedule: bool = True  # PPO: eq. (17)
+    consistency_discount: float | None = 0.9  # PPO with a belief: γ_min; None: constant γ
+    eval_every: int = 0  # steps between evaluations (0: ten in the run)
+    eval_episodes: int = 2
+    checkpoint_every: int = 0  # steps between checkpoints (0: five in the run)
+    progress: bool = True
+
+
+class ProgressBar(BaseCallback):
+    """A progress bar over the run's steps with the mean return of the last episodes and steps per second."""
+
+    def __init__(self, total: int, done: int = 0) -> None:
+        super().__init__()
+        self.total, self.done = total, done
+
+    def _on_training_start(self) -> None:
+        self.bar = tqdm(total=self.total, initial=self.done, unit="step", desc="training", dynamic_ncols=True)
+        self._started, self._start_steps = time.perf_counter(), self.num_timesteps
+
+    def _on_step(self) -> bool:
+        self.bar.update(self.training_env.num_envs)
+        if self.n_calls % 20 == 0:
+            episodes = self.model.ep_info_buffer
+            rate = (self.num_timesteps - self._start_steps) / max(time.perf_counter() - self._started, 1e-9)
+            postfix = {"steps/s": f"{rate:.0f}"}
+            if episodes:
+                postfix["mean return"] = f"{np.mean([e['r'] for e in episodes]):.2f}"
+            self.bar.set_postfix(postfix, refresh=False)
+        return True
+
+    def _on_training_end(self) -> None:
+        self.bar.close()
+
+
+def _env_factory(options: TrainOptions, config, belief: Path | None, rank: int, monitor: Path | None):
+    def make():
+        torch.set_num_threads(1)
+        env = AgentEnv(options.scenario, config, belief, options.safe_kl, options.masking)
+        env.reset(seed=options.seed + 1000 * rank)
+        return Monitor(env, str(monitor / f"env{rank}") if monitor else None)
+    return make
+
+
+def vector_env(options: TrainOptions, config, belief: Path | None, monitor: Path | None, count: int):
+    factories = [_env_factory(options, config, belief, rank, monitor) for rank in range(count)]
+    return SubprocVecEnv(factories, start_method="spawn") if count > 1 else DummyVecEnv(factories)
+
+
+def demonstrations(scenario: str, config, episodes: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """(state, action) pairs of the scripted policy's steps that drew no negative feedback."""
+    from policies.service import scripted_for
+
+    env = AgentEnv(scenario, config, masking=False)
+    scripted = scripted_for(scenario, env.inner.controller)
+    states, actions = [], []
+    try:
+        for episode in tqdm(range(episodes), desc="demonstrations", unit="episode", leave=False):
+            run_seed = seed + 50_000 + episode
+            scripted.reset(run_seed)
+            obs, _ = env.reset(options={"run_seed": run_seed})
+            done = False
+            while not done:
+                action = env.task.action_of(scripted.act(env.inner.last_observation))
+                state = obs["state"]
+                obs, reward, terminated, truncated, info = env.step(action)
+                if env.task.safe(reward, info):
+                    states.append(state)
+                    actions.append(action)
+                done = terminated or truncated
+    finally:
+        env.close()
+    if not states:
+        raise TwinError("the scripted demonstrations had no safe step to clone")
+    return np.array(states), np.array(actions)
+
+
+def hyperparameters(options: TrainOptions, task, steps: int) -> dict[str, Any]:
+    """The studies' defaults, with the rollout no longer than the run (so a short run still learns)."""
+    params = json.loads(json.dumps(task.defaults[options.algo]))
+    params["policy_kwargs"] = {**params.get("policy_kwargs", {})}
+    if options.algo == "ppo":
+        per_env = max(32, min(params["n_steps"] // options.envs, steps // options.envs))
+        params["n_steps"] = per_env
+        params["batch_size"] = min(params["batch_size"], per_env * options.envs)
+    else:
+        params["learning_starts"] = min(params["learning_starts"], max(steps // 10, 1))
+    return params
+
+
+def _check(options: TrainOptions, task) -> Path:
+    if options.algo not in task.algorithms:
+        kind = "discrete" if task.mask_size else "continuous"
+        raise TwinError(f"--algo {options.algo} does not fit the {options.scenario} scenario's {kind} actions "
+                        f"(use {' or '.join(task.algorithms)})")
+    if options.safe_kl is not None and options.algo != "ppo":
+        raise TwinError("--safe-kl is a PPO mechanism (eq. 8); SAC regulates its policy by its entropy")
+    out = Path(options.out or f"runs/{options.scenario}-{options.algo}{'' if options.intent else '-no-intent'}")
+    if out.exists() and any(out.iterdir()):
+        raise TwinError(f"{out} exists and is not empty; pick another --out, or continue it with --resume {out}")
+    return out
+
+
+def train(options: TrainOptions) -> Path:
+    """Trains from scratch into options.out (or runs/SCENARIO-ALGO[-no-intent]); returns the folder."""
+    cls = scenario_class(options.scenario)
+    config = cls.configure(options.config, seed=options.seed)
+    task = task_for(options.scenario, config)
+    out = _check(options, task)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "config.toml").write_text(configuration.dump(config, cls.name, cls.title))
+    belief = None
+    if options.intent:
+        belief = out / "belief.pt"
+        if options.belief:
+            from policies.belief.model import IntentBelief
+
+            IntentBelief.load(options.belief)  # a clear error now rather than in every environment
+            shutil.copyfile(options.belief, belief)
+        else:
+            from policies.belief.fit import fit_belief
+
+            fit_belief(options.scenario, episodes=options.belief_episodes, held_out=2, seed=options.seed).save(belief)
+    safe = None
+    if options.safe_kl is not None:
+        states, actions = demonstrations(options.scenario, config, options.demo_episodes, options.seed)
+        safe = fit_safe_policy(states, actions, task.action_space, seed=options.seed)
+        save_safe_policy(safe, out)
+    params = hyperparameters(options, task, options.steps)
+    info = AgentInfo(options.scenario, options.algo, options.intent, options.seed, options.envs, options.steps,
+                     kl_weight=options.safe_kl, masking=options.masking,
+                     entropy_schedule=options.algo == "ppo" and options.entropy_schedule,
+                     consistency_discount=options.consistency_discount if options.algo == "ppo" and options.intent
+                     else None, hyperparameters=params)
+    torch.set_num_threads(1)
+    env = vector_env(options, config, belief, out / "monitor", options.envs)
+    try:
+        kwargs = dict(params, seed=options.seed, device="cpu", tensorboard_log=str(out / "tb"), verbose=0)
+        kwargs["policy_kwargs"] = {**params["policy_kwargs"], "features_extractor_class": IntentFeatures}
+        if options.algo == "ppo":
+            schedule = EntropySchedule(default_target(task.action_space)) if info.entropy_schedule else None
+            model = algorithm("ppo")(env=env, entropy_schedule=schedule, safe_policy=safe,
+                                     consistency_discount=info.consistency_discount, **kwargs)
+        else:
+            model = algorithm("sac")(env=env, **kwargs)
+        _learn(model, info, options, config, belief, out, options.steps)
+    finally:
+        env.close()
+    return out
+
+
+def resume(folder: Path, steps: int | None = None, progress: bool = True) -> Path:
+    """Continues the agent in `folder` up to `steps` in all (default: the steps it was started for)."""
+    folder = Path(folder)
+    if not is_agent(folder):
+        raise TwinError(f"{folder} is not a trained agent (no agent.json)")
+    info = AgentInfo.load(folder)
+    target = steps or info.target_steps
+    if target <= info.steps:
+        raise TwinError(f"{folder} has trained {info.steps} steps already; ask for more with --steps")
+    cls = scenario_class(info.scenario)
+    config = cls.configure(folder / "config.toml")
+    options = TrainOptions(info.scenario, info.algo, info.intent, target, info.seed, str(folder), info.envs,
+                           safe_kl=info.kl_weight, masking=info.masking, progress=progress)
+    belief = folder / "belief.pt" if info.intent else None
+    torch.set_num_threads(1)
+    env = vector_env(options, config, belief, folder / "monitor" / f"resume{info.steps}", info.envs)
+    try:
+        model = load_model(folder, info, env)
+        model.tensorboard_log = str(folder / "tb")
+        info.target_steps = target
+        _learn(model, info, options, config, belief, folder, target - model.num_timesteps, resumed=True)
+    finally:
+        env.close()
+    return folder
+
+
+def _learn(model, info: AgentInfo, options: TrainOptions, config, belief, out: Path, steps: int,
+           resumed: bool = False) -> None:
+    every = max(1, options.eval_every or info.target_steps // 10)
+    checkpoints = max(1, options.checkpoint_every or info.target_steps // 5)
+    (out / "eval").mkdir(exist_ok=True)
+    eval_env = vector_env(TrainOptions(**{**asdict(options), "seed": options.seed + 99}), config, belief, None, 1)
+    callbacks = [
+        EvalCallback(eval_env, n_eval_episodes=options.eval_episodes, eval_freq=max(1, every // info.envs),
+                     log_path=str(out / "eval"), deterministic=True, verbose=0),
+        CheckpointCallback(max(1, checkpoints // info.envs), str(out / "checkpoints"), name_prefix="model"),
+    ]
+    if options.progress:
+        callbacks.append(ProgressBar(info.target_steps, model.num_timesteps))
+    started = time.perf_counter()
+    try:
+        model.learn(steps, callback=callbacks, reset_num_timesteps=not resumed, tb_log_name="run")
+    finally:
+        eval_env.close()
+        info.wall_time_s += time.perf_counter() - started
+        info.steps = int(model.num_timesteps)
+        model.save(out / "model.zip")
+        info.save(out)
+        plot_learning_curve(out)
+
+
+def episodes(folder: Path) -> tuple[np.ndarray, np.ndarray]:
+    """(steps at the end of each episode, its return) from the Monitor files, in the order they ended."""
+    rows = []
+    for path in sorted((Path(folder) / "monitor").rglob("*.monitor.csv")):
+        lines = path.read_text().splitlines()  # a JSON comment with t_start, the header r,l,t, the episodes
+        start = json.loads(lines[0].lstrip("#"))["t_start"]
+        for line in lines[2:]:
+            r, length, t = (float(x) for x in line.split(",")[:3])
+            rows.append((r, length, start + t))
+    rows.sort(key=lambda row: row[2])  # by the wall-clock time they ended
+    if not rows:
+        return np.zeros(0), np.zeros(0)
+    returns, lengths = np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
+    return np.cumsum(lengths), returns
+
+
+def plot_learning_curve(folder: Path, path: Path | None = None) -> Path:
+    """Episode returns against training steps, with a moving average, as a PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    folder = Path(folder)
+    info = AgentInfo.load(folder)
+    steps, returns = episodes(folder)
+    figure, axes = plt.subplots(figsize=(7, 4))
+    if len(returns):
+        axes.plot(steps, returns, ".", alpha=0.3, label="episode return")
+        window = max(1, len(returns) // 10)
+        smooth = np.convolve(returns, np.ones(window) / window, mode="valid")
+        axes.plot(steps[window - 1:], smooth, label=f"moving average ({window})")
+        axes.legend()
+    axes.set_xlabel("training steps")
+    axes.set_ylabel("return")
+    axes.set_title(f"{info.scenario} {info.algo.upper()}{'' if info.intent else ' (no intent)'}: "
+                   f"{info.steps} steps, {info.wall_time_s / 60:.1f} min")
+    figure.tight_layout()
+    path = path or folder / "learning_curve.png"
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+    return path

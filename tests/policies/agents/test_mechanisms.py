@@ -1,0 +1,251 @@
+"""The study's mechanisms, each against its formula: eq. 17, eqs. 7-9, masking, the consistency discount,
+the intent embedding, and inference that answers the same alone or batched."""
+
+import math
+
+import gymnasium
+import numpy as np
+import pytest
+import torch
+from stable_baselines3.common.buffers import DictRolloutBuffer
+
+from policies.agents.common.discount import ConsistencyRolloutBuffer, gae, modulated_discount
+from policies.agents.common.entropy import EntropySchedule, default_target, entropy_coefficient
+from policies.agents.common.features import IntentFeatures
+from policies.agents.common.inference import BATCH, act
+from policies.agents.common.safety import DeviationSignal, SafePolicy, capped, deviation_score, fit_safe_policy
+
+Box = gymnasium.spaces.Box
+
+
+# --- eq. (17): adaptive entropy coefficient ---------------------------------------------------------------
+
+def test_entropy_coefficient_is_eq_17():
+    for smoothed, target, chi in [(1.0, 0.5, 5.0), (0.2, 0.5, 5.0), (0.5, 0.5, 2.0), (3.0, 1.0, 0.5)]:
+        expected = min(max(0.05 / (1 + math.exp(chi * (smoothed - target))), 1e-4), 0.05)
+        assert entropy_coefficient(smoothed, target, chi, 1e-4, 0.05) == pytest.approx(expected, rel=1e-12)
+    assert entropy_coefficient(0.5, 0.5, 5.0, 1e-4, 0.05) == pytest.approx(0.025)  # at the target: half of max
+
+
+def test_entropy_coefficient_falls_above_the_target_and_stays_within_its_bounds():
+    values = [entropy_coefficient(h, 1.0, 5.0, 1e-3, 0.05) for h in np.linspace(-2, 10, 50)]
+    assert all(a >= b for a, b in zip(values, values[1:]))
+    assert values[0] == pytest.approx(0.05, rel=1e-3) and values[-1] == 1e-3  # clipped to beta_min
+    assert entropy_coefficient(1e6, 0.0, 5.0, 1e-3, 0.05) == 1e-3  # no overflow far above the target
+
+
+def test_entropy_schedule_smooths_the_rollout_entropy():
+    schedule = EntropySchedule(target=1.0, smoothing=0.5)
+    schedule.update(2.0)
+    assert schedule.smoothed == 2.0
+    beta = schedule.update(0.0)
+    assert schedule.smoothed == 1.0 and beta == pytest.approx(schedule.high / 2)
+
+
+def test_default_entropy_target_is_half_the_largest_discrete_entropy():
+    assert default_target(gymnasium.spaces.Discrete(21)) == pytest.approx(0.5 * math.log(21))
+    assert default_target(gymnasium.spaces.MultiDiscrete([7, 5])) == pytest.approx(0.5 * math.log(35))
+
+
+# --- eqs. (7)-(9): deviation signal and KL penalty --------------------------------------------------------
+
+def test_deviation_score_is_the_sigmoid_of_eq_7():
+    w, x = np.array([1.0, -2.0, 0.5]), np.array([0.3, 0.1, -1.0])
+    assert deviation_score(x, w, 0.2) == pytest.approx(1 / (1 + math.exp(-(w @ x + 0.2))))
+
+
+def test_weight_change_is_capped_at_ten_percent_and_kept_within_its_range():
+    assert capped(5.0, 1.0) == pytest.approx(1.1)
+    assert capped(0.0, 1.0) == pytest.approx(0.9)
+    assert capped(1.05, 1.0) == pytest.approx(1.05)
+    assert capped(5.0, 1.95) == 2.0 and capped(0.0, 0.105) == 0.1
+
+
+def test_deviation_signal_rises_on_a_deviation_by_at_most_ten_percent_a_tick():
+    signal = DeviationSignal(lam=1.0)
+    quiet = [signal.update(np.zeros(3)) for _ in range(30)]
+    assert max(quiet) - min(quiet) < 1e-12  # a quiet person: alpha does not move
+    before = signal.alpha
+    alphas = [before] + [signal.update(np.array([1.0, 1.0, 1.0])) for _ in range(10)]
+    assert alphas[1] > before
+    assert all(b <= a * 1.1 + 1e-12 for a, b in zip(alphas, alphas[1:]))
+    assert all(0.1 <= a <= 2.0 for a in alphas)
+
+
+def test_an_unsure_belief_leans_harder_on_the_safe_policy():
+    sure, unsure = DeviationSignal(lam=1.0), DeviationSignal(lam=1.0)
+    for _ in range(40):
+        sure.update(np.zeros(3), consistency=1.0)
+        unsure.update(np.zeros(3), consistency=0.2)
+    assert unsure.alpha > sure.alpha
+
+
+def test_safe_policy_clones_demonstrations_and_its_kl_is_zero_against_itself():
+    rng = np.random.default_rng(0)
+    states = rng.normal(size=(2000, 4)).astype(np.float32)
+    actions = (states[:, 0] > 0).astype(np.int64)  # the safe action: 1 when the first feature is positive
+    space = gymnasium.spaces.Discrete(2)
+    safe = fit_safe_policy(states, actions, space, epochs=20)
+    with torch.no_grad():
+        predicted = safe.distributions(torch.as_tensor(states))[0].probs.argmax(dim=1).numpy()
+    assert np.mean(predicted == actions) > 0.95
+
+    class Same:  # a Stable-Baselines3 distribution wrapping the same categorical
+        distribution = safe.distributions(torch.as_tensor(states[:8]))[0]
+
+    np.testing.assert_allclose(safe.kl(Same, torch.as_tensor(states[:8])).detach().numpy(), 0.0, atol=1e-6)
+
+
+def test_safe_policy_kl_for_torques_is_the_gaussian_kl():
+    space = Box(-1.0, 1.0, (2,), np.float32)
+    safe = SafePolicy(3, space, std=0.3)
+    state = torch.zeros(1, 3)
+
+    class Theta:
+        distribution = torch.distributions.Normal(safe.net(state).detach() + 0.6, torch.full((1, 2), 0.3))
+
+    # KL of two Gaussians with equal sigma: (mu1 - mu2)^2 / (2 sigma^2) per dimension
+    assert safe.kl(Theta, state).item() == pytest.approx(2 * 0.6**2 / (2 * 0.3**2), rel=1e-5)
+
+
+# --- consistency-modulated discount -----------------------------------------------------------------------
+
+def test_modulated_discount_runs_from_gamma_min_to_gamma():
+    np.testing.assert_allclose(modulated_discount(np.array([0.0, 0.5, 1.0, 1.7]), 0.99, 0.9),
+                               [0.9, 0.945, 0.99, 0.99])
+
+
+def _buffers(consistency, size=64, envs=2):
+    space = gymnasium.spaces.Dict({"state": Box(-1, 1, (3,), np.float32), "consistency": Box(0, 1, (1,), np.float32)})
+    args = (size, space, gymnasium.spaces.Discrete(3))
+    plain = DictRolloutBuffer(*args, gamma=0.99, gae_lambda=0.95, n_envs=envs)
+    modulated = ConsistencyRolloutBuffer(*args, gamma=0.99, gae_lambda=0.95, n_envs=envs, gamma_min=0.5)
+    rng = np.random.default_rng(1)
+    for step in range(size):
+        obs = {"state": rng.normal(size=(envs, 3)).astype(np.float32),
+               "consistency": np.full((envs, 1), consistency(step), np.float32)}
+        kwargs = dict(action=rng.integers(0, 3, (envs, 1)), reward=rng.normal(size=envs).astype(np.float32),
+                      episode_start=(rng.random(envs) < 0.05).astype(np.float32),
+                      value=torch.as_tensor(rng.normal(size=envs)), log_prob=torch.zeros(envs))
+        plain.add(obs, **kwargs)
+        modulated.add(obs, **kwargs)
+    last, dones = torch.as_tensor(rng.normal(size=envs)), np.array([False, True])
+    plain.compute_returns_and_advantage(last, dones)
+    modulated.compute_returns_and_advantage(last, dones)
+    return plain, modulated
+
+
+def test_full_consistency_gives_stable_baselines3s_gae():
+    plain, modulated = _buffers(lambda step: 1.0)
+    np.testing.assert_allclose(modulated.advantages, plain.advantages, rtol=1e-5, atol=1e-6)
+    np.testing.assert_allclose(modulated.returns, plain.returns, rtol=1e-5, atol=1e-6)
+
+
+def test_low_consistency_shortens_the_horizon():
+    plain, modulated = _buffers(lambda step: 0.0 if step % 2 else 0.4)
+    assert not np.allclose(modulated.advantages, plain.advantages)
+    # one step by hand: delta_t = r_t + gamma_t V_{t+1} (1 - start_{t+1}) - V_t
+    rewards, values, starts = modulated.rewards, modulated.values, modulated.episode_starts
+    gammas = modulated_discount(modulated.observations["consistency"].reshape(64, 2), 0.99, 0.5)
+    last = modulated.advantages[-1]
+    t = 10
+    assert gammas[t, 0] == pytest.approx(0.5 + 0.49 * 0.4)
+    expected = rewards[t] + gammas[t] * values[t + 1] * (1 - starts[t + 1]) - values[t] \
+        + gammas[t] * 0.95 * (1 - starts[t + 1]) * modulated.advantages[t + 1]
+    np.testing.assert_allclose(modulated.advantages[t], expected, rtol=1e-5)
+    assert np.isfinite(last).all()
+
+
+def test_gae_with_one_step_is_the_td_error():
+    adv = gae(np.array([[1.0]]), np.array([[0.5]]), np.array([[1.0]]), np.array([2.0]), np.array([False]),
+              np.array([[0.9]]), 0.95)
+    assert adv[0, 0] == pytest.approx(1.0 + 0.9 * 2.0 - 0.5)
+
+
+# --- [s; embed(I)] ----------------------------------------------------------------------------------------
+
+def test_intent_features_are_the_state_and_the_belief_weighted_embedding():
+    space = gymnasium.spaces.Dict({"state": Box(-np.inf, np.inf, (4,), np.float32),
+                                   "belief": Box(0, 1, (3,), np.float32)})
+    features = IntentFeatures(space, embedding=5)
+    assert features.features_dim == 9
+    state, belief = torch.randn(2, 4), torch.tensor([[0.2, 0.5, 0.3], [1.0, 0.0, 0.0]])
+    out = features({"state": state, "belief": belief})
+    E = features.embedding.weight.T  # rows E_k
+    torch.testing.assert_close(out[:, :4], state)
+    torch.testing.assert_close(out[:, 4:], belief @ E)  # sum_k P(I = k) E_k
+    torch.testing.assert_close(out[1, 4:], E[0])
+
+
+def test_without_intent_the_features_are_the_state_alone():
+    space = gymnasium.spaces.Dict({"state": Box(-np.inf, np.inf, (4,), np.float32)})
+    features = IntentFeatures(space)
+    state = torch.randn(3, 4)
+    assert features.features_dim == 4
+    torch.testing.assert_close(features({"state": state}), state)
+
+
+# --- masking and inference --------------------------------------------------------------------------------
+
+class _Env(gymnasium.Env):
+    def __init__(self, action_space):
+        self.observation_space = gymnasium.spaces.Dict({"state": Box(-1, 1, (6,), np.float32),
+                                                        "action_mask": Box(0, 1, (5,), np.float32)})
+        self.action_space = action_space
+
+    def reset(self, *, seed=None, options=None):
+        return self.observation_space.sample(), {}
+
+    def step(self, action):
+        return self.observation_space.sample(), 0.0, False, False, {}
+
+
+def _ppo(action_space):
+    from policies.agents.ppo.ppo import IntentPPO
+
+    return IntentPPO(env=_Env(action_space), n_steps=32, batch_size=32, seed=0, device="cpu",
+                     policy_kwargs={"features_extractor_class": IntentFeatures})
+
+
+def test_masked_actions_have_zero_probability_and_are_never_chosen():
+    model = _ppo(gymnasium.spaces.Discrete(5))
+    mask = np.array([[0, 1, 0, 1, 0]] * 64, dtype=np.float32)
+    obs = {"state": torch.randn(64, 6), "action_mask": torch.as_tensor(mask)}
+    distribution = model.policy.get_distribution(obs)
+    probs = distribution.distribution.probs.detach().numpy()
+    assert np.all(probs[:, [0, 2, 4]] == 0.0) and np.allclose(probs.sum(axis=1), 1.0)
+    actions, _, log_prob = model.policy(obs)
+    assert set(actions.numpy().tolist()) <= {1, 3}
+    _, log_prob_masked, _ = model.policy.evaluate_actions(obs, torch.zeros(64, dtype=torch.long))
+    assert (log_prob_masked < -1e6).all()
+
+
+def test_masking_applies_per_dimension_of_a_multi_discrete_action():
+    model = _ppo(gymnasium.spaces.MultiDiscrete([3, 2]))
+    mask = np.array([[1, 0, 0, 0, 1]] * 16, dtype=np.float32)  # first dimension: only 0; second: only 1
+    for _ in range(5):
+        actions, _, _ = model.policy({"state": torch.randn(16, 6), "action_mask": torch.as_tensor(mask)})
+        assert (actions.numpy() == [0, 1]).all()
+
+
+def test_inference_answers_the_same_alone_and_in_a_batch():
+    model = _ppo(gymnasium.spaces.Discrete(5))
+    rng = np.random.default_rng(3)
+    observations = [{"state": rng.normal(size=6).astype(np.float32), "action_mask": np.ones(5, np.float32)}
+                    for _ in range(BATCH + 5)]
+    together = act(model, observations)
+    alone = [act(model, [o])[0] for o in observations]
+    assert [int(a) for a in together] == [int(a) for a in alone]
+    # continuous actions, compared bit for bit
+    from policies.agents.sac.sac import IntentSAC
+
+    class Continuous(_Env):
+        def __init__(self):
+            super().__init__(Box(-1.0, 1.0, (4,), np.float32))
+            self.observation_space = gymnasium.spaces.Dict({"state": Box(-1, 1, (6,), np.float32)})
+
+    sac = IntentSAC(env=Continuous(), seed=0, device="cpu", learning_starts=10)
+    obs = [{"state": rng.normal(size=6).astype(np.float32)} for _ in range(7)]
+    batched, single = act(sac, obs), [act(sac, [o])[0] for o in obs]
+    assert all(np.array_equal(a, b) for a, b in zip(batched, single))
+    assert all(np.all(np.abs(a) <= 1.0) for a in batched)

@@ -1,0 +1,146 @@
+"""A trained agent reproduces its actions exactly when saved, loaded, run in another process or served
+over Zenoh, serves several twins at once, and a twin outlives its policy service."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import gymnasium
+import numpy as np
+import pytest
+
+from tests.helpers import REPO, run_summary, run_twin
+from twin.transport.session import endpoint, free_port
+
+RUN = ["hallway", "--seed", "5", "--pedestrians", "2", "--steps", "300"]
+
+
+def serve(folder, listen, name="agent", *extra):
+    """`twin policy serve` in the background; returns once the service is up."""
+    process = subprocess.Popen([sys.executable, "-m", "twin", "policy", "serve", str(folder), "--name", name,
+                                "--listen", listen, *extra], cwd=REPO, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    line = process.stdout.readline()
+    assert "serving" in line, process.stderr.read()
+    return process
+
+
+def stop(process) -> str:
+    process.send_signal(signal.SIGTERM)
+    out, _ = process.communicate(timeout=30)
+    return out
+
+
+def test_saved_and_loaded_model_acts_the_same(tmp_path):
+    from policies.agents.common.features import IntentFeatures
+    from policies.agents.common.inference import act
+    from policies.agents.ppo.ppo import IntentPPO
+    from tests.policies.agents.test_mechanisms import _Env
+
+    model = IntentPPO(env=_Env(gymnasium.spaces.Discrete(5)), n_steps=64, batch_size=32, seed=0, device="cpu",
+                      policy_kwargs={"features_extractor_class": IntentFeatures})
+    model.learn(128)
+    model.save(tmp_path / "model.zip")
+    loaded = IntentPPO.load(tmp_path / "model.zip", device="cpu")
+    rng = np.random.default_rng(0)
+    observations = [{"state": rng.normal(size=6).astype(np.float32), "action_mask": np.ones(5, np.float32)}
+                    for _ in range(40)]
+    before, after = act(model, observations), act(loaded, observations)
+    assert [int(a) for a in before] == [int(a) for a in after]
+    probe = {k: v[None] for k, v in observations[0].items()}
+    np.testing.assert_array_equal(model.policy.obs_to_tensor(probe)[0]["state"].numpy(),
+                                  loaded.policy.obs_to_tensor(probe)[0]["state"].numpy())
+    for a, b in zip(model.policy.state_dict().values(), loaded.policy.state_dict().values()):
+        assert a.equal(b)
+
+
+def test_agent_in_process_in_its_own_process_and_served_runs_the_same_trajectory(tmp_path, hallway_agent):
+    in_process = run_summary(tmp_path, *RUN, "--policy", str(hallway_agent))
+    own_process = run_summary(tmp_path, *RUN, "--policy", str(hallway_agent), "--policy-process",
+                              "--zenoh-port", str(free_port()))
+    listen = endpoint(free_port())
+    service = serve(hallway_agent, listen)
+    try:
+        served = run_summary(tmp_path, *RUN, "--policy", "service:agent", "--service-endpoint", listen)
+        served_apart = run_summary(tmp_path, *RUN, "--policy", "service:agent", "--service-endpoint", listen,
+                                   "--policy-process", "--zenoh-port", str(free_port()))
+    finally:
+        stats = stop(service)
+    hashes = {s["trajectory_sha256"] for s in (in_process, own_process, served, served_apart)}
+    assert len(hashes) == 1
+    assert served["policy_service_misses"] == 0 and served_apart["policy_service_misses"] == 0
+    assert in_process["policy_decisions"] == served["policy_decisions"] == 300
+    assert "served 600 decisions" in stats and "to 2 twins" in stats
+    # the agent is not the scripted baseline: a different trajectory on the same seed
+    assert run_summary(tmp_path, *RUN)["trajectory_sha256"] not in hashes
+
+
+def test_one_service_serves_several_twins_at_once_in_batches(tmp_path, hallway_agent):
+    listen = endpoint(free_port())
+    service = serve(hallway_agent, listen, "shared", "--window-ms", "20")
+    try:
+        seeds = ["5", "6", "7"]
+        runs = [subprocess.Popen([sys.executable, "-m", "twin", "run", "hallway", "--seed", seed, "--pedestrians",
+                                  "2", "--steps", "200", "--policy", "service:shared", "--service-endpoint", listen,
+                                  "--summary-json", str(tmp_path / f"{seed}.json")], cwd=REPO,
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True) for seed in seeds]
+        for run in runs:
+            assert run.wait(timeout=300) == 0, run.stderr.read()
+    finally:
+        stats = stop(service)
+    served = int(stats.split("served ")[1].split()[0])
+    batches = int(stats.split(" in ")[1].split()[0])
+    assert served == 600 and "to 3 twins" in stats
+    assert batches < served  # twins waiting on the same tick shared a forward pass
+    for seed in seeds:  # each twin kept its own belief: the same trajectory as running alone
+        together = json.loads((tmp_path / f"{seed}.json").read_text())
+        alone = run_summary(tmp_path, "hallway", "--seed", seed, "--pedestrians", "2", "--steps", "200",
+                            "--policy", str(hallway_agent))
+        assert together["trajectory_sha256"] == alone["trajectory_sha256"]
+
+
+def test_a_twin_outlives_its_policy_service_and_picks_up_a_restarted_one(tmp_path, hallway_agent):
+    listen = endpoint(free_port())
+    service = serve(hallway_agent, listen, "flaky")
+    summary = tmp_path / "summary.json"
+    twin = subprocess.Popen([sys.executable, "-m", "twin", "run", "hallway", "--seed", "5", "--realtime", "--speed",
+                             "2", "--policy", "service:flaky", "--service-endpoint", listen, "--step-timeout", "1",
+                             "--summary-json", str(summary)], cwd=REPO, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        first = twin.stderr.readline()  # the first progress line: the episode is under way
+        assert "rolling real-time factor" in first, first
+        service.kill()  # dies mid-episode, without a goodbye
+        service.wait()
+        time.sleep(2)
+        service = serve(hallway_agent, listen, "flaky")
+        out, err = twin.communicate(timeout=120)
+    finally:
+        stop(service)
+        if twin.poll() is None:
+            twin.kill()
+    assert twin.returncode == 0, err
+    assert "is not answering" in err and "answers again" in err and "Traceback" not in err
+    result = json.loads(summary.read_text())
+    assert result["steps"] == 900 and result["policy_decisions"] == 900
+    assert 0 < result["policy_service_misses"] < 900
+    assert "policy service misses" in out
+
+
+def test_no_service_is_a_clear_error(tmp_path):
+    result = run_twin("run", "hallway", "--steps", "10", "--policy", "service:nobody", "--service-endpoint",
+                      endpoint(free_port()), "--connect-timeout", "1")
+    assert result.returncode == 1 and "no policy service 'nobody'" in result.stderr
+    assert "Traceback" not in result.stderr
+
+
+@pytest.mark.parametrize("args, message", [
+    (["run", "hallway", "--policy", "service:two words"], "a service name is"),
+    (["policy", "serve", "/nonexistent"], "is not a trained agent"),
+    (["eval", "/nonexistent"], "is not a trained agent"),
+])
+def test_bad_policy_arguments_are_one_line_errors(args, message):
+    result = run_twin(*args)
+    assert result.returncode != 0 and message in result.stderr and "Traceback" not in result.stderr
