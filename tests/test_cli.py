@@ -24,7 +24,7 @@ def one_line_error(result, *fragments):
     (["run", "reaching", "--steps", "many"], ["--steps", "whole number"]),
     (["run", "reaching", "--seed", "-1"], ["--seed", "must not be negative"]),
     (["run", "reaching", "--zenoh-port", "70000"], ["--zenoh-port", "1-65535"]),
-    (["run", "reaching", "--policy", "clever"], ["invalid choice: 'clever'"]),
+    (["run", "reaching", "--policy", "clever"], ["expected scripted, random, external, service:NAME", "got 'clever'"]),
     (["run", "reaching", "--policy", "external", "--policy-process"], ["drop --policy-process"]),
     (["run", "reaching", "--fmu", "/nonexistent/User.fmu"], ["FMU not found: /nonexistent/User.fmu"]),
     (["fmu", "build", "Nope"], ["no FMU sources named 'Nope'"]),

@@ -390,7 +390,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     report = commands.add_parser("report", help="train, evaluate and write up the runs of docs/results.md")
     report.add_argument("--plan", choices=["full", "quick"], default="full",
-                        help="full: the results' budgets (about 1.5 h on 2 cores); quick: tiny, to check the "
+                        help="full: the results' budgets (about an hour on 2 cores); quick: tiny, to check the "
                              "pipeline")
     report.add_argument("--runs", default="runs", help="folder of the runs (kept runs are reused; default runs)")
     report.add_argument("--out", default="docs/results.md", help="the Markdown to write (figures beside it)")

@@ -61,8 +61,8 @@ def _runs(reaching_ppo: int, reaching_sac: int, hallway: int, home: int) -> tupl
     return tuple(runs)
 
 
-# Sized for about an hour and a half on two cores (each run's steps/s is in docs/results.md).
-PLANS = {"full": Plan(_runs(200_000, 80_000, 40_000, 20_000), episodes=3, belief_episodes=8),
+# Sized for about an hour on two cores (each run's steps/s is in docs/results.md).
+PLANS = {"full": Plan(_runs(100_000, 40_000, 20_000, 10_000), episodes=3, belief_episodes=8),
          "quick": Plan(_runs(600, 400, 200, 128), episodes=1, belief_episodes=1)}
 
 

@@ -159,15 +159,18 @@ def train(options: TrainOptions) -> Path:
     config = cls.configure(options.config, seed=options.seed)
     task = task_for(options.scenario, config)
     out = _check(options, task)
+    if options.intent and options.belief:
+        from policies.belief.model import IntentBelief
+
+        given = IntentBelief.load(options.belief)  # a clear error now rather than in every environment
+        if given.scenario != options.scenario:
+            raise TwinError(f"{options.belief} is a belief for the {given.scenario} scenario, not {options.scenario}")
     out.mkdir(parents=True, exist_ok=True)
     (out / "config.toml").write_text(configuration.dump(config, cls.name, cls.title))
     belief = None
     if options.intent:
         belief = out / "belief.pt"
         if options.belief:
-            from policies.belief.model import IntentBelief
-
-            IntentBelief.load(options.belief)  # a clear error now rather than in every environment
             shutil.copyfile(options.belief, belief)
         else:
             from policies.belief.fit import fit_belief
