@@ -226,9 +226,10 @@ def _cmd_policy_serve(args) -> int:
 
 
 def _cmd_report(args) -> int:
-    from policies.agents.report import report
+    from policies.agents.report import render, report
 
-    out = report(args.plan, Path(args.runs), Path(args.out), args.jobs)
+    out = render(Path(args.runs), Path(args.out)) if args.render_only else report(args.plan, Path(args.runs),
+                                                                                   Path(args.out), args.jobs)
     print(f"wrote {out} (figures in {out.with_suffix('')}/, numbers in {Path(args.runs) / 'report.json'})")
     return 0
 
@@ -395,6 +396,8 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("--runs", default="runs", help="folder of the runs (kept runs are reused; default runs)")
     report.add_argument("--out", default="docs/results.md", help="the Markdown to write (figures beside it)")
     report.add_argument("--jobs", type=_positive_int, default=2, help="runs in parallel (default 2)")
+    report.add_argument("--render-only", action="store_true", help="write the Markdown and figures again from "
+                                                                   "RUNS/report.json, running nothing")
     report.set_defaults(func=_cmd_report)
 
     bench = commands.add_parser("bench", help="measure control steps per second")

@@ -8,7 +8,7 @@
    to the optimal centering position), home at each sparsity level (completion per task type), hallway
    (events handled);
 3. fits the home belief over the five behaviour categories and plots its confusion matrix;
-4. writes the figures as PNGs beside the Markdown, and every number in DIR/report.json.
+4. writes the figures as PNGs beside the Markdown, and every number in DIR/report.json (and beside the figures).
 
 The quick plan runs the same pipeline with tiny budgets, to check it end to end; its numbers mean nothing.
 """
@@ -158,6 +158,16 @@ def report(plan_name: str = "full", runs_dir: Path = Path("runs"), out: Path = P
     return out
 
 
+def render(runs_dir: Path = Path("runs"), out: Path = Path("docs/results.md")) -> Path:
+    """Writes the Markdown and figures again from DIR/report.json and the runs, without running anything."""
+    runs_dir, out = Path(runs_dir), Path(out)
+    results = json.loads((runs_dir / "report.json").read_text())
+    figures = out.with_suffix("")
+    figures.mkdir(parents=True, exist_ok=True)
+    write_markdown(results, {name: runs_dir / name for name in results["runs"]}, out, figures)
+    return out
+
+
 # --- the write-up -------------------------------------------------------------------------------------------
 
 def _plt():
@@ -167,6 +177,12 @@ def _plt():
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def _save(figure, path: Path) -> None:
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    _plt().close(figure)
 
 
 def plot_learning_curves(folders: dict[str, Path], scenario: str, path: Path) -> None:
@@ -187,9 +203,7 @@ def plot_learning_curves(folders: dict[str, Path], scenario: str, path: Path) ->
     axes.set_title(f"{scenario}: learning curves")
     if axes.lines:
         axes.legend(fontsize=8)
-    figure.tight_layout()
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
+    _save(figure, path)
 
 
 def plot_centering(reaching: dict[str, dict], path: Path) -> None:
@@ -204,9 +218,7 @@ def plot_centering(reaching: dict[str, dict], path: Path) -> None:
     axes.set_ylabel("hand x at the end of the ISI (su)")
     axes.set_title("reaching: anticipatory centering")
     axes.legend(fontsize=8)
-    figure.tight_layout()
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
+    _save(figure, path)
 
 
 def plot_completion(home: dict[str, dict], path: Path) -> None:
@@ -222,22 +234,59 @@ def plot_completion(home: dict[str, dict], path: Path) -> None:
         panel.set_title(task)
     panels[0].set_ylabel("completed / requested")
     panels[-1].legend(fontsize=8)
-    figure.tight_layout()
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
+    _save(figure, path)
 
 
 def _f(value, digits: int = 2) -> str:
     return "n/a" if value is None else f"{value:.{digits}f}"
 
 
+def _observations(results: dict[str, Any]) -> list[str]:
+    """What the numbers say, worked out from them (so a new report says it of its own numbers)."""
+    lines = []
+    for who, by_p in results.get("reaching", {}).items():
+        xs = [by_p[str(p)]["hand_x_at_isi_end"]["second_half"] for p in P_RIGHT]
+        if who in results["runs"] and None not in xs:
+            moves = max(xs) - min(xs)
+            touched = by_p["0.5"]["targets_touched"]
+            lines.append(f"- {who}: touches {touched:.1f} targets an episode; its hand x at the ISI end "
+                         + ("does not follow p_right (spread {:.2f} su over p): it holds one pose, so its "
+                            "distance to the optimum is that of a fixed point, not centering.".format(moves)
+                            if moves < 1.0 else f"moves by {moves:.2f} su from p = 0 to p = 1."))
+    home = results.get("home", {})
+    if "random" in home:
+        def done(who):
+            m = home[who]["moderate"]
+            return sum(m["tasks_completed"].values()), m["episode_return"]
+
+        random_done, random_return = done("random")
+        for who in home:
+            if who in results["runs"]:
+                tasks, ret = done(who)
+                lines.append(f"- {who} (moderate sparsity): {tasks:.2f} tasks completed an episode and return "
+                             f"{ret:.1f}, against random {random_done:.2f} and {random_return:.1f}, scripted "
+                             f"{done('scripted')[0]:.2f} and {done('scripted')[1]:.1f}.")
+    hallway = results.get("hallway", {})
+    for who in hallway:
+        if who in results["runs"] and "random" in hallway:
+            lines.append(f"- {who}: return {hallway[who]['']['episode_return']:.2f}, random "
+                         f"{hallway['random']['']['episode_return']:.2f}, scripted "
+                         f"{hallway['scripted']['']['episode_return']:.2f}.")
+    return lines
+
+
 def write_markdown(results: dict[str, Any], folders: dict[str, Path], out: Path, figures: Path) -> None:
     rel = lambda p: Path(os.path.relpath(p, out.parent)).as_posix()  # noqa: E731
+    (figures / "report.json").write_text(json.dumps(results, indent=2) + "\n")
     lines = ["# Results", "",
              f"Produced by `twin report --plan {results['plan']}` on this {results['cpus']}-core machine (no GPU); "
-             f"every number is in `runs/report.json`. Evaluations are `twin eval`-style runs of the real "
+             f"every number is in [{rel(figures / 'report.json')}]({rel(figures / 'report.json')}). Evaluations are `twin eval`-style runs of the real "
              f"co-simulation on seeds 2000–{1999 + results['episodes']} ({results['episodes']} episodes per "
              f"condition), deterministic policies; the scripted and random policies run on the same seeds.", "",
+             "Budgets: the studies trained for millions of steps; these runs fit in about an hour of this "
+             "machine, two at a time, so read them as what that much training gives, not as the studies' "
+             "results. Wall time includes the periodic evaluations (a tenth of the run each) and the other "
+             "run sharing the machine.", "", *_observations(results), "",
              "## Runs", "",
              "| run | scenario | algorithm | intent | steps | wall time | steps/s | belief accuracy (prior) |",
              "|---|---|---|---|---:|---:|---:|---|"]
