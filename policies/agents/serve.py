@@ -160,9 +160,14 @@ class ServedPolicy(Policy):
         # Presence from the service's liveliness token: while it is gone the safe action applies at once,
         # instead of after a timeout on every tick.
         self._present = threading.Event()
-        self._liveliness = self.session.liveliness().declare_subscriber(
-            alive_key(name), lambda sample: (self._present.set if sample.kind == zenoh.SampleKind.PUT
-                                             else self._present.clear)(), history=True)
+        self._liveliness = self.session.liveliness().declare_subscriber(alive_key(name), self._on_liveliness,
+                                                                        history=True)
+
+    def _on_liveliness(self, sample: zenoh.Sample) -> None:
+        if sample.kind == zenoh.SampleKind.PUT:
+            self._present.set()
+        else:
+            self._present.clear()
 
     def reset(self, seed: int) -> None:
         self._seed = seed
