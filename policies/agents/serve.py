@@ -5,14 +5,15 @@ Protocol (JSON, like the participant protocol, docs/protocol.md):
     twin/policy/<name>/act     query: a twin's observations since its last query, and a decision to make
     twin/policy/<name>/alive   liveliness token of the service
 
-    act     client (an id unique to one run), seed (the run's seed), tick,
-            observations (the observation vectors of every tick since the last query, oldest first)
+    act     client (an id unique to one run), seed (the run's seed), tick, first (the index in the run
+            of the first observation sent), observations (the observation vectors of every tick since
+            the last answered query, oldest first)
     action  action (the agent's action, a list), tick
 
 The service keeps one context (belief, deviation signal) per client; a
 client it does not know yet (a new run, or one that was running when the
-service restarted) gets a fresh one. Queries that arrive together for the
-same tick are answered with one batched forward pass (policies.agents.
+service restarted) gets a fresh one. Queries that arrive within the
+batching window are answered with one forward pass (policies.agents.
 common.inference keeps that bit-identical to answering each alone).
 
 On the twin's side, ServedPolicy sends the queries; when the service does
@@ -29,6 +30,7 @@ import threading
 import time
 import uuid
 from collections import deque
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -41,6 +43,7 @@ from policies.agents.common.inference import BATCH, act
 from policies.agents.common.store import AgentInfo, load_model
 from policies.agents.tasks.core import task_for
 from policies.core import Observation, Policy
+from policies.service import controller_for
 from twin.errors import TwinError
 from twin.scenarios import scenario_class
 from twin.transport import protocol
@@ -72,6 +75,8 @@ class PolicyServer:
         self.model = load_model(self.folder, self.info)
         self.window = window
         self.contexts: dict[str, Any] = {}
+        self._seen: dict[str, int] = {}
+        self.observation_size = controller_for(self.info.scenario, asdict(self.config)).observation_space.shape[0]
         self.served = self.batches = self.rejected = 0
         self._queries: queue.Queue = queue.Queue()
         self.session = open_session(listen=[listen])
@@ -80,14 +85,16 @@ class PolicyServer:
         self._token = self.session.liveliness().declare_token(alive_key(self.name))
 
     def _context(self, client: str, seed: int):
+        """The client's context and how many of its observations it has had."""
         context = self.contexts.get(client)
         if context is None:
             belief = self.folder / "belief.pt" if self.info.intent else None
             context = make_context(self.info.scenario, self.config, belief, self.info.kl_weight, self.info.masking)
             context.reset(seed)
             self.contexts[client] = context
+            self._seen[client] = 0
             log.info("policy service %s: new twin %s", self.name, client)
-        return context
+        return context, self._seen[client]
 
     def serve(self, stop: threading.Event | None = None, until: float | None = None) -> None:
         """Answers queries until `stop` is set or `until` (a time.monotonic()) passes."""
@@ -106,35 +113,46 @@ class PolicyServer:
             self._answer(batch)
 
     def _answer(self, queries) -> None:
-        by_tick: dict[int, list] = {}
+        """One forward pass for every well-formed query of the batch, whatever tick each twin is at."""
+        batch = []
         for query in queries:
             try:
-                message = protocol.decode(query.payload.to_bytes() if query.payload else None, "act")
-                client, seed, tick = str(message["client"]), int(message["seed"]), int(message["tick"])
-                vectors = [np.asarray(v, dtype=np.float64) for v in message["observations"]]
-                if not vectors:
-                    raise protocol.ProtocolError("an act message needs at least one observation")
+                batch.append((query, *self._read(query)))
             except (protocol.ProtocolError, KeyError, TypeError, ValueError) as error:
                 self.rejected += 1
                 log.warning("policy service %s: rejected a query: %s", self.name, error)
                 query.reply_err(protocol.encode("error", message=str(error)))
                 query.drop()
-                continue
-            by_tick.setdefault(tick, []).append((query, client, seed, vectors))
-        for tick, group in by_tick.items():
-            observations = []
-            for query, client, seed, vectors in group:
-                context = self._context(client, seed)
-                for vector in vectors:
-                    context.observe(Observation(tick, vector, np.zeros(0), np.zeros(0)))
-                observations.append(context.observation())
-            actions = act(self.model, observations)
-            self.batches += 1
-            for (query, *_), action in zip(group, actions):
-                query.reply(query.key_expr, protocol.encode("action", tick=tick, action=np.ravel(action).tolist()),
-                            encoding=protocol.ENCODING)
-                query.drop()
-                self.served += 1
+        if not batch:
+            return
+        observations = []
+        for _, client, seed, tick, first, vectors in batch:
+            context, seen = self._context(client, seed)
+            # Observations the service has had already (a query retried after a timeout) count once.
+            for vector in vectors[max(0, seen - first):]:
+                context.observe(Observation(tick, vector, np.zeros(0), np.zeros(0)))
+            self._seen[client] = max(seen, first + len(vectors))
+            observations.append(context.observation())
+        actions = act(self.model, observations)
+        self.batches += 1
+        for (query, _, _, tick, _, _), action in zip(batch, actions):
+            query.reply(query.key_expr, protocol.encode("action", tick=tick, action=np.ravel(action).tolist()),
+                        encoding=protocol.ENCODING)
+            query.drop()
+            self.served += 1
+
+    def _read(self, query) -> tuple[str, int, int, int, list[np.ndarray]]:
+        message = protocol.decode(query.payload.to_bytes() if query.payload else None, "act")
+        client, seed, tick = str(message["client"]), int(message["seed"]), int(message["tick"])
+        first = int(message.get("first", 0))
+        vectors = [np.asarray(v, dtype=np.float64) for v in message["observations"]]
+        if not vectors:
+            raise protocol.ProtocolError("an act message needs at least one observation")
+        for vector in vectors:
+            if vector.shape != (self.observation_size,):
+                raise protocol.ProtocolError(f"a {self.info.scenario} observation has {self.observation_size} "
+                                             f"numbers, got shape {vector.shape}")
+        return client, seed, tick, first, vectors
 
     def close(self) -> None:
         self._token.undeclare()
@@ -156,6 +174,7 @@ class ServedPolicy(Policy):
         self.misses = self.dropped = 0
         self._away = False
         self._pending: deque = deque(maxlen=MAX_PENDING)
+        self._observed = 0  # observations of the run so far; the pending ones are the last of them
         self._seed = 0
         # Presence from the service's liveliness token: while it is gone the safe action applies at once,
         # instead of after a timeout on every tick.
@@ -172,6 +191,7 @@ class ServedPolicy(Policy):
     def reset(self, seed: int) -> None:
         self._seed = seed
         self._pending.clear()
+        self._observed = 0
         if not self._present.wait(self.connect_timeout):
             raise TwinError(f"no policy service '{self.name}' at {self.endpoint} within {self.connect_timeout:g} s "
                             f"(start it with twin policy serve DIR --name {self.name})")
@@ -180,6 +200,7 @@ class ServedPolicy(Policy):
         if len(self._pending) == MAX_PENDING:
             self.dropped += 1
         self._pending.append([float(x) for x in np.ravel(observation.vector)])
+        self._observed += 1
 
     def act(self, observation: Observation):
         action = self._ask(observation.tick)
@@ -199,7 +220,7 @@ class ServedPolicy(Policy):
         if not self._present.is_set():
             return None
         payload = protocol.encode("act", client=self.client, seed=self._seed, tick=tick,
-                                  observations=list(self._pending))
+                                  first=self._observed - len(self._pending), observations=list(self._pending))
         try:
             replies = self.session.get(act_key(self.name), payload=payload, encoding=protocol.ENCODING,
                                        timeout=self.timeout)

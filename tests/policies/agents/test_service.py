@@ -129,6 +129,29 @@ def test_a_twin_outlives_its_policy_service_and_picks_up_a_restarted_one(tmp_pat
     assert "policy service misses" in out
 
 
+def test_malformed_queries_are_rejected_counted_and_the_service_goes_on(tmp_path, hallway_agent):
+    from twin.transport import protocol
+    from twin.transport.session import open_session
+
+    listen = endpoint(free_port())
+    service = serve(hallway_agent, listen, "strict")
+    session = open_session(connect=[listen])
+    try:
+        bad = [b"not json", protocol.encode("act", client="c", seed=0, tick=1, first=0, observations=[]),
+               protocol.encode("act", client="c", seed=0, tick=1, first=0, observations=[[1.0, 2.0]]),
+               protocol.encode("act", seed=0, tick=1, observations=[[0.0] * 508])]
+        for payload in bad:
+            replies = list(session.get("twin/policy/strict/act", payload=payload, timeout=10))
+            assert len(replies) == 1 and replies[0].ok is None
+        ok = list(session.get("twin/policy/strict/act", timeout=10, payload=protocol.encode(
+            "act", client="c", seed=0, tick=1, first=0, observations=[[0.0] * 508])))
+        assert protocol.decode(ok[0].ok.payload.to_bytes(), "action")["tick"] == 1
+    finally:
+        session.close()
+        stats = stop(service)
+    assert "served 1 decisions" in stats and "rejected 4 queries" in stats
+
+
 def test_no_service_is_a_clear_error(tmp_path):
     result = run_twin("run", "hallway", "--steps", "10", "--policy", "service:nobody", "--service-endpoint",
                       endpoint(free_port()), "--connect-timeout", "1")
