@@ -55,7 +55,8 @@ def evaluate(folder: Path, episodes: int = 5, seed: int = 1000, policy: str | No
                              policy=policy or str(folder.resolve()), **(overrides or {}))
         runs.append(run_scenario(options, quiet=True))
     return {"agent": str(folder), "scenario": info.scenario, "algo": info.algo, "intent": info.intent,
-            "policy": policy or "agent", "overrides": overrides or {}, "episodes": episodes, "seeds": [seed + n for n in range(episodes)],
+            "policy": policy or "agent", "overrides": overrides or {}, "episodes": episodes,
+            "seeds": [seed + n for n in range(episodes)],
             "mean": aggregate(runs), "runs": runs}
 
 

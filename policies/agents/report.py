@@ -280,7 +280,8 @@ def write_markdown(results: dict[str, Any], folders: dict[str, Path], out: Path,
     (figures / "report.json").write_text(json.dumps(results, indent=2) + "\n")
     lines = ["# Results", "",
              f"Produced by `twin report --plan {results['plan']}` on this {results['cpus']}-core machine (no GPU); "
-             f"every number is in [{rel(figures / 'report.json')}]({rel(figures / 'report.json')}). Evaluations are `twin eval`-style runs of the real "
+             f"every number is in [{rel(figures / 'report.json')}]({rel(figures / 'report.json')}). "
+             f"Evaluations are `twin eval`-style runs of the real "
              f"co-simulation on seeds 2000–{1999 + results['episodes']} ({results['episodes']} episodes per "
              f"condition), deterministic policies; the scripted and random policies run on the same seeds.", "",
              "Budgets: the studies trained for millions of steps; these runs fit in about an hour of this "

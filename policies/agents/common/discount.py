@@ -44,6 +44,6 @@ class ConsistencyRolloutBuffer(DictRolloutBuffer):
     def compute_returns_and_advantage(self, last_values: torch.Tensor, dones: np.ndarray) -> None:
         consistency = self.observations["consistency"].reshape(self.buffer_size, self.n_envs)
         gammas = modulated_discount(consistency, self.gamma, self.gamma_min)
-        self.advantages = gae(self.rewards, self.values, self.episode_starts, last_values.clone().cpu().numpy().flatten(),
-                              dones, gammas, self.gae_lambda)
+        last = last_values.clone().cpu().numpy().flatten()
+        self.advantages = gae(self.rewards, self.values, self.episode_starts, last, dones, gammas, self.gae_lambda)
         self.returns = self.advantages + self.values

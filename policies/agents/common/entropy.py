@@ -37,7 +37,10 @@ class EntropySchedule:
 
     def update(self, entropy: float) -> float:
         """Takes HS_t of the latest rollout (eq. 15) and returns β̂_t."""
-        self.smoothed = entropy if self.smoothed is None else (1 - self.smoothing) * self.smoothed + self.smoothing * entropy
+        if self.smoothed is None:
+            self.smoothed = entropy
+        else:
+            self.smoothed = (1 - self.smoothing) * self.smoothed + self.smoothing * entropy
         return entropy_coefficient(self.smoothed, self.target, self.sensitivity, self.low, self.high)
 
 
