@@ -186,7 +186,7 @@ def _cmd_train(args) -> int:
             scenario=args.scenario, algo=args.algo, intent=not args.no_intent, steps=args.steps or 100_000,
             seed=args.seed, out=args.out, envs=args.envs, config=args.config, belief=args.belief,
             belief_episodes=args.belief_episodes, safe_kl=args.safe_kl, demo_episodes=args.demo_episodes,
-            masking=not args.no_masking, entropy_schedule=not args.constant_entropy,
+            warm_start=args.warm_start, masking=not args.no_masking, entropy_schedule=not args.constant_entropy,
             consistency_discount=None if args.constant_discount else args.gamma_min,
             eval_every=args.eval_every, eval_episodes=args.eval_episodes, checkpoint_every=args.checkpoint_every))
     from policies.agents.common.store import AgentInfo
@@ -354,7 +354,10 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--belief-episodes", type=_positive_int, default=8, help="FMU episodes to fit the belief on")
     train.add_argument("--safe-kl", type=_positive_float, default=None, metavar="LAMBDA",
                        help="PPO: KL penalty towards a cloned safe policy, weight lambda_delta (eqs. 7-9)")
-    train.add_argument("--demo-episodes", type=_positive_int, default=4, help="scripted episodes to clone (--safe-kl)")
+    train.add_argument("--warm-start", action="store_true", help="clone the scripted policy into the agent before it "
+                                                                  "learns (learning from demonstration)")
+    train.add_argument("--demo-episodes", type=_positive_int, default=4, help="scripted episodes to clone "
+                                                                               "(--safe-kl, --warm-start)")
     train.add_argument("--no-masking", action="store_true", help="do not mask unsafe actions")
     train.add_argument("--constant-entropy", action="store_true", help="PPO: a constant entropy coefficient, not eq. 17")
     train.add_argument("--constant-discount", action="store_true", help="PPO: a constant discount, not modulated by "

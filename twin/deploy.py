@@ -20,6 +20,8 @@ from twin.transport.launcher import HostProcess
 from twin.transport.remote import RemoteParticipant
 from twin.transport.session import endpoint, open_session
 
+INIT_SECONDS = 60.0  # what building a participant and loading its models may take in its host process
+
 
 class Deployment:
     """twin_id: the twin's id in key expressions. port: loopback TCP port of the master's session.
@@ -42,8 +44,9 @@ class Deployment:
         if spec.name not in self.remote:
             return registry.build(spec, session=self.session)
         self.hosts[spec.name] = HostProcess(spec.name, self.twin_id, self.endpoint)
+        # Its init may itself wait connect_timeout for a service (a served policy), then build and load.
         proxy = RemoteParticipant(spec.name, self.session, self.twin_id, spec, safe, self.step_timeout,
-                                  self.connect_timeout)
+                                  self.connect_timeout + INIT_SECONDS)
         self._proxies.append(proxy)
         return proxy
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 import json
 import multiprocessing
 import os
-from concurrent.futures import ProcessPoolExecutor, as_completed
+import signal
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, Callable
@@ -26,7 +26,7 @@ from typing import Any, Callable
 import numpy as np
 from tqdm import tqdm
 
-from policies.agents.common.store import AgentInfo, is_agent
+from policies.agents.common.store import BELIEF_FILE, AgentInfo, is_agent
 
 P_RIGHT = (0.0, 0.5, 1.0)
 SPARSITY = ("light", "moderate", "heavy")
@@ -42,6 +42,7 @@ class Run:
     algo: str
     intent: bool
     steps: int
+    warm_start: bool = False  # cloned from the scripted policy first (--warm-start)
 
 
 @dataclass(frozen=True)
@@ -55,14 +56,16 @@ def _runs(reaching_ppo: int, reaching_sac: int, hallway: int, home: int) -> tupl
     runs = []
     for algo, steps in (("ppo", reaching_ppo), ("sac", reaching_sac)):
         for intent in (True, False):
-            runs.append(Run(f"reaching-{algo}{'' if intent else '-no-intent'}", "reaching", algo, intent, steps))
+            # Warm-started: from nothing the touch reward is found only after millions of steps.
+            runs.append(Run(f"reaching-{algo}{'' if intent else '-no-intent'}", "reaching", algo, intent, steps,
+                            warm_start=True))
     runs.append(Run("hallway-ppo", "hallway", "ppo", True, hallway))
     runs += [Run(f"home-ppo{'' if intent else '-no-intent'}", "home", "ppo", intent, home) for intent in (True, False)]
     return tuple(runs)
 
 
 # Sized for about an hour on two cores (each run's steps/s is in docs/results.md).
-PLANS = {"full": Plan(_runs(100_000, 40_000, 20_000, 10_000), episodes=3, belief_episodes=8),
+PLANS = {"full": Plan(_runs(300_000, 40_000, 20_000, 10_000), episodes=3, belief_episodes=8),
          "quick": Plan(_runs(600, 400, 200, 128), episodes=1, belief_episodes=1)}
 
 
@@ -74,7 +77,8 @@ def _train(run: Run, folder: Path, belief_episodes: int, progress: bool) -> str:
             resume(folder, run.steps, progress=progress)
     else:
         train(TrainOptions(run.scenario, run.algo, run.intent, run.steps, seed=0, out=str(folder),
-                           belief_episodes=belief_episodes, eval_episodes=1, progress=progress))
+                           belief_episodes=belief_episodes, warm_start=run.warm_start, eval_episodes=1,
+                           progress=progress))
     return run.name
 
 
@@ -92,17 +96,54 @@ def _category_belief(out: Path, episodes: int) -> dict[str, Any]:
     return {key: value for key, value in belief.metrics.items() if key != "loss"} | {"names": list(belief.names)}
 
 
+def _worker_start() -> None:
+    # Ctrl-C reaches every process of the terminal's group; the main process alone decides, so that each
+    # worker is stopped exactly once and its run saves itself undisturbed (train's `finally`).
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, _stop_worker)
+
+
+_busy = False  # whether this worker runs a call
+
+
+def _stop_worker(signum, frame) -> None:
+    if not _busy:
+        os._exit(1)  # idle: as SIGTERM's default
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    raise KeyboardInterrupt
+
+
+def _call(call: tuple[str, Callable, tuple]) -> tuple[str, Any]:
+    global _busy
+    key, function, args = call
+    _busy = True
+    try:
+        return key, function(*args)
+    except KeyboardInterrupt:
+        os._exit(1)  # stopped by _stop_worker, after the call saved what it did: nothing more to say
+    finally:
+        _busy = False
+
+
 def _parallel(jobs: int, calls: list[tuple[str, Callable, tuple]], desc: str) -> dict[str, Any]:
-    """Runs (key, function, args) calls, `jobs` at a time in worker processes; returns key -> result."""
+    """Runs (key, function, args) calls, `jobs` at a time in worker processes; returns key -> result.
+    On Ctrl-C (or SIGTERM, or a call's error) the queued calls are dropped and the running ones stopped,
+    saving what they did."""
     results: dict[str, Any] = {}
     if jobs == 1:
         for key, function, args in tqdm(calls, desc=desc, unit="job"):
             results[key] = function(*args)
         return results
-    with ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
-        futures = {pool.submit(function, *args): key for key, function, args in calls}
-        for future in tqdm(as_completed(futures), total=len(futures), desc=desc, unit="job"):
-            results[futures[future]] = future.result()
+    pool = multiprocessing.get_context("spawn").Pool(jobs, initializer=_worker_start)
+    try:
+        for key, value in tqdm(pool.imap_unordered(_call, calls), total=len(calls), desc=desc, unit="job"):
+            results[key] = value
+        pool.close()
+    except BaseException:
+        pool.terminate()  # SIGTERM to each worker: _stop_worker
+        raise
+    finally:
+        pool.join()
     return results
 
 
@@ -147,7 +188,7 @@ def report(plan_name: str = "full", runs_dir: Path = Path("runs"), out: Path = P
         if run.intent:
             from policies.belief.model import IntentBelief
 
-            metrics = IntentBelief.load(folders[run.name] / "belief.pt").metrics
+            metrics = IntentBelief.load(folders[run.name] / BELIEF_FILE).metrics
             entry["belief_accuracy"], entry["prior_accuracy"] = metrics["belief_accuracy"], metrics["prior_accuracy"]
         results["runs"][run.name] = entry
     for key, mean in evaluated.items():
@@ -287,16 +328,19 @@ def write_markdown(results: dict[str, Any], folders: dict[str, Path], out: Path,
              "Budgets: the studies trained for millions of steps; these runs fit in about an hour of this "
              "machine, two at a time, so read them as what that much training gives, not as the studies' "
              "results. Wall time includes the periodic evaluations (a tenth of the run each) and the other "
-             "run sharing the machine.", "", *_observations(results), "",
+             "run sharing the machine. The reaching agents start cloned from the scripted arm (`twin train "
+             "--warm-start`): from scratch, runs of this size never touched a target.", "",
+             *_observations(results), "",
              "## Runs", "",
-             "| run | scenario | algorithm | intent | steps | wall time | steps/s | belief accuracy (prior) |",
-             "|---|---|---|---|---:|---:|---:|---|"]
+             "| run | scenario | algorithm | intent | start | steps | wall time | steps/s | belief accuracy (prior) |",
+             "|---|---|---|---|---|---:|---:|---:|---|"]
     for name, run in results["runs"].items():
-        belief = (f"{run['belief_accuracy']:.3f} ({run['prior_accuracy']:.3f})" if run.get("belief_accuracy") is not None
-                  else "—")
+        belief = (f"{run['belief_accuracy']:.3f} ({run['prior_accuracy']:.3f})"
+                  if run.get("belief_accuracy") is not None else "—")
+        start = "cloned from the scripted policy" if run.get("warm_start") else "from scratch"
         lines.append(f"| {name} | {run['scenario']} | {run['algo'].upper()} | {'yes' if run['intent'] else 'no'} | "
-                     f"{run['trained_steps']} | {run['wall_time_s'] / 60:.1f} min | {_f(run['steps_per_second'], 0)} | "
-                     f"{belief} |")
+                     f"{start} | {run['trained_steps']} | {run['wall_time_s'] / 60:.1f} min | "
+                     f"{_f(run['steps_per_second'], 0)} | {belief} |")
     lines += ["", "## Learning curves", ""]
     for scenario in ("reaching", "hallway", "home"):
         path = figures / f"{scenario}-learning-curves.png"

@@ -38,10 +38,11 @@ import numpy as np
 import torch
 import zenoh
 
-from policies.agents.common.env import make_context
+from policies.agents.common.env import agent_context
 from policies.agents.common.inference import BATCH, act
-from policies.agents.common.store import AgentInfo, load_model
+from policies.agents.common.store import AgentInfo, belief_file, load_model
 from policies.agents.tasks.core import task_for
+from policies.belief.model import IntentBelief
 from policies.core import Observation, Policy
 from policies.service import controller_for
 from twin.errors import TwinError
@@ -73,6 +74,8 @@ class PolicyServer:
         self.name = name or self.folder.name
         self.config = scenario_class(self.info.scenario).configure(self.folder / "config.toml")
         self.model = load_model(self.folder, self.info)
+        file = belief_file(self.folder, self.info)
+        self.belief = IntentBelief.load(file, self.config) if file else None
         self.window = window
         self.contexts: dict[str, Any] = {}
         self._seen: dict[str, int] = {}
@@ -88,8 +91,8 @@ class PolicyServer:
         """The client's context and how many of its observations it has had."""
         context = self.contexts.get(client)
         if context is None:
-            belief = self.folder / "belief.pt" if self.info.intent else None
-            context = make_context(self.info.scenario, self.config, belief, self.info.kl_weight, self.info.masking)
+            belief = self.belief.copy() if self.belief else None
+            context = agent_context(self.folder, self.info, self.config, belief)
             context.reset(seed)
             self.contexts[client] = context
             self._seen[client] = 0

@@ -3,8 +3,8 @@
 The folder it writes is described in policies.agents.common.store. With an
 intent belief the agent sees [s; embed(I)]; `--no-intent` trains the same
 agent on s alone. Before learning, the belief is fitted on FMU logs (unless
-one is given) and, with --safe-kl, π_safe is cloned from the scripted
-policy's demonstrations.
+one is given); with --safe-kl, π_safe is cloned from the scripted policy's
+demonstrations, and with --warm-start the agent itself is.
 """
 
 from __future__ import annotations
@@ -27,7 +27,9 @@ from policies.agents.common.entropy import EntropySchedule, default_target
 from policies.agents.common.env import AgentEnv
 from policies.agents.common.features import IntentFeatures
 from policies.agents.common.safety import fit_safe_policy
-from policies.agents.common.store import AgentInfo, algorithm, is_agent, load_model, save_safe_policy
+from policies.agents.common.store import (BELIEF_FILE, AgentInfo, algorithm, belief_file, is_agent, load_model,
+                                          save_safe_policy)
+from policies.agents.common.warm_start import warm_start
 from policies.agents.tasks.core import task_for
 from twin import config as configuration
 from twin.errors import TwinError
@@ -50,6 +52,7 @@ class TrainOptions:
     belief_episodes: int = 8
     safe_kl: float | None = None  # λ_δ of eq. (9); None: no KL penalty
     demo_episodes: int = 4
+    warm_start: bool = False  # clone the scripted policy into the agent before it learns
     masking: bool = True
     entropy_schedule: bool = True  # PPO: eq. (17)
     consistency_discount: float | None = 0.9  # PPO with a belief: γ_min; None: constant γ
@@ -99,13 +102,35 @@ def vector_env(options: TrainOptions, config, belief: Path | None, monitor: Path
     return SubprocVecEnv(factories, start_method="spawn") if count > 1 else DummyVecEnv(factories)
 
 
-def demonstrations(scenario: str, config, episodes: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
-    """(state, action) pairs of the scripted policy's steps that drew no negative feedback."""
+@dataclass
+class Demonstrations:
+    """The scripted policy's safe steps (those that drew no negative feedback) as the agent observes them:
+    observations and next observations (dicts of stacked arrays), actions, rewards, episode ends."""
+
+    observations: dict[str, np.ndarray]
+    actions: np.ndarray
+    rewards: np.ndarray
+    next_observations: dict[str, np.ndarray]
+    ends: np.ndarray
+
+    def seed_replay_buffer(self, buffer) -> None:
+        """Puts the steps into an off-policy learner's replay buffer, as many at a time as it has envs."""
+        n = buffer.n_envs
+        for i in range(0, len(self.actions) - n + 1, n):
+            rows = slice(i, i + n)
+            buffer.add({k: v[rows] for k, v in self.observations.items()},
+                       {k: v[rows] for k, v in self.next_observations.items()},
+                       self.actions[rows], self.rewards[rows], self.ends[rows], [{}] * n)
+
+
+def demonstrations(scenario: str, config, episodes: int, seed: int, belief: Path | None = None,
+                   kl_weight: float | None = None, masking: bool = True) -> Demonstrations:
+    """The scripted policy's safe steps over `episodes` episodes (belief, kl_weight, masking: see AgentEnv)."""
     from policies.service import scripted_for
 
-    env = AgentEnv(scenario, config, masking=False)
+    env = AgentEnv(scenario, config, belief, kl_weight, masking)
     scripted = scripted_for(scenario, env.inner.controller)
-    states, actions = [], []
+    steps = []
     try:
         for episode in tqdm(range(episodes), desc="demonstrations", unit="episode", leave=False):
             run_seed = seed + 50_000 + episode
@@ -114,17 +139,21 @@ def demonstrations(scenario: str, config, episodes: int, seed: int) -> tuple[np.
             done = False
             while not done:
                 action = env.task.action_of(scripted.act(env.inner.last_observation))
-                state = obs["state"]
-                obs, reward, terminated, truncated, info = env.step(action)
+                next_obs, reward, terminated, truncated, info = env.step(action)
                 if env.task.safe(reward, info):
-                    states.append(state)
-                    actions.append(action)
-                done = terminated or truncated
+                    steps.append((obs, action, reward, next_obs, terminated))
+                obs, done = next_obs, terminated or truncated
     finally:
         env.close()
-    if not states:
+    if not steps:
         raise TwinError("the scripted demonstrations had no safe step to clone")
-    return np.array(states), np.array(actions)
+    obs, actions, rewards, next_obs, ends = zip(*steps)
+
+    def stacked(dicts):
+        return {key: np.array([d[key] for d in dicts]) for key in dicts[0]}
+
+    return Demonstrations(stacked(obs), np.array(actions), np.array(rewards, dtype=np.float32), stacked(next_obs),
+                          np.array(ends))
 
 
 def hyperparameters(options: TrainOptions, task, steps: int) -> dict[str, Any]:
@@ -169,21 +198,23 @@ def train(options: TrainOptions) -> Path:
     (out / "config.toml").write_text(configuration.dump(config, cls.name, cls.title))
     belief = None
     if options.intent:
-        belief = out / "belief.pt"
+        belief = out / BELIEF_FILE
         if options.belief:
             shutil.copyfile(options.belief, belief)
         else:
             from policies.belief.fit import fit_belief
 
             fit_belief(options.scenario, episodes=options.belief_episodes, held_out=2, seed=options.seed).save(belief)
-    safe = None
+    safe = demos = None
+    if options.safe_kl is not None or options.warm_start:
+        demos = demonstrations(options.scenario, config, options.demo_episodes, options.seed, belief,
+                               options.safe_kl, options.masking)
     if options.safe_kl is not None:
-        states, actions = demonstrations(options.scenario, config, options.demo_episodes, options.seed)
-        safe = fit_safe_policy(states, actions, task.action_space, seed=options.seed)
+        safe = fit_safe_policy(demos.observations["state"], demos.actions, task.action_space, seed=options.seed)
         save_safe_policy(safe, out)
     params = hyperparameters(options, task, options.steps)
     info = AgentInfo(options.scenario, options.algo, options.intent, options.seed, options.envs, options.steps,
-                     kl_weight=options.safe_kl, masking=options.masking,
+                     kl_weight=options.safe_kl, warm_start=options.warm_start, masking=options.masking,
                      entropy_schedule=options.algo == "ppo" and options.entropy_schedule,
                      consistency_discount=options.consistency_discount if options.algo == "ppo" and options.intent
                      else None, hyperparameters=params)
@@ -198,6 +229,10 @@ def train(options: TrainOptions) -> Path:
                                      consistency_discount=info.consistency_discount, **kwargs)
         else:
             model = algorithm("sac")(env=env, **kwargs)
+        if options.warm_start:
+            warm_start(model, demos.observations, demos.actions, seed=options.seed)
+            if options.algo == "sac":  # its critics learn from the demonstrated touches too
+                demos.seed_replay_buffer(model.replay_buffer)
         _learn(model, info, options, config, belief, out, options.steps)
     finally:
         env.close()
@@ -217,7 +252,7 @@ def resume(folder: Path, steps: int | None = None, progress: bool = True) -> Pat
     config = cls.configure(folder / "config.toml")
     options = TrainOptions(info.scenario, info.algo, info.intent, target, info.seed, str(folder), info.envs,
                            safe_kl=info.kl_weight, masking=info.masking, progress=progress)
-    belief = folder / "belief.pt" if info.intent else None
+    belief = belief_file(folder, info)
     torch.set_num_threads(1)
     env = vector_env(options, config, belief, folder / "monitor" / f"resume{info.steps}", info.envs)
     try:

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import torch
 
-from policies.agents.common.env import make_context
+from policies.agents.common.env import agent_context
 from policies.agents.common.inference import act
 from policies.agents.common.store import AgentInfo, load_model
 from policies.core import Observation, Policy
@@ -27,8 +27,7 @@ class TrainedPolicy(Policy):
         if self.info.scenario != scenario:
             raise TwinError(f"{folder} was trained for the {self.info.scenario} scenario, not {scenario}")
         torch.set_num_threads(1)  # the same arithmetic in every process: actions repeat bit for bit
-        belief = self.folder / "belief.pt" if self.info.intent else None
-        self.context = make_context(scenario, config, belief, self.info.kl_weight, self.info.masking)
+        self.context = agent_context(self.folder, self.info, config)
         self.model = load_model(self.folder, self.info)
         if self.model.observation_space != self.context.space:
             raise TwinError(f"{folder}: the agent's observation space does not match this version of twin")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 from pathlib import Path
 from typing import Any
 
@@ -39,6 +40,11 @@ class IntentBelief:
         self.metrics = dict(metrics or {})
         self.filter = ParticleFilter(self.transition, **self.filter_options)
         self._flat = np.ones(len(intents.names))
+
+    def copy(self) -> "IntentBelief":
+        """The same model with evidence state and a particle filter of its own (one per twin served)."""
+        return IntentBelief(self.scenario, copy.copy(self.intents), self.net, self.transition, self.target,
+                            self.filter_options, self.metrics)
 
     @property
     def names(self) -> tuple[str, ...]:

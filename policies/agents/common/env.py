@@ -9,6 +9,7 @@ import gymnasium
 
 from policies.agents.common.context import AgentContext
 from policies.agents.common.safety import DeviationSignal
+from policies.agents.common.store import AgentInfo, belief_file
 from policies.agents.tasks.core import task_for
 from policies.belief.model import IntentBelief
 
@@ -24,13 +25,18 @@ def scenario_env(scenario: str, config, fmu=None):
     return Env(config=config, fmu=fmu)
 
 
-def make_context(scenario: str, config, belief: Path | None, kl_weight: float | None, masking: bool = True
-                 ) -> AgentContext:
-    """belief: a belief model file (None: no intent). kl_weight: λ_δ of eq. (9) (None: no KL penalty)."""
+def make_context(scenario: str, config, belief: Path | IntentBelief | None, kl_weight: float | None,
+                 masking: bool = True) -> AgentContext:
+    """belief: a belief model or its file (None: no intent). kl_weight: λ_δ of eq. (9) (None: no KL penalty)."""
     task = task_for(scenario, config)
-    model = IntentBelief.load(belief, config) if belief else None
+    model = IntentBelief.load(belief, config) if isinstance(belief, (str, Path)) else belief
     deviation = DeviationSignal(kl_weight) if kl_weight is not None else None
     return AgentContext(task, model, deviation, masking)
+
+
+def agent_context(folder: Path, info: AgentInfo, config, belief: IntentBelief | None = None) -> AgentContext:
+    """The context the trained agent in `folder` decides in; belief: its belief model if already loaded."""
+    return make_context(info.scenario, config, belief or belief_file(folder, info), info.kl_weight, info.masking)
 
 
 class AgentEnv(gymnasium.Env):

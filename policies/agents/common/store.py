@@ -24,6 +24,7 @@ import torch
 from twin.errors import TwinError
 
 AGENT_FILE = "agent.json"
+BELIEF_FILE = "belief.pt"
 
 
 @dataclass
@@ -37,6 +38,7 @@ class AgentInfo:
     steps: int = 0
     wall_time_s: float = 0.0
     kl_weight: float | None = None  # λ_δ, None: no KL penalty
+    warm_start: bool = False  # cloned from the scripted policy before learning
     masking: bool = True
     entropy_schedule: bool = False
     consistency_discount: float | None = None
@@ -54,6 +56,11 @@ class AgentInfo:
             raise TwinError(f"{folder} is not a trained agent (no {AGENT_FILE}; see twin train)") from None
         except (TypeError, ValueError) as error:
             raise TwinError(f"{path} is broken: {error}") from None
+
+
+def belief_file(folder: Path, info: AgentInfo) -> Path | None:
+    """The agent's belief model, None for a --no-intent agent."""
+    return Path(folder) / BELIEF_FILE if info.intent else None
 
 
 def is_agent(folder) -> bool:

@@ -10,6 +10,11 @@ from twin.robots.arm import TORQUE_LIMITS
 
 LIMITS = np.asarray(TORQUE_LIMITS, dtype=np.float64)
 NET = {"net_arch": [128, 128]}  # the Reacher agents: two hidden layers of 128 units
+# Unit scale of each of the 33 observations (m, -, m/s, rad/s, m, m, -), in the study's order: segment
+# positions, quaternions, velocities, angular velocities, hand, goal, presence. The study's agents
+# normalise their inputs (ML-Agents' `normalize`); fixed scales do the same here and need no running
+# statistics, so a served agent sees exactly what it learned on. A flailing arm spins at up to 100 rad/s.
+SCALE = np.repeat([0.3, 1.0, 2.0, 20.0, 0.3, 0.36, 1.0], [6, 8, 6, 6, 3, 3, 1]).astype(np.float32)
 
 
 class ReachingTask(Task):
@@ -34,7 +39,12 @@ class ReachingTask(Task):
         return np.zeros(len(LIMITS), dtype=np.float32)
 
     def state(self, vector):
-        return np.asarray(vector, dtype=np.float32)
+        return np.asarray(vector, dtype=np.float32) / SCALE
+
+    def safe(self, reward: float, info: dict) -> bool:
+        # Every step moves the hand and so costs a little effort (the displacement term); no step of the
+        # scripted reach is unsafe, so all of them are cloned.
+        return True
 
     def decision(self, action):
         return np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0) * LIMITS

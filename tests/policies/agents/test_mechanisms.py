@@ -14,6 +14,7 @@ from policies.agents.common.entropy import EntropySchedule, default_target, entr
 from policies.agents.common.features import IntentFeatures
 from policies.agents.common.inference import BATCH, act
 from policies.agents.common.safety import DeviationSignal, SafePolicy, capped, deviation_score, fit_safe_policy
+from policies.agents.common.warm_start import warm_start
 
 Box = gymnasium.spaces.Box
 
@@ -249,3 +250,52 @@ def test_inference_answers_the_same_alone_and_in_a_batch():
     batched, single = act(sac, obs), [act(sac, [o])[0] for o in obs]
     assert all(np.array_equal(a, b) for a, b in zip(batched, single))
     assert all(np.all(np.abs(a) <= 1.0) for a in batched)
+
+
+# --- warm start -------------------------------------------------------------------------------------------
+
+def _demonstrations(rng, count=2048):
+    state = rng.uniform(-1, 1, (count, 6)).astype(np.float32)
+    return state, np.tanh(state[:, :4] * 1.5 - 0.5 * state[:, 2:]).astype(np.float32)
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac"])
+def test_warm_start_clones_the_demonstrated_torques_into_the_agent(algo):
+    from policies.agents.sac.sac import IntentSAC
+
+    env = _Env(Box(-1.0, 1.0, (4,), np.float32))
+    env.observation_space = gymnasium.spaces.Dict({"state": Box(-1, 1, (6,), np.float32)})
+    if algo == "ppo":
+        from policies.agents.ppo.ppo import IntentPPO
+
+        model = IntentPPO(env=env, n_steps=32, batch_size=32, seed=0, device="cpu",
+                            policy_kwargs={"features_extractor_class": IntentFeatures})
+    else:
+        model = IntentSAC(env=env, seed=0, device="cpu", learning_starts=10,
+                          policy_kwargs={"features_extractor_class": IntentFeatures})
+    state, actions = _demonstrations(np.random.default_rng(0))
+    test_state, test_actions = _demonstrations(np.random.default_rng(1), 256)
+
+    def error():
+        predicted, _ = model.predict({"state": test_state}, deterministic=True)
+        return float(np.abs(predicted - test_actions).mean())
+
+    before = error()
+    warm_start(model, {"state": state}, actions, epochs=30)
+    assert error() < 0.1 < before, (before, error())
+    if algo == "ppo":  # the log std falls from its initial 0 (std 1) towards the residual's
+        assert float(model.policy.log_std.max()) < -0.2
+
+
+def test_warm_start_leaves_out_demonstrated_actions_the_mask_forbids():
+    model = _ppo(gymnasium.spaces.Discrete(5))
+    rng = np.random.default_rng(0)
+    state = rng.normal(size=(512, 6)).astype(np.float32)
+    mask = np.ones((512, 5), np.float32)
+    mask[:, 4] = 0.0
+    actions = (state[:, 0] > 0).astype(np.int64)  # 0 or 1 by the sign of the first element
+    actions[:64] = 4  # forbidden: without leaving them out the loss would be about 1e8
+    loss = warm_start(model, {"state": state, "action_mask": mask}, actions, epochs=60)
+    assert loss < 1.0
+    predicted, _ = model.predict({"state": state[64:], "action_mask": mask[64:]}, deterministic=True)
+    assert (predicted == actions[64:]).mean() > 0.9

@@ -152,9 +152,12 @@ def test_malformed_queries_are_rejected_counted_and_the_service_goes_on(tmp_path
     assert "served 1 decisions" in stats and "rejected 4 queries" in stats
 
 
-def test_no_service_is_a_clear_error(tmp_path):
+@pytest.mark.parametrize("placement", [[], ["--policy-process"]])
+def test_no_service_is_a_clear_error(tmp_path, placement):
+    if placement:
+        placement = [*placement, "--zenoh-port", str(free_port())]
     result = run_twin("run", "hallway", "--steps", "10", "--policy", "service:nobody", "--service-endpoint",
-                      endpoint(free_port()), "--connect-timeout", "1")
+                      endpoint(free_port()), "--connect-timeout", "1", *placement)
     assert result.returncode == 1 and "no policy service 'nobody'" in result.stderr
     assert "Traceback" not in result.stderr
 

@@ -2,9 +2,10 @@
 as `twin eval` measures it (the real co-simulation, the same seeds for both); a trained agent's folder holds
 what the issue asks (SB3 checkpoints, TensorBoard logs, the belief, the config); resuming continues a run.
 
-Reaching is not among the races: the random policy's flailing touches about one target in two episodes
-(+0.2 mean return on seeds 1000-1003), and no training that fits in CI (PPO 4000 steps: -0.34; SAC 20000
-steps: no touches yet) beats that. docs/results.md shows the longer runs.
+Reaching races warm-started (--warm-start: the agent cloned from the scripted arm, then PPO): from nothing,
+the random policy's flailing touches about one target in two episodes (+0.2 mean return on seeds
+1000-1003) and no training that fits in CI beats that (PPO 4000 steps: -0.34; SAC 20000 steps: no touches
+yet); the reward is a touch, and the study trains for millions of steps.
 """
 
 import json
@@ -16,8 +17,9 @@ from tests.helpers import run_twin
 # scenario -> training flags, evaluation episodes, the episode-return margin over random. Measured on this
 # machine, 2026-12-14: hallway -3.70 vs -5.37 (3 episodes); home 176.9 vs 174.4 (3 episodes; eq. (2) is
 # dominated by the emotion term every policy collects, 0.3 x f_emo on each feedback step) with 1.67 vs 1.00
-# tasks completed per episode.
+# tasks completed per episode; reaching (warm-started) 27.4 vs 0.2 (2 episodes; 28.5 vs 0.5 targets).
 RACES = {
+    "reaching": (["--warm-start", "--demo-episodes", "2", "--steps", "4096", "--belief-episodes", "1"], 1, 5.0),
     "hallway": (["--steps", "3000", "--belief-episodes", "1"], 3, 1.0),
     "home": (["--steps", "1024", "--belief-episodes", "4"], 3, 2.0),
 }
@@ -49,6 +51,8 @@ def test_a_short_run_beats_the_random_policy(tmp_path, user_fmu, scenario):
     assert agent["episode_return"] > random["episode_return"] + margin, (agent, random)
     if scenario == "home":
         assert sum(agent["tasks_completed"].values()) > sum(random["tasks_completed"].values())
+    if scenario == "reaching":
+        assert agent["targets_touched"] > 5 * max(random["targets_touched"], 1)
 
 
 def test_sac_trains_on_reaching_and_its_agent_runs_in_the_twin(tmp_path, user_fmu):
