@@ -23,6 +23,7 @@ from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 from tqdm import tqdm
 
+from policies.agents.common.demonstrations import demonstrations
 from policies.agents.common.entropy import EntropySchedule, default_target
 from policies.agents.common.env import AgentEnv
 from policies.agents.common.features import IntentFeatures
@@ -102,60 +103,6 @@ def vector_env(options: TrainOptions, config, belief: Path | None, monitor: Path
     return SubprocVecEnv(factories, start_method="spawn") if count > 1 else DummyVecEnv(factories)
 
 
-@dataclass
-class Demonstrations:
-    """The scripted policy's safe steps (those that drew no negative feedback) as the agent observes them:
-    observations and next observations (dicts of stacked arrays), actions, rewards, episode ends."""
-
-    observations: dict[str, np.ndarray]
-    actions: np.ndarray
-    rewards: np.ndarray
-    next_observations: dict[str, np.ndarray]
-    ends: np.ndarray
-
-    def seed_replay_buffer(self, buffer) -> None:
-        """Puts the steps into an off-policy learner's replay buffer, as many at a time as it has envs."""
-        n = buffer.n_envs
-        for i in range(0, len(self.actions) - n + 1, n):
-            rows = slice(i, i + n)
-            buffer.add({k: v[rows] for k, v in self.observations.items()},
-                       {k: v[rows] for k, v in self.next_observations.items()},
-                       self.actions[rows], self.rewards[rows], self.ends[rows], [{}] * n)
-
-
-def demonstrations(scenario: str, config, episodes: int, seed: int, belief: Path | None = None,
-                   kl_weight: float | None = None, masking: bool = True) -> Demonstrations:
-    """The scripted policy's safe steps over `episodes` episodes (belief, kl_weight, masking: see AgentEnv)."""
-    from policies.service import scripted_for
-
-    env = AgentEnv(scenario, config, belief, kl_weight, masking)
-    scripted = scripted_for(scenario, env.inner.controller)
-    steps = []
-    try:
-        for episode in tqdm(range(episodes), desc="demonstrations", unit="episode", leave=False):
-            run_seed = seed + 50_000 + episode
-            scripted.reset(run_seed)
-            obs, _ = env.reset(options={"run_seed": run_seed})
-            done = False
-            while not done:
-                action = env.task.action_of(scripted.act(env.inner.last_observation))
-                next_obs, reward, terminated, truncated, info = env.step(action)
-                if env.task.safe(reward, info):
-                    steps.append((obs, action, reward, next_obs, terminated))
-                obs, done = next_obs, terminated or truncated
-    finally:
-        env.close()
-    if not steps:
-        raise TwinError("the scripted demonstrations had no safe step to clone")
-    obs, actions, rewards, next_obs, ends = zip(*steps)
-
-    def stacked(dicts):
-        return {key: np.array([d[key] for d in dicts]) for key in dicts[0]}
-
-    return Demonstrations(stacked(obs), np.array(actions), np.array(rewards, dtype=np.float32), stacked(next_obs),
-                          np.array(ends))
-
-
 def hyperparameters(options: TrainOptions, task, steps: int) -> dict[str, Any]:
     """The studies' defaults, with the rollout no longer than the run (so a short run still learns)."""
     params = json.loads(json.dumps(task.defaults[options.algo]))
@@ -205,14 +152,14 @@ def train(options: TrainOptions) -> Path:
             from policies.belief.fit import fit_belief
 
             fit_belief(options.scenario, episodes=options.belief_episodes, held_out=2, seed=options.seed).save(belief)
+    params = hyperparameters(options, task, options.steps)
     safe = demos = None
     if options.safe_kl is not None or options.warm_start:
-        demos = demonstrations(options.scenario, config, options.demo_episodes, options.seed, belief,
-                               options.safe_kl, options.masking)
+        demos = demonstrations(options.scenario, config, options.demo_episodes, options.seed, params["gamma"],
+                               belief, options.safe_kl, options.masking)
     if options.safe_kl is not None:
         safe = fit_safe_policy(demos.observations["state"], demos.actions, task.action_space, seed=options.seed)
         save_safe_policy(safe, out)
-    params = hyperparameters(options, task, options.steps)
     info = AgentInfo(options.scenario, options.algo, options.intent, options.seed, options.envs, options.steps,
                      kl_weight=options.safe_kl, warm_start=options.warm_start, masking=options.masking,
                      entropy_schedule=options.algo == "ppo" and options.entropy_schedule,
@@ -230,7 +177,7 @@ def train(options: TrainOptions) -> Path:
         else:
             model = algorithm("sac")(env=env, **kwargs)
         if options.warm_start:
-            warm_start(model, demos.observations, demos.actions, seed=options.seed)
+            warm_start(model, demos.observations, demos.actions, demos.returns, seed=options.seed)
             if options.algo == "sac":  # its critics learn from the demonstrated touches too
                 demos.seed_replay_buffer(model.replay_buffer)
         _learn(model, info, options, config, belief, out, options.steps)

@@ -254,37 +254,49 @@ def test_inference_answers_the_same_alone_and_in_a_batch():
 
 # --- warm start -------------------------------------------------------------------------------------------
 
+def test_discounted_returns_sum_the_rewards_ahead():
+    from policies.agents.common.demonstrations import discounted_returns
+
+    np.testing.assert_allclose(discounted_returns(np.array([1.0, 0.0, 2.0]), 0.5), [1.5, 1.0, 2.0])
+
+
 def _demonstrations(rng, count=2048):
+    """States, the torques a 'scripted policy' answers them with, and a return that depends on the state."""
     state = rng.uniform(-1, 1, (count, 6)).astype(np.float32)
-    return state, np.tanh(state[:, :4] * 1.5 - 0.5 * state[:, 2:]).astype(np.float32)
+    actions = np.tanh(state[:, :4] * 1.5 - 0.5 * state[:, 2:]).astype(np.float32)
+    return state, actions, (state[:, 0] - state[:, 5]).astype(np.float32)
 
 
 @pytest.mark.parametrize("algo", ["ppo", "sac"])
-def test_warm_start_clones_the_demonstrated_torques_into_the_agent(algo):
+def test_warm_start_clones_the_demonstrated_torques_and_their_returns_into_the_agent(algo):
+    from policies.agents.ppo.ppo import IntentPPO
     from policies.agents.sac.sac import IntentSAC
 
     env = _Env(Box(-1.0, 1.0, (4,), np.float32))
     env.observation_space = gymnasium.spaces.Dict({"state": Box(-1, 1, (6,), np.float32)})
-    if algo == "ppo":
-        from policies.agents.ppo.ppo import IntentPPO
+    kwargs = {"seed": 0, "device": "cpu", "policy_kwargs": {"features_extractor_class": IntentFeatures}}
+    model = (IntentPPO(env=env, n_steps=32, batch_size=32, **kwargs) if algo == "ppo"
+             else IntentSAC(env=env, learning_starts=10, **kwargs))
+    state, actions, returns = _demonstrations(np.random.default_rng(0))
+    test_state, test_actions, test_returns = _demonstrations(np.random.default_rng(1), 256)
 
-        model = IntentPPO(env=env, n_steps=32, batch_size=32, seed=0, device="cpu",
-                            policy_kwargs={"features_extractor_class": IntentFeatures})
-    else:
-        model = IntentSAC(env=env, seed=0, device="cpu", learning_starts=10,
-                          policy_kwargs={"features_extractor_class": IntentFeatures})
-    state, actions = _demonstrations(np.random.default_rng(0))
-    test_state, test_actions = _demonstrations(np.random.default_rng(1), 256)
-
-    def error():
+    def errors():
         predicted, _ = model.predict({"state": test_state}, deterministic=True)
-        return float(np.abs(predicted - test_actions).mean())
+        obs = {"state": torch.as_tensor(test_state)}
+        with torch.no_grad():
+            values = (model.policy.predict_values(obs) if algo == "ppo"
+                      else model.critic(obs, torch.as_tensor(test_actions))[0])
+        return float(np.abs(predicted - test_actions).mean()), float(np.abs(values.numpy().ravel() - test_returns).mean())
 
-    before = error()
-    warm_start(model, {"state": state}, actions, epochs=30)
-    assert error() < 0.1 < before, (before, error())
-    if algo == "ppo":  # the log std falls from its initial 0 (std 1) towards the residual's
-        assert float(model.policy.log_std.max()) < -0.2
+    before = errors()
+    warm_start(model, {"state": state}, actions, returns, epochs=30)
+    after = errors()
+    assert after[0] < 0.1 < before[0] and after[1] < 0.1 < before[1], (before, after)
+    if algo == "ppo":  # exploration is set, not cloned
+        np.testing.assert_allclose(model.policy.log_std.detach().numpy(), math.log(0.1), rtol=1e-6)
+    else:  # the target critics start where the critics are
+        for mine, target in zip(model.critic.parameters(), model.critic_target.parameters()):
+            assert torch.equal(mine, target)
 
 
 def test_warm_start_leaves_out_demonstrated_actions_the_mask_forbids():
@@ -295,7 +307,7 @@ def test_warm_start_leaves_out_demonstrated_actions_the_mask_forbids():
     mask[:, 4] = 0.0
     actions = (state[:, 0] > 0).astype(np.int64)  # 0 or 1 by the sign of the first element
     actions[:64] = 4  # forbidden: without leaving them out the loss would be about 1e8
-    loss = warm_start(model, {"state": state, "action_mask": mask}, actions, epochs=60)
+    loss = warm_start(model, {"state": state, "action_mask": mask}, actions, np.zeros(512), epochs=60)
     assert loss < 1.0
     predicted, _ = model.predict({"state": state[64:], "action_mask": mask[64:]}, deterministic=True)
     assert (predicted == actions[64:]).mean() > 0.9

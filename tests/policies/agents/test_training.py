@@ -17,7 +17,7 @@ from tests.helpers import run_twin
 # scenario -> training flags, evaluation episodes, the episode-return margin over random. Measured on this
 # machine, 2026-12-14: hallway -3.70 vs -5.37 (3 episodes); home 176.9 vs 174.4 (3 episodes; eq. (2) is
 # dominated by the emotion term every policy collects, 0.3 x f_emo on each feedback step) with 1.67 vs 1.00
-# tasks completed per episode; reaching (warm-started) 27.4 vs 0.2 (2 episodes; 28.5 vs 0.5 targets).
+# tasks completed per episode; reaching (warm-started) 23.1 vs -0.96 (1 episode; 24 vs 0 targets touched).
 RACES = {
     "reaching": (["--warm-start", "--demo-episodes", "2", "--steps", "4096", "--belief-episodes", "1"], 1, 5.0),
     "hallway": (["--steps", "3000", "--belief-episodes", "1"], 3, 1.0),
