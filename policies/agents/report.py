@@ -32,7 +32,7 @@ P_RIGHT = (0.0, 0.5, 1.0)
 SPARSITY = ("light", "moderate", "heavy")
 TASKS = ("navigation", "question", "delivery")
 # Training steps per second on one core of this machine, to schedule the longest runs first.
-STEPS_PER_SECOND = {("ppo", "reaching"): 500, ("sac", "reaching"): 100, ("ppo", "hallway"): 50, ("ppo", "home"): 11}
+STEPS_PER_SECOND = {("ppo", "reaching"): 400, ("sac", "reaching"): 60, ("ppo", "hallway"): 50, ("ppo", "home"): 11}
 
 
 @dataclass(frozen=True)
@@ -285,15 +285,25 @@ def _f(value, digits: int = 2) -> str:
 def _observations(results: dict[str, Any]) -> list[str]:
     """What the numbers say, worked out from them (so a new report says it of its own numbers)."""
     lines = []
-    for who, by_p in results.get("reaching", {}).items():
-        xs = [by_p[str(p)]["hand_x_at_isi_end"]["second_half"] for p in P_RIGHT]
-        if who in results["runs"] and None not in xs:
-            moves = max(xs) - min(xs)
-            touched = by_p["0.5"]["targets_touched"]
-            lines.append(f"- {who}: touches {touched:.1f} targets an episode; its hand x at the ISI end "
-                         + ("does not follow p_right (spread {:.2f} su over p): it holds one pose, so its "
-                            "distance to the optimum is that of a fixed point, not centering.".format(moves)
-                            if moves < 1.0 else f"moves by {moves:.2f} su from p = 0 to p = 1."))
+    reaching = results.get("reaching", {})
+
+    def ends(who):  # hand x at the ISI end at p = 0 and p = 1, second half
+        return [reaching[who][str(p)]["hand_x_at_isi_end"]["second_half"] for p in (P_RIGHT[0], P_RIGHT[-1])]
+
+    scripted = ends("scripted") if "scripted" in reaching else None
+    for who, by_p in reaching.items():
+        if who not in results["runs"] or None in ends(who):
+            continue
+        low, high = ends(who)
+        text = (f"- {who}: touches {by_p['0.5']['targets_touched']:.1f} targets an episode; its hand x at the ISI "
+                f"end goes from {low:+.2f} su at p = 0 to {high:+.2f} su at p = 1 (optimum −9 to +9")
+        if scripted and None not in scripted:
+            beyond = (high - low) - (scripted[1] - scripted[0])
+            verdict = ("no centering of its own" if abs(beyond) < 1.0 else
+                       "towards the likely side" if beyond > 0 else "away from the likely side")
+            text += (f"; scripted {scripted[0]:+.2f} to {scripted[1]:+.2f}): relative to the scripted arm it "
+                     f"shifts {beyond:+.2f} su where the optimum shifts +18, {verdict}.")
+        lines.append(text if text.endswith(".") else text + ").")
     home = results.get("home", {})
     if "random" in home:
         def done(who):
