@@ -56,7 +56,7 @@ def _runs(reaching_ppo: int, reaching_sac: int, hallway: int, home: int) -> tupl
     runs = []
     for algo, steps in (("ppo", reaching_ppo), ("sac", reaching_sac)):
         for intent in (True, False):
-            # Warm-started: from nothing the touch reward is found only after millions of steps.
+            # Warm-started: from scratch, runs of this size never touch a target (the reward is a touch).
             runs.append(Run(f"reaching-{algo}{'' if intent else '-no-intent'}", "reaching", algo, intent, steps,
                             warm_start=True))
     runs.append(Run("hallway-ppo", "hallway", "ppo", True, hallway))
