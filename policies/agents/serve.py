@@ -73,9 +73,10 @@ class PolicyServer:
         self.info = AgentInfo.load(self.folder)
         self.name = name or self.folder.name
         self.config = scenario_class(self.info.scenario).configure(self.folder / "config.toml")
-        self.model = load_model(self.folder, self.info)
         file = belief_file(self.folder, self.info)
         self.belief = IntentBelief.load(file, self.config) if file else None
+        space = agent_context(self.folder, self.info, self.config, self.belief).space
+        self.model = load_model(self.folder, self.info, space=space)
         self.window = window
         self.contexts: dict[str, Any] = {}
         self._seen: dict[str, int] = {}

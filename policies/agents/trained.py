@@ -28,9 +28,7 @@ class TrainedPolicy(Policy):
             raise TwinError(f"{folder} was trained for the {self.info.scenario} scenario, not {scenario}")
         torch.set_num_threads(1)  # the same arithmetic in every process: actions repeat bit for bit
         self.context = agent_context(self.folder, self.info, config)
-        self.model = load_model(self.folder, self.info)
-        if self.model.observation_space != self.context.space:
-            raise TwinError(f"{folder}: the agent's observation space does not match this version of twin")
+        self.model = load_model(self.folder, self.info, space=self.context.space)
 
     def reset(self, seed: int) -> None:
         self.context.reset(seed)

@@ -31,10 +31,14 @@ from policies.agents.common.masking import MASKED
 PPO_STD = 0.1  # PPO's Gaussian after the clone, in units of the action range [−1, 1]
 
 
+def _is_sac(model) -> bool:
+    return hasattr(model, "critic_target")
+
+
 def _losses(model, obs: dict[str, torch.Tensor], actions: torch.Tensor, returns: torch.Tensor) -> torch.Tensor:
     policy = model.policy
     continuous = isinstance(model.action_space, gymnasium.spaces.Box)
-    if hasattr(policy, "evaluate_actions"):  # PPO's actor-critic
+    if not _is_sac(model):  # PPO's actor-critic
         distribution = policy.get_distribution(obs)
         if continuous:
             action_loss = ((distribution.distribution.mean - actions) ** 2).sum(dim=1).mean()
@@ -58,7 +62,7 @@ def warm_start(model, observations: dict[str, np.ndarray], actions: np.ndarray, 
     if isinstance(model.action_space, gymnasium.spaces.Box):
         acts = acts.float()
     targets = torch.as_tensor(np.asarray(returns), dtype=torch.float32)
-    sac = hasattr(model, "critic_target")
+    sac = _is_sac(model)
     parameters = [*model.actor.parameters(), *model.critic.parameters()] if sac else list(model.policy.parameters())
     optimiser = torch.optim.Adam(parameters, lr=learning_rate)
     generator = torch.Generator().manual_seed(seed)

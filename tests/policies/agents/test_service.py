@@ -170,3 +170,16 @@ def test_no_service_is_a_clear_error(tmp_path, placement):
 def test_bad_policy_arguments_are_one_line_errors(args, message):
     result = run_twin(*args)
     assert result.returncode != 0 and message in result.stderr and "Traceback" not in result.stderr
+
+
+@pytest.mark.parametrize("command", [["run", "hallway", "--steps", "10", "--policy"], ["policy", "serve"]])
+def test_an_agent_whose_folder_disagrees_with_its_model_is_refused(tmp_path, hallway_agent, command):
+    import shutil
+
+    folder = tmp_path / "edited"
+    shutil.copytree(hallway_agent, folder)
+    info = json.loads((folder / "agent.json").read_text())
+    (folder / "agent.json").write_text(json.dumps({**info, "intent": False}))  # the model still wants a belief
+    result = run_twin(*command, str(folder), timeout=120)
+    assert result.returncode == 1 and "observation space does not match" in result.stderr, result.stderr
+    assert "Traceback" not in result.stderr
