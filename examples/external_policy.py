@@ -56,7 +56,10 @@ def points(q):
     upper = mul(rot_x(q[0]), rot_y(q[1]))
     fore = mul(upper, mul(rot_x(q[2]), rot_y(q[3])))
     elbow = apply(upper, (0, 0, L1))
-    at = lambda frac: tuple(e + f for e, f in zip(elbow, apply(fore, (0, 0, frac * L2))))
+
+    def at(frac):
+        return tuple(e + f for e, f in zip(elbow, apply(fore, (0, 0, frac * L2))))
+
     return apply(upper, (0, 0, L1 / 2)), at(0.5), at(1.0)
 
 

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import gymnasium
 
-from policies.core import Observation, Policy
+from twin.policy.core import Observation, Policy
+from twin.policy.factory import PolicyRequest
 
 
 class RandomPolicy(Policy):
@@ -12,6 +13,11 @@ class RandomPolicy(Policy):
 
     def __init__(self, space: gymnasium.Space) -> None:
         self.space = space
+
+    @classmethod
+    def make(cls, argument: str, request: PolicyRequest) -> "RandomPolicy":
+        """The `twin.policies` factory of `--policy random`."""
+        return cls(request.controller.decision_space)
 
     def reset(self, seed: int) -> None:
         self.space.seed(seed)

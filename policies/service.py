@@ -1,194 +1,256 @@
-"""The policy service: any policy, as a co-simulation participant on the robot's CAN bus.
+"""The policy service, `twin policy serve DIR`: one trained agent answering any number of twins over Zenoh.
 
-Each tick the participant reads the joint state the encoders sent over CAN,
-has the scenario's controller build the observation from its inputs, asks
-the policy for a decision when the controller needs one, and sends the
-controller's setpoints to the motor drivers as CAN frames. It runs in the
-master's process or in its own (then its frames cross the bus over Zenoh).
-With policy "external" the decisions come from a program outside twin that
-answers the participant protocol over Zenoh (docs/protocol.md).
+Protocol (JSON, like the participant protocol, docs/protocol.md):
 
-Inputs: the scenario's observation inputs and joint_frames (encoder frames to expect).
-Outputs: the controller's outputs, can_frames (command frames sent) and safe
-(False; True only in the safe outputs the master applies on a miss).
+    twin/policy/<name>/act     query: a twin's observations since its last query, and a decision to make
+    twin/policy/<name>/alive   liveliness token of the service
+
+    act     client (an id unique to one run), seed (the run's seed), tick, first (the index in the run
+            of the first observation sent), observations (the observation vectors of every tick since
+            the last answered query, oldest first)
+    action  action (the agent's action, a list), tick
+
+The service keeps one context (belief, deviation signal) per client; a
+client it does not know yet (a new run, or one that was running when the
+service restarted) gets a fresh one. Queries that arrive within the
+batching window are answered with one forward pass (policies.agents.
+common.inference keeps that bit-identical to answering each alone).
+
+On the twin's side, ServedPolicy (`--policy service:NAME`) sends the
+queries; when the service does not answer within the step timeout, the
+robot gets the controller's safe action
+(zero torque, stop, wait), a warning says so, and the misses are counted
+(`policy_service_misses` in the run summary) until the service answers again.
 """
 
 from __future__ import annotations
 
+import logging
+import queue
+import threading
+import time
+import uuid
+from collections import deque
+from pathlib import Path
 from typing import Any
 
-from policies.controllers.core import Controller
-from policies.core import Observation, Policy
-from twin.can import database
-from twin.can.bus import open_bus
-from twin.can.joints import ControllerSide
-from twin.can.node import CanNode
-from twin.clock import Clock
+import numpy as np
+import zenoh
+
+from policies.agents.common.inference import BATCH, act
+from policies.agents.store import AgentInfo, agent_context, belief_file, load_model
+from policies.belief.model import IntentBelief
+from twin import scenarios
 from twin.errors import TwinError
-from twin.participant import Participant, ParticipantSpec, Values
+from twin.policy.controller import Controller
+from twin.policy.core import Observation, Policy
+from twin.policy.factory import PolicyRequest
+from twin.transport import protocol
+from twin.transport.session import POLICY_SERVICE_ENDPOINT as DEFAULT_ENDPOINT
+from twin.transport.session import open_session
 
-POLICIES = ("scripted", "random", "external")
-
-
-def controller_for(scenario: str, config: dict[str, Any] | None = None) -> Controller:
-    """The controller of a scenario; config is the scenario's configuration as JSON."""
-    if scenario == "reaching":
-        from policies.controllers.reaching import ReachingController
-
-        return ReachingController()
-    if scenario == "hallway":
-        from policies.controllers.hallway import HallwayController
-
-        return HallwayController(config or {})
-    if scenario == "home":
-        from policies.controllers.home import HomeController
-
-        return HomeController(config or {})
-    raise TwinError(f"no controller for scenario '{scenario}'")
+log = logging.getLogger(__name__)
+MAX_PENDING = 1000  # observations a client keeps for the service while it is away
 
 
-def scripted_for(scenario: str, controller: Controller) -> Policy:
-    """The scripted baseline of a scenario."""
-    if scenario == "reaching":
-        from policies.scripted.reaching import ReachingPD
-
-        return ReachingPD()
-    if scenario == "hallway":
-        from policies.scripted.hallway import HallwayBaseline
-
-        return HallwayBaseline(controller)
-    if scenario == "home":
-        from policies.scripted.home import HomeBaseline
-
-        return HomeBaseline(controller)
-    raise TwinError(f"no scripted policy for scenario '{scenario}'")
+def act_key(name: str) -> str:
+    return f"twin/policy/{name}/act"
 
 
-class ExternalPolicy(Policy):
-    """A policy outside twin, reached over Zenoh as participant `name`.
+def alive_key(name: str) -> str:
+    return f"twin/policy/{name}/alive"
 
-    The program answers step queries (inputs: the controller's external_inputs)
-    with outputs the controller reads a decision from (docs/protocol.md).
-    """
 
-    def __init__(self, controller: Controller, session, twin_id: str, name: str, step_timeout: float,
-                 connect_timeout: float, description: dict[str, Any]) -> None:
-        from twin.transport.remote import RemoteParticipant
+class PolicyServer:
+    """folder: the trained agent. name: the service's name in keys. listen: its Zenoh endpoint.
+    window: seconds to wait, after a query, for other twins' queries of the same tick."""
 
-        if session is None:
-            raise TwinError("an external policy needs a Zenoh session")
-        self.controller, self.connect_timeout = controller, connect_timeout
-        self.remote = RemoteParticipant(name, session, twin_id, ParticipantSpec("external-policy", name, description),
-                                        step_timeout=step_timeout, init_timeout=connect_timeout)
+    def __init__(self, folder: Path, name: str | None = None, listen: str = DEFAULT_ENDPOINT,
+                 window: float = 0.002) -> None:
+        self.folder = Path(folder)
+        self.info = AgentInfo.load(self.folder)
+        self.name = name or self.folder.name
+        scenario = scenarios.get(self.info.scenario)
+        self.config = scenario.configure(self.folder / "config.toml")
+        file = belief_file(self.folder, self.info)
+        self.belief = IntentBelief.load(file, self.config) if file else None
+        space = agent_context(self.folder, self.info, self.config, self.belief).space
+        self.model = load_model(self.folder, self.info, space=space)
+        self.window = window
+        self.contexts: dict[str, Any] = {}
+        self._seen: dict[str, int] = {}
+        self.observation_size = scenario.observation.SIZE
+        self.served = self.batches = self.rejected = 0
+        self._queries: queue.Queue = queue.Queue()
+        self.session = open_session(listen=[listen])
+        self.endpoint = listen
+        self._queryable = self.session.declare_queryable(act_key(self.name), self._queries.put)
+        self._token = self.session.liveliness().declare_token(alive_key(self.name))
 
-    def start(self, clock: Clock) -> None:
-        self.remote.wait_until_present(self.connect_timeout)
-        self.remote.initialize(clock)
+    def _context(self, client: str, seed: int):
+        """The client's context and how many of its observations it has had."""
+        context = self.contexts.get(client)
+        if context is None:
+            belief = self.belief.copy() if self.belief else None
+            context = agent_context(self.folder, self.info, self.config, belief)
+            context.reset(seed)
+            self.contexts[client] = context
+            self._seen[client] = 0
+            log.info("policy service %s: new twin %s", self.name, client)
+        return context, self._seen[client]
 
-    def act(self, observation: Observation):
-        outputs = self.remote.step(observation.tick, self.controller.external_inputs(observation))
-        return self.controller.external_decision(outputs)
+    def serve(self, stop: threading.Event | None = None, until: float | None = None) -> None:
+        """Answers queries until `stop` is set or `until` (a time.monotonic()) passes."""
+        stop = stop or threading.Event()
+        while not stop.is_set() and (until is None or time.monotonic() < until):
+            try:
+                first = self._queries.get(timeout=0.1)
+            except queue.Empty:
+                continue
+            batch, deadline = [first], time.monotonic() + self.window
+            while len(batch) < BATCH and (left := deadline - time.monotonic()) > 0:
+                try:
+                    batch.append(self._queries.get(timeout=left))
+                except queue.Empty:
+                    break
+            self._answer(batch)
+
+    def _answer(self, queries) -> None:
+        """One forward pass for every well-formed query of the batch, whatever tick each twin is at."""
+        batch = []
+        for query in queries:
+            try:
+                batch.append((query, *self._read(query)))
+            except (protocol.ProtocolError, KeyError, TypeError, ValueError) as error:
+                self.rejected += 1
+                log.warning("policy service %s: rejected a query: %s", self.name, error)
+                query.reply_err(protocol.encode("error", message=str(error)))
+                query.drop()
+        if not batch:
+            return
+        observations = []
+        for _, client, seed, tick, first, vectors in batch:
+            context, seen = self._context(client, seed)
+            # Observations the service has had already (a query retried after a timeout) count once.
+            for vector in vectors[max(0, seen - first):]:
+                context.observe(Observation(tick, vector, np.zeros(0), np.zeros(0)))
+            self._seen[client] = max(seen, first + len(vectors))
+            observations.append(context.observation())
+        actions = act(self.model, observations)
+        self.batches += 1
+        for (query, _, _, tick, _, _), action in zip(batch, actions):
+            query.reply(query.key_expr, protocol.encode("action", tick=tick, action=np.ravel(action).tolist()),
+                        encoding=protocol.ENCODING)
+            query.drop()
+            self.served += 1
+
+    def _read(self, query) -> tuple[str, int, int, int, list[np.ndarray]]:
+        message = protocol.decode(query.payload.to_bytes() if query.payload else None, "act")
+        client, seed, tick = str(message["client"]), int(message["seed"]), int(message["tick"])
+        first = int(message.get("first", 0))
+        vectors = [np.asarray(v, dtype=np.float64) for v in message["observations"]]
+        if not vectors:
+            raise protocol.ProtocolError("an act message needs at least one observation")
+        for vector in vectors:
+            if vector.shape != (self.observation_size,):
+                raise protocol.ProtocolError(f"a {self.info.scenario} observation has {self.observation_size} "
+                                             f"numbers, got shape {vector.shape}")
+        return client, seed, tick, first, vectors
 
     def close(self) -> None:
-        self.remote.terminate()
+        self._token.undeclare()
+        self._queryable.undeclare()
+        self.session.close()
 
 
-def make_policy(kind: str, scenario: str, controller: Controller, config: dict[str, Any], session=None) -> Policy:
-    """The policy named by `kind` for `scenario`."""
-    if kind == "scripted":
-        return scripted_for(scenario, controller)
-    if kind == "random":
-        from policies.random import RandomPolicy
+class ServedPolicy(Policy):
+    """The twin's end of a policy service. name, endpoint: where the service is. controller: the run's
+    (it turns the agent's actions into decisions). timeout: seconds to wait for an answer before the safe
+    action applies. connect_timeout: seconds to wait for the service at the start of a run."""
 
-        return RandomPolicy(controller.decision_space)
-    if kind == "external":
-        return ExternalPolicy(controller, session, config["twin_id"], config.get("external_name", "policy"),
-                              config.get("step_timeout", 2.0), config.get("connect_timeout", 60.0),
-                              {"scenario": scenario, "observation_shape": list(controller.observation_space.shape or ()),
-                               "joints": list(controller.joints), **controller.external_description()})
-    from policies.agents.common.store import is_agent
-
-    if kind.startswith("service:"):
-        from policies.agents.serve import DEFAULT_ENDPOINT, ServedPolicy
-        from twin.scenarios import scenario_class
-
-        # Half the master's step timeout: an answer that comes late still leaves time to apply the safe action.
-        return ServedPolicy(kind.removeprefix("service:"), config.get("service_endpoint", DEFAULT_ENDPOINT), scenario,
-                            scenario_class(scenario).config_class(**config["controller"]),
-                            config.get("step_timeout", 2.0) / 2, config.get("connect_timeout", 60.0))
-    if is_agent(kind):
-        from policies.agents.trained import TrainedPolicy
-        from twin.scenarios import scenario_class
-
-        return TrainedPolicy(kind, scenario, scenario_class(scenario).config_class(**config["controller"]))
-    raise TwinError(f"unknown policy '{kind}' (known: {', '.join(POLICIES)}, service:NAME, or a folder of twin train)")
-
-
-class PolicyParticipant(Participant):
-    """A policy on the CAN bus.
-
-    controller: the scenario's robot-side half. policy: decides.
-    can: the CAN bus spec (see twin.can.bus). seed: passed to reset.
-    can_timeout: seconds to wait for a tick's encoder frames.
-    """
-
-    def __init__(self, name: str, controller: Controller, policy: Policy, can: dict[str, Any], seed: int = 0,
-                 session=None, can_timeout: float = 2.0) -> None:
-        self.name, self.controller, self.policy, self.can_spec, self.seed = name, controller, policy, dict(can), seed
-        self.can_timeout = can_timeout
-        self._session = session
-        self.can: ControllerSide | None = None
-        self.observation: Observation | None = None
-        self._prepared = -1
-        self.decisions = 0
+    def __init__(self, name: str, endpoint: str, controller: Controller, timeout: float = 1.0,
+                 connect_timeout: float = 60.0) -> None:
+        self.name, self.endpoint, self.timeout, self.connect_timeout = name, endpoint, timeout, connect_timeout
+        self.controller = controller
+        self.session = open_session(connect=[endpoint])
+        self.client = uuid.uuid4().hex
+        self.misses = self.dropped = 0
+        self._away = False
+        self._pending: deque = deque(maxlen=MAX_PENDING)
+        self._observed = 0  # observations of the run so far; the pending ones are the last of them
+        self._seed = 0
+        # Presence from the service's liveliness token: while it is gone the safe action applies at once,
+        # instead of after a timeout on every tick.
+        self._present = threading.Event()
+        self._liveliness = self.session.liveliness().declare_subscriber(alive_key(name), self._on_liveliness,
+                                                                        history=True)
 
     @classmethod
-    def from_spec(cls, spec: ParticipantSpec, session=None) -> "PolicyParticipant":
-        c = spec.config
-        scenario = c.get("scenario", "reaching")
-        controller = controller_for(scenario, c.get("controller"))
-        policy = make_policy(c["policy"], scenario, controller, c, session)
-        return cls(spec.name, controller, policy, c["can"], c.get("seed", 0), session, c.get("can_timeout", 2.0))
+    def make(cls, argument: str, request: PolicyRequest) -> "ServedPolicy":
+        """The `twin.policies` factory of `--policy service:NAME`."""
+        o = request.options
+        # Half the master's step timeout: an answer that comes late still leaves time to apply the safe action.
+        return cls(argument, o.get("service_endpoint", DEFAULT_ENDPOINT), request.controller,
+                   o.get("step_timeout", 2.0) / 2, o.get("connect_timeout", 60.0))
 
-    def initialize(self, clock: Clock) -> Values:
-        node = CanNode(open_bus(self.can_spec, session=self._session), database.load(self.controller.dbc),
-                       consumes={self.controller.messages.state_of(j) for j in self.controller.joints})
-        self.can = ControllerSide(node, self.controller.joints, self.controller.messages)
-        self.controller.reset(self.seed)
-        self.policy.reset(self.seed)
-        if isinstance(self.policy, ExternalPolicy):
-            self.policy.start(clock)
-        return {**self.controller.idle_outputs(), "can_frames": 0, "safe": False}
+    def _on_liveliness(self, sample: zenoh.Sample) -> None:
+        if sample.kind == zenoh.SampleKind.PUT:
+            self._present.set()
+        else:
+            self._present.clear()
 
-    def prepare(self, tick: int, inputs: Values) -> Observation:
-        """Reads the tick's encoder frames and builds the observation (once per tick)."""
-        if self._prepared != tick:
-            positions, velocities = self.can.read_state(tick, int(inputs.get("joint_frames", 0)), self.can_timeout)
-            self.observation = self.controller.observe(tick, inputs, positions, velocities)
-            self._prepared = tick
-            self.policy.observe(self.observation)
-        return self.observation
+    def reset(self, seed: int) -> None:
+        self._seed = seed
+        self._pending.clear()
+        self._observed = 0
+        if not self._present.wait(self.connect_timeout):
+            raise TwinError(f"no policy service '{self.name}' at {self.endpoint} within {self.connect_timeout:g} s "
+                            f"(start it with twin policy serve DIR --name {self.name})")
 
-    def step(self, tick: int, inputs: Values) -> Values:
-        self.prepare(tick, inputs)
-        if self.controller.needs_decision():
-            self.controller.decide(self.policy.act(self.observation))
-            self.decisions += 1
-        setpoints, outputs = self.controller.command(tick, self.observation)
-        frames = self.can.send_commands(tick, setpoints)
-        return {**outputs, "can_frames": frames, "safe": False}
+    def observe(self, observation: Observation) -> None:
+        if len(self._pending) == MAX_PENDING:
+            self.dropped += 1
+        self._pending.append([float(x) for x in np.ravel(observation.vector)])
+        self._observed += 1
 
-    def safe_outputs(self, last: Values) -> Values:
-        return {**self.controller.idle_outputs(), "can_frames": 0, "safe": True}
+    def act(self, observation: Observation):
+        action = self._ask(observation.tick)
+        if action is None:
+            self.misses += 1
+            if not self._away:
+                self._away = True
+                log.warning("policy service '%s' at %s is not answering (tick %d): the robot gets the safe "
+                            "action until it is back", self.name, self.endpoint, observation.tick)
+            return self.controller.from_action(self.controller.safe_action)
+        if self._away:
+            self._away = False
+            log.warning("policy service '%s' answers again (tick %d)", self.name, observation.tick)
+        return self.controller.from_action(np.asarray(action))
 
-    def terminate(self) -> dict[str, Any]:
-        report: dict[str, Any] = {"decisions": self.decisions}
-        if self.can:
-            report["can"] = self.can.node.report()
-            report["missing_state_frames"] = self.can.missing_state_frames
-            report["non_finite_commands"] = self.can.non_finite_commands
-            self.can.node.close()
-            self.can = None
-        report.update(self.policy.report())
-        self.policy.close()
-        return report
+    def _ask(self, tick: int):
+        if not self._present.is_set():
+            return None
+        payload = protocol.encode("act", client=self.client, seed=self._seed, tick=tick,
+                                  first=self._observed - len(self._pending), observations=list(self._pending))
+        try:
+            replies = self.session.get(act_key(self.name), payload=payload, encoding=protocol.ENCODING,
+                                       timeout=self.timeout)
+            for reply in replies:
+                if reply.ok is None:
+                    text = reply.err.payload.to_bytes().decode("utf-8", "replace")
+                    if text == "Timeout":
+                        return None
+                    raise TwinError(f"policy service '{self.name}' refused tick {tick}: {text}")
+                message = protocol.decode(reply.ok.payload.to_bytes(), "action")
+                self._pending.clear()
+                return message["action"]
+        except zenoh.ZError:
+            return None
+        return None  # no service there at all
+
+    def report(self) -> dict[str, Any]:
+        return {"service_misses": self.misses, "service_observations_dropped": self.dropped}
+
+    def close(self) -> None:
+        self._liveliness.undeclare()
+        self.session.close()

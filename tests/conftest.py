@@ -7,6 +7,10 @@ from pathlib import Path
 
 import pytest
 
+# As the twin command does for every process of a run (twin_cli.main.set_threads): one torch thread here and
+# in every process a test starts, so actions computed in the test process match those of a twin it runs.
+os.environ["OMP_NUM_THREADS"] = "1"
+
 
 @pytest.fixture(scope="session", autouse=True)
 def twin_cache(tmp_path_factory) -> Path:

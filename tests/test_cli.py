@@ -59,7 +59,8 @@ def test_an_fmu_without_a_binary(tmp_path, user_fmu):
 
 
 def test_an_fmu_of_another_kind(oscillator_fmu):
-    one_line_error(run_twin("run", "reaching", "--fmu", str(oscillator_fmu)), "Oscillator.fmu has no variable 'scenario'")
+    one_line_error(run_twin("run", "reaching", "--fmu", str(oscillator_fmu)),
+                   "Oscillator.fmu has no variable 'scenario'")
 
 
 def test_zenoh_port_in_use(port, user_fmu):

@@ -9,13 +9,16 @@ import pytest
 import fmus
 from tests.helpers import REPO, run_twin
 from twin import config as configuration
+from twin import scenarios
 from twin.config import ConfigError
-from twin.scenarios import NAMES, scenario_class
+from twin.scenarios import get as scenario_plugin
+
+NAMES = scenarios.names()
 
 
 @pytest.mark.parametrize("name", NAMES)
 def test_shipped_config_files_are_the_defaults(name):
-    cls = scenario_class(name)
+    cls = scenario_plugin(name)
     path = REPO / "configs" / f"{name}.toml"
     assert path.read_text() == cls.default_file(), f"configs/{name}.toml is stale: twin config show {name}"
     assert configuration.load(cls.config_class, path, name) == cls.config_class()
@@ -28,14 +31,14 @@ def test_fmu_defaults_agree_with_the_scenario_defaults(name):
     sys.modules[spec.name] = module
     spec.loader.exec_module(module)
     starts = {v.name: v.start for v in module.variables() if v.start is not None}
-    for variable, value in scenario_class(name).config_class().fmu_start_values().items():
+    for variable, value in scenario_plugin(name).config_class().fmu_start_values().items():
         if variable not in ("scenario", "seed", "control_period"):
             assert starts[variable] == pytest.approx(value), variable
 
 
 def write(tmp_path, name, edit):
     path = tmp_path / "bad.toml"
-    path.write_text(edit(scenario_class(name).default_file()))
+    path.write_text(edit(scenario_plugin(name).default_file()))
     return path
 
 
@@ -75,17 +78,17 @@ def test_a_config_file_names_its_scenario(tmp_path, user_fmu):
 
 
 def test_flags_override_the_file_and_are_checked():
-    cls = scenario_class("reaching")
+    cls = scenario_plugin("reaching")
     config = cls.configure(None, steps=10, seed=3, p_right=0.2)
     assert (config.steps, config.seed, config.p_right) == (10, 3, 0.2)
     with pytest.raises(Exception, match="--sparsity does not apply to the reaching scenario"):
         cls.configure(None, sparsity="heavy")
     with pytest.raises(ConfigError, match="field 'feedback.sparsity'"):
-        scenario_class("home").configure(None, sparsity="none")
+        scenario_plugin("home").configure(None, sparsity="none")
 
 
 def test_dump_round_trips_a_changed_config(tmp_path):
-    cls = scenario_class("home")
+    cls = scenario_plugin("home")
     changed = configuration.replace(cls.config_class(), sparsity="heavy", steps=77)
     path = tmp_path / "home.toml"
     path.write_text(configuration.dump(changed, "home", "test"))

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 from typing import Iterable, Protocol, Sequence
 
 from twin.clock import Clock
-from twin.participant import Participant, ParticipantError, StepTimeout, Values
 from twin.errors import TwinError
+from twin.participant import Participant, ParticipantError, StepTimeout, Values
 
 log = logging.getLogger(__name__)
 
@@ -47,6 +47,10 @@ class Observer:
 
     def on_start(self, master: "Master") -> None:
         """After every participant has initialised (outputs at t_0 are in master.outputs)."""
+
+    def on_participant_step(self, master: "Master", name: str) -> None:
+        """After participant `name` stepped within a tick (its new outputs are in master.outputs): where a
+        quantity that one participant computes is read as soon as it exists, e.g. the FMU's reward."""
 
     def on_tick(self, master: "Master", tick: int) -> None:
         """After tick `tick` completed: master.outputs hold the values at t_tick."""
@@ -85,6 +89,9 @@ class Master:
             raise TwinError(f"participant names must be unique, got {names}")
         self.clock = clock
         self.observers = list(observers)
+        # Only the observers that watch single steps are told of them (most watch whole ticks).
+        self._step_observers = [o for o in self.observers
+                                if type(o).on_participant_step is not Observer.on_participant_step]
         self.pacer = pacer
         self.tick = 0
         self.outputs: dict[str, Values] = {}
@@ -172,6 +179,8 @@ class Master:
                 log.warning("%s missed step %d (t=%.3f s); applying its safe outputs (%d misses)",
                             p.name, self.tick, self.time, self.misses[p.name])
             self.outputs[p.name] = p.safe_outputs(self.outputs[p.name])
+        for observer in self._step_observers:
+            observer.on_participant_step(self, p.name)
         self._stage = (self._stage + 1) % len(self.participants)
         if self._stage == 0:
             self.tick += 1

@@ -21,10 +21,15 @@ class TrajectoryHash(Observer):
     Values are hashed as canonical JSON (sorted keys, shortest round-trip
     floats), the same text whichever process produced them, so equal hashes
     mean bit-identical trajectories.
+
+    names: the name a participant's outputs are hashed under, where it is not its own. The scenarios hash
+    their world participant as "robot", its name when their hashes were first published, so that a hash
+    still names the same trajectory after the rename.
     """
 
-    def __init__(self) -> None:
+    def __init__(self, names: dict[str, str] | None = None) -> None:
         self._digest = hashlib.sha256()
+        self.names = dict(names or {})
 
     def on_start(self, master: Master) -> None:
         self._add(0, master)
@@ -33,7 +38,8 @@ class TrajectoryHash(Observer):
         self._add(tick, master)
 
     def _add(self, tick: int, master: Master) -> None:
-        self._digest.update(json.dumps([tick, master.outputs], sort_keys=True, separators=(",", ":")).encode())
+        outputs = {self.names.get(name, name): values for name, values in master.outputs.items()}
+        self._digest.update(json.dumps([tick, outputs], sort_keys=True, separators=(",", ":")).encode())
 
     @property
     def hexdigest(self) -> str:

@@ -14,8 +14,8 @@ from typing import Any
 import numpy as np
 from tqdm import tqdm
 
-from policies.agents.common.store import AgentInfo
-from twin.run import RunOptions, run_scenario
+from policies.agents.store import AgentInfo
+from twin.scenarios.run import RunOptions, run_scenario
 
 SKIP = {"trajectory_sha256", "participant_misses", "wall_time_s", "real_time_factor", "steps_per_second"}
 

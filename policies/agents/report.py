@@ -26,11 +26,10 @@ from typing import Any, Callable
 import numpy as np
 from tqdm import tqdm
 
-from policies.agents.common.store import BELIEF_FILE, AgentInfo, is_agent
+from policies.agents.store import BELIEF_FILE, AgentInfo, is_agent
+from twin.scenarios.user_behaviour import SPARSITY, TASKS
 
 P_RIGHT = (0.0, 0.5, 1.0)
-SPARSITY = ("light", "moderate", "heavy")
-TASKS = ("navigation", "question", "delivery")
 # Training steps per second on one core of this machine, to schedule the longest runs first.
 STEPS_PER_SECOND = {("ppo", "reaching"): 400, ("sac", "reaching"): 60, ("ppo", "hallway"): 50, ("ppo", "home"): 11}
 
@@ -394,7 +393,8 @@ def write_markdown(results: dict[str, Any], folders: dict[str, Path], out: Path,
             handled = [f"{_f(m['events_handled'][e], 2)}/{_f(m['events_presented'][e], 2)}"
                        for e in ("block", "guide", "greet")]
             lines.append(f"| {who} | " + " | ".join(handled)
-                         + f" | {_f(m['collisions'], 2)} | {_f(m['time_to_goal_s'], 1)} | {_f(m['episode_return'], 2)} |")
+                         + f" | {_f(m['collisions'], 2)} | {_f(m['time_to_goal_s'], 1)}"
+                         f" | {_f(m['episode_return'], 2)} |")
     category = results["category_belief"]
     lines += ["", "## Intent recognition: the five behaviour categories", "",
               f"The home belief over {', '.join(category['names'])}, fitted on {category['train_episodes']} FMU "

@@ -1,6 +1,6 @@
 """`twin train`: an intent-aware agent learns a scenario in K co-simulation environments.
 
-The folder it writes is described in policies.agents.common.store. With an
+The folder it writes is described in policies.agents.store. With an
 intent belief the agent sees [s; embed(I)]; `--no-intent` trains the same
 agent on s alone. Before learning, the belief is fitted on FMU logs (unless
 one is given); with --safe-kl, π_safe is cloned from the scripted policy's
@@ -17,7 +17,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import torch
 from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback, EvalCallback
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
@@ -25,16 +24,16 @@ from tqdm import tqdm
 
 from policies.agents.common.demonstrations import demonstrations
 from policies.agents.common.entropy import EntropySchedule, default_target
-from policies.agents.common.env import AgentEnv
 from policies.agents.common.features import IntentFeatures
 from policies.agents.common.safety import fit_safe_policy
-from policies.agents.common.store import (BELIEF_FILE, AgentInfo, algorithm, belief_file, is_agent, load_model,
-                                          save_safe_policy)
+from policies.agents.common.view import agent_env
 from policies.agents.common.warm_start import warm_start
-from policies.agents.tasks.core import task_for
+from policies.agents.store import BELIEF_FILE, AgentInfo, algorithm, belief_file, is_agent, load_model, save_safe_policy
+from policies.belief.fit import fit_belief
+from policies.belief.model import IntentBelief
 from twin import config as configuration
+from twin import scenarios
 from twin.errors import TwinError
-from twin.scenarios import scenario_class
 
 
 @dataclass
@@ -91,8 +90,7 @@ class ProgressBar(BaseCallback):
 
 def _env_factory(options: TrainOptions, config, belief: Path | None, rank: int, monitor: Path | None):
     def make():
-        torch.set_num_threads(1)
-        env = AgentEnv(options.scenario, config, belief, options.safe_kl, options.masking)
+        env = agent_env(options.scenario, config, belief, options.safe_kl, options.masking)
         env.reset(seed=options.seed + 1000 * rank)
         return Monitor(env, str(monitor / f"env{rank}") if monitor else None)
     return make
@@ -131,13 +129,11 @@ def _check(options: TrainOptions, task) -> Path:
 
 def train(options: TrainOptions) -> Path:
     """Trains from scratch into options.out (or runs/SCENARIO-ALGO[-no-intent]); returns the folder."""
-    cls = scenario_class(options.scenario)
+    cls = scenarios.get(options.scenario)
     config = cls.configure(options.config, seed=options.seed)
-    task = task_for(options.scenario, config)
+    task = cls.make_task(config)
     out = _check(options, task)
     if options.intent and options.belief:
-        from policies.belief.model import IntentBelief
-
         given = IntentBelief.load(options.belief)  # a clear error now rather than in every environment
         if given.scenario != options.scenario:
             raise TwinError(f"{options.belief} is a belief for the {given.scenario} scenario, not {options.scenario}")
@@ -149,8 +145,6 @@ def train(options: TrainOptions) -> Path:
         if options.belief:
             shutil.copyfile(options.belief, belief)
         else:
-            from policies.belief.fit import fit_belief
-
             fit_belief(options.scenario, episodes=options.belief_episodes, held_out=2, seed=options.seed).save(belief)
     params = hyperparameters(options, task, options.steps)
     safe = demos = None
@@ -165,7 +159,6 @@ def train(options: TrainOptions) -> Path:
                      entropy_schedule=options.algo == "ppo" and options.entropy_schedule,
                      consistency_discount=options.consistency_discount if options.algo == "ppo" and options.intent
                      else None, hyperparameters=params)
-    torch.set_num_threads(1)
     env = vector_env(options, config, belief, out / "monitor", options.envs)
     try:
         kwargs = dict(params, seed=options.seed, device="cpu", tensorboard_log=str(out / "tb"), verbose=0)
@@ -195,12 +188,10 @@ def resume(folder: Path, steps: int | None = None, progress: bool = True) -> Pat
     target = steps or info.target_steps
     if target <= info.steps:
         raise TwinError(f"{folder} has trained {info.steps} steps already; ask for more with --steps")
-    cls = scenario_class(info.scenario)
-    config = cls.configure(folder / "config.toml")
+    config = scenarios.get(info.scenario).configure(folder / "config.toml")
     options = TrainOptions(info.scenario, info.algo, info.intent, target, info.seed, str(folder), info.envs,
                            safe_kl=info.kl_weight, masking=info.masking, progress=progress)
     belief = belief_file(folder, info)
-    torch.set_num_threads(1)
     env = vector_env(options, config, belief, folder / "monitor" / f"resume{info.steps}", info.envs)
     try:
         model = load_model(folder, info, env)

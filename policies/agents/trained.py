@@ -1,4 +1,4 @@
-"""A trained agent as a policy of the policy service: `twin run SCENARIO --policy DIR`.
+"""A trained agent as a policy: `twin run SCENARIO --policy DIR`.
 
 It keeps the agent's context (belief, deviation signal) from tick to tick
 exactly as the training env did, and decides deterministically (the mean
@@ -9,26 +9,34 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import torch
-
-from policies.agents.common.env import agent_context
 from policies.agents.common.inference import act
-from policies.agents.common.store import AgentInfo, load_model
-from policies.core import Observation, Policy
+from policies.agents.store import AgentInfo, agent_context, is_agent, load_model
 from twin.errors import TwinError
+from twin.policy.controller import Controller
+from twin.policy.core import Observation, Policy
+from twin.policy.factory import PolicyRequest
 
 
 class TrainedPolicy(Policy):
-    """folder: the agent's folder (twin train --out). scenario, config: the run it serves."""
+    """folder: the agent's folder (twin train --out). scenario, config: the run it serves. controller: the
+    run's (it turns the agent's actions into decisions)."""
 
-    def __init__(self, folder: Path, scenario: str, config) -> None:
+    def __init__(self, folder: Path, scenario: str, config, controller: Controller) -> None:
         self.folder = Path(folder)
         self.info = AgentInfo.load(self.folder)
         if self.info.scenario != scenario:
             raise TwinError(f"{folder} was trained for the {self.info.scenario} scenario, not {scenario}")
-        torch.set_num_threads(1)  # the same arithmetic in every process: actions repeat bit for bit
+        self.controller = controller
         self.context = agent_context(self.folder, self.info, config)
         self.model = load_model(self.folder, self.info, space=self.context.space)
+
+    @classmethod
+    def make(cls, argument: str, request: PolicyRequest) -> "TrainedPolicy":
+        """The `twin.policies` factory of `--policy DIR`."""
+        if not is_agent(argument):
+            raise TwinError(f"unknown policy '{argument}': not scripted, random, external, service:NAME or the "
+                            f"folder of a trained agent (twin train --out)")
+        return cls(Path(argument), request.scenario, request.config, request.controller)
 
     def reset(self, seed: int) -> None:
         self.context.reset(seed)
@@ -37,4 +45,4 @@ class TrainedPolicy(Policy):
         self.context.observe(observation)
 
     def act(self, observation: Observation):
-        return self.context.task.decision(act(self.model, [self.context.observation()])[0])
+        return self.controller.from_action(act(self.model, [self.context.observation()])[0])

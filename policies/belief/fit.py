@@ -1,7 +1,8 @@
 """`twin belief fit`: log FMU episodes, estimate the intent chain, fit the likelihood, judge on held-out runs.
 
-Logs come from co-simulation runs with the scenario's scripted policy (for
-reaching over a range of p_right, so that every preference is seen): each
+Logs come from co-simulation runs with the scenario's scripted policy (cycling
+through its Task's belief_conditions, e.g. reaching over a range of p_right,
+so that every preference is seen): each
 tick gives the evidence of the policy's observation and the FMU's true
 intent. The transition model is counted from the true-intent sequences; the
 likelihood network is fitted by maximum likelihood; then held-out episodes
@@ -12,27 +13,25 @@ and the belief (argmax of the particle filter).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from tqdm import tqdm
 
-from policies.belief.intents import intents_for
 from policies.belief.likelihood import fit as fit_likelihood
-from policies.belief.model import IntentBelief, estimate_transitions
+from policies.belief.model import IntentBelief, estimate_transitions, intents_for
+from twin import scenarios
 from twin.master import Observer
-from twin.run import RunOptions, configure, run_scenario
-
-REACHING_P_RIGHT = (0.0, 0.25, 0.5, 0.75, 1.0)
+from twin.scenarios.run import RunOptions, configure, run_scenario
 
 
 @dataclass
 class Episode:
     vectors: np.ndarray  # ticks x observation size
     truth: np.ndarray  # ticks
-    p_right: float | None = None
+    flags: dict[str, Any] = field(default_factory=dict)  # the run flags it was logged with
 
 
 class _Logger(Observer):
@@ -45,20 +44,20 @@ class _Logger(Observer):
 
 
 def record(scenario: str, seed: int, target: str = "intent", steps: int | None = None,
-           p_right: float | None = None) -> Episode:
-    """One episode of the scripted policy, logged tick by tick."""
-    options = RunOptions(scenario=scenario, seed=seed, steps=steps, p_right=p_right)
+           flags: dict[str, Any] | None = None) -> Episode:
+    """One episode of the scripted policy, logged tick by tick; flags: run flags (e.g. p_right)."""
+    options = RunOptions(scenario=scenario, seed=seed, steps=steps, **(flags or {}))
     _, config = configure(options)
     logger = _Logger(intents_for(scenario, config, target))
     run_scenario(options, quiet=True, observers=[logger])
-    return Episode(np.array(logger.vectors), np.array(logger.truth, dtype=int), p_right)
+    return Episode(np.array(logger.vectors), np.array(logger.truth, dtype=int), dict(flags or {}))
 
 
 def _episodes(scenario: str, seeds, target: str, steps: int | None, label: str) -> list[Episode]:
+    conditions = scenarios.get(scenario).task.belief_conditions
     episodes = []
     for i, seed in enumerate(tqdm(list(seeds), desc=f"{label} episodes", unit="episode", leave=False)):
-        p_right = REACHING_P_RIGHT[i % len(REACHING_P_RIGHT)] if scenario == "reaching" else None
-        episodes.append(record(scenario, seed, target, steps, p_right))
+        episodes.append(record(scenario, seed, target, steps, conditions[i % len(conditions)]))
     return episodes
 
 
@@ -107,7 +106,8 @@ def fit_belief(scenario: str, target: str = "intent", episodes: int = 16, held_o
     belief = IntentBelief(scenario, intents, net, transition, target, filter_options)
     all_truth = np.concatenate([e.truth for e in train])
     prior_guess = int(np.bincount(all_truth, minlength=len(intents.names)).argmax())
-    belief.metrics = {"train_ticks": int(len(all_truth)), "evidence_ticks": int(len(y)), "train_episodes": episodes, "held_out_episodes": held_out,
+    belief.metrics = {"train_ticks": int(len(all_truth)), "evidence_ticks": int(len(y)), "train_episodes": episodes,
+                      "held_out_episodes": held_out,
                       "loss": losses, "prior_guess": intents.names[prior_guess],
                       **evaluate(belief, test, prior_guess, seed)}
     return belief

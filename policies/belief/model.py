@@ -10,9 +10,18 @@ import numpy as np
 import torch
 
 from policies.belief.filter import ParticleFilter
-from policies.belief.intents import Intents, intents_for
 from policies.belief.likelihood import LikelihoodNet
+from twin import scenarios
 from twin.errors import TwinError
+from twin.scenarios.task import Intents
+
+
+def intents_for(scenario: str, config=None, target: str = "intent") -> Intents:
+    """What the belief tracks in `scenario` run with `config` (its defaults if None): its Task's Intents."""
+    task = scenarios.get(scenario).make_task(config)
+    if target not in task.targets:
+        raise TwinError(f"the {scenario} belief tracks {' or '.join(map(repr, task.targets))}, not '{target}'")
+    return task.intents(target)
 
 
 def estimate_transitions(sequences, intents: int, smoothing: float = 1.0) -> np.ndarray:

@@ -18,18 +18,24 @@ from __future__ import annotations
 
 import numpy as np
 
-from policies.core import Observation, Policy
+from twin.people.skeleton import NAMES as PARTS
+from twin.policy.core import Observation, Policy
 from twin.scenarios.hallway import observation
-from twin.scenarios.hallway.config import MOTIONS, SOUNDS
+from twin.scenarios.hallway.config import MOTIONS
+from twin.scenarios.user_behaviour import SOUNDS
 
 S = {name: i for i, name in enumerate(SOUNDS)}
 M = {name: i for i, name in enumerate(MOTIONS)}
-NECK, RIGHT_SHOULDER, RIGHT_WRIST, LEFT_SHOULDER, LEFT_WRIST = 1, 2, 4, 5, 7
+RIGHT_SHOULDER, RIGHT_WRIST, LEFT_SHOULDER, LEFT_WRIST = (PARTS.index(part) for part in (
+    "right_shoulder", "right_wrist", "left_shoulder", "left_wrist"))
+X, Y, DEPTH, SCORE = 0, 1, observation.DEPTH, observation.SCORE
 
 
 class HallwayBaseline(Policy):
-    def __init__(self, controller) -> None:
-        self.dt = controller.config.control_step
+    """config: the run's HallwayConfig."""
+
+    def __init__(self, config) -> None:
+        self.dt = config.control_step
         self.reset(0)
 
     def reset(self, seed: int) -> None:
@@ -45,16 +51,16 @@ class HallwayBaseline(Policy):
     @staticmethod
     def _waving(person: np.ndarray) -> bool:
         for wrist, shoulder in ((RIGHT_WRIST, RIGHT_SHOULDER), (LEFT_WRIST, LEFT_SHOULDER)):
-            if person[wrist, 3] > 0 and person[shoulder, 3] > 0 and person[wrist, 1] < person[shoulder, 1] - 15:
+            if person[wrist, SCORE] > 0 and person[shoulder, SCORE] > 0 and person[wrist, Y] < person[shoulder, Y] - 15:
                 return True
         return False
 
     def act(self, obs: Observation):
         v = obs.vector
         people = observation.keypoints(v)
-        detected = [p for p in people if np.count_nonzero(p[:, 3]) >= 4]
-        depth = [float(np.median(p[p[:, 3] > 0, 2])) for p in detected]
-        blocked, ahead, speed = v[observation.BLOCKED] > 0.5, v[observation.AHEAD], v[observation.ODOMETRY][3]
+        detected = [p for p in people if np.count_nonzero(p[:, SCORE]) >= 4]
+        depth = [float(np.median(p[p[:, SCORE] > 0, DEPTH])) for p in detected]
+        blocked, ahead, speed = v[observation.BLOCKED] > 0.5, v[observation.AHEAD], v[observation.SPEED]
         sound, motion = S["no_sound"], M["go"]
         self._quiet_for += self.dt
 

@@ -19,17 +19,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from policies.core import Observation, Policy
-from twin.scenarios.home import observation
+from twin.policy.core import Observation, Policy
+from twin.scenarios.home import observation as o
 from twin.scenarios.home.actions import index
-from twin.scenarios.home.world import HomeMap, ROOMS
+from twin.scenarios.home.flat import HomeMap
+from twin.scenarios.user_behaviour import OBJECTS, ROOMS, TOPICS, Intent
 
-NAVIGATION, INFORMATION, ACTION = range(3)
+NAVIGATION, INFORMATION, ACTION = Intent.NAVIGATION_INSTRUCTION, Intent.INFORMATION_REQUEST, Intent.ACTION_REQUEST
 
 
 class HomeBaseline(Policy):
-    def __init__(self, controller) -> None:
-        self.dt = controller.config.control_step
+    """config: the run's HomeConfig."""
+
+    def __init__(self, config) -> None:
+        self.dt = config.control_step
         self.map = HomeMap()
         self.user_room = self.map.room_of(*self.map.user)
         self.reset(0)
@@ -43,19 +46,20 @@ class HomeBaseline(Policy):
         self._clock = 0.0
 
     def _listen(self, v: np.ndarray) -> None:
-        if v[13] > 0.5:  # no semantic input this step
+        if v[o.SEMANTIC_MISSING] > 0.5:
             self._silent_for += self.dt
             if self._silent_for > 1.0:
                 self._utterance = []
             return
         self._silent_for = 0.0
-        self._utterance = self._utterance[-4:] + [v[observation.SEMANTIC]]
+        self._utterance = self._utterance[-4:] + [v[o.SEMANTIC]]
         embedding = np.mean(self._utterance, axis=0)
-        intent = int(np.argmax(embedding[:3]))
-        if embedding[8] > 0.5 and embedding[8] > embedding[intent]:
+        intent = int(np.argmax(embedding[o.EMBEDDING_INTENTS]))
+        social = embedding[o.EMBEDDING_SOCIAL]
+        if social > 0.5 and social > embedding[intent]:
             self.chatting, self.request = True, None
         elif embedding[intent] > 0.5:
-            heard = (intent, int(np.argmax(embedding[3:8])))
+            heard = (intent, int(np.argmax(embedding[o.EMBEDDING_TARGETS])))
             if self._done and self._done[0] == heard and self._clock - self._done[1] < 6.0:
                 return
             self.request, self.chatting = heard, False
@@ -68,11 +72,9 @@ class HomeBaseline(Policy):
         v = obs.vector
         self._clock = obs.tick * self.dt
         self._listen(v)
-        if v[observation.FEEDBACK][1] > 0.5:  # success feedback: whatever it was, it is done
+        if v[o.FEEDBACK][o.FEEDBACK_SUCCESS] > 0.5:  # success feedback: whatever it was, it is done
             self.request = None
-        room = int(np.argmax(v[observation.ROOM]))
-        holding = int(np.argmax(v[observation.HOLDING])) - 1
-        return self._plan(room, holding)
+        return self._plan(o.room(v), o.holding(v))
 
     def _plan(self, room: int, holding: int) -> int:
         at_user = room == self.user_room  # speech and placing walk up to the person from there
@@ -91,12 +93,12 @@ class HomeBaseline(Policy):
                 return self._finish(index("clarify"))
             return self._finish(index("navigate", target))
         if intent == INFORMATION:
-            if target >= 4:
+            if target >= len(TOPICS):
                 return self._finish(index("clarify"))
             if not at_user:
                 return index("navigate", self.user_room)
             return self._finish(index("answer", target))
-        if target >= 4:  # action request for an object that does not exist
+        if target >= len(OBJECTS):  # action request for an object that does not exist
             return self._finish(index("clarify"))
         if holding == target:
             if at_user:

@@ -13,21 +13,21 @@ from __future__ import annotations
 
 import numpy as np
 
-from policies.core import Observation, Policy
 from twin.physics.pybullet import Physics
+from twin.policy.core import Observation, Policy
 from twin.robots.arm import TORQUE_LIMITS, ReachingArm
+from twin.scenarios.reaching import observation as o
 from twin.scenarios.reaching.config import SHOULDER, SU
 
 # The centre of the four targets: straight above the shoulder at the targets' height.
 REST = np.array([0.0, 0.0, 9.0 * SU])
-_GOAL = slice(29, 32)
-_PRESENT = 32
 
 
 class ReachingPD(Policy):
-    """kp: task-space stiffness, N/m. kd: task-space damping, N.s/m. joint_damping: N.m.s/rad."""
+    """config: the run's ReachingConfig. kp: task-space stiffness, N/m. kd: task-space damping, N.s/m.
+    joint_damping: N.m.s/rad."""
 
-    def __init__(self, kp: float = 120.0, kd: float = 10.0, joint_damping: float = 0.1) -> None:
+    def __init__(self, config=None, kp: float = 120.0, kd: float = 10.0, joint_damping: float = 0.1) -> None:
         self.kp, self.kd, self.joint_damping = kp, kd, joint_damping
         self.model = Physics(timestep=0.01)
         self.arm = ReachingArm(self.model, SHOULDER)
@@ -37,7 +37,7 @@ class ReachingPD(Policy):
     def goal(self, observation: Observation) -> np.ndarray:
         """Where the hand should go, relative to the shoulder, m."""
         vector = observation.vector
-        return vector[_GOAL] if vector[_PRESENT] > 0.5 else REST
+        return vector[o.GOAL] if vector[o.PRESENT] > 0.5 else REST
 
     def act(self, observation: Observation) -> np.ndarray:
         q = [float(x) for x in observation.joint_positions]

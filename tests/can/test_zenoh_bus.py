@@ -43,14 +43,24 @@ def test_buses_on_a_channel_see_each_others_frames_but_not_their_own(port):
         server.close()
 
 
-def test_user_python_can_configuration_wins(monkeypatch):
-    from twin.can.bus import bus_spec
+def test_user_python_can_configuration_is_taken_only_when_asked_for(monkeypatch, tmp_path):
+    from twin.can.bus import bus_spec, open_bus
 
-    assert bus_spec("7", "arm", across_processes=False) == {"interface": "virtual", "channel": "twin/7/can/arm"}
-    assert bus_spec("7", "arm", across_processes=True)["interface"] == "zenoh"
     monkeypatch.setenv("CAN_INTERFACE", "socketcan")
     monkeypatch.setenv("CAN_CHANNEL", "vcan0")
-    spec = bus_spec("7", "arm", across_processes=True)
+    monkeypatch.setenv("CAN_BITRATE", "250000")
+    monkeypatch.setenv("HOME", str(tmp_path))
+    # A ~/.canrc that would make a virtual bus echo every frame back to its sender.
+    (tmp_path / ".canrc").write_text("[default]\ninterface = virtual\nreceive_own_messages = True\n")
+    own = {"interface": "virtual", "channel": "twin/7/can/arm", "ignore_config": True}
+    assert bus_spec("7", "arm", across_processes=False) == own
+    assert bus_spec("7", "arm", across_processes=True)["interface"] == "zenoh"
+    bus = open_bus(own)
+    try:
+        assert bus.receive_own_messages is False  # neither the file nor the variables reach twin's own bus
+    finally:
+        bus.shutdown()
+    spec = bus_spec("7", "arm", across_processes=True, user_config=True)
     assert spec["interface"] == "socketcan" and spec["channel"] == "vcan0"
 
 
@@ -59,5 +69,6 @@ def test_unknown_user_interface_is_a_clear_error(monkeypatch):
     from twin.errors import TwinError
 
     monkeypatch.setenv("CAN_INTERFACE", "nonsense")
+    assert bus_spec("7", "arm", across_processes=False)["interface"] == "virtual"  # not asked for: ignored
     with pytest.raises(TwinError, match="python-can configuration"):
-        bus_spec("7", "arm", across_processes=False)
+        bus_spec("7", "arm", across_processes=False, user_config=True)

@@ -72,7 +72,8 @@ def test_bad_arguments_give_one_line(oscillator_fmu, tmp_path, args, message):
 
 
 def test_an_fmu_error_ends_the_run_with_its_message(user_fmu, tmp_path):
-    result = run_twin("fmu", "simulate", str(user_fmu), "--step", "0.03", "--stop-time", "0.9", "--out", str(tmp_path / "x.csv"))
+    result = run_twin("fmu", "simulate", str(user_fmu), "--step", "0.03", "--stop-time", "0.9",
+                      "--out", str(tmp_path / "x.csv"))
     assert result.returncode == 1
     assert "fmi2DoStep" in result.stderr and "not a whole number of control periods" in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1

@@ -154,11 +154,17 @@ def test_two_instances_live_side_by_side(fmu):
 
 
 def test_instantiate_free_instantiate(fmu):
+    """An instance made after another was freed starts afresh: the same outputs after the same steps."""
+    runs = []
     for _ in range(3):
-        slave = fmu.started()
-        slave.doStep(0.0, H)
+        slave = fmu.started(seed=4)
+        for n in range(30):
+            slave.doStep(n * H, H)
+        runs.append(fmu.outputs(slave))
         slave.terminate()
         slave.freeInstance()
+    assert runs[0]["reaching.step_count"] == 30
+    assert runs[0] == runs[1] == runs[2]
 
 
 def test_reset_returns_to_start_values(fmu):
@@ -213,7 +219,9 @@ def test_same_seed_same_behaviour_other_seed_other_behaviour(fmu):
     b = run(fmu, 3000, seed=3)
     c = run(fmu, 3000, seed=4)
     assert a == b
-    positions = lambda trace: [(o["reaching.target_x"], o["reaching.target_z"]) for o in trace]
+    def positions(trace):
+        return [(o["reaching.target_x"], o["reaching.target_z"]) for o in trace]
+
     assert positions(a) != positions(c)
 
 

@@ -3,7 +3,7 @@
 import pytest
 
 from tests.helpers import run_summary
-from twin.scenarios.hallway.demonstrator import BLOCKING, GREETING, STEPPING_ASIDE, ASIDE, Demonstrator
+from twin.scenarios.hallway.demonstrator import ASIDE, BLOCKING, GREETING, STEPPING_ASIDE, Demonstrator
 from twin.scenarios.hallway.metrics import match
 
 EVENTS = ("block", "guide", "greet")

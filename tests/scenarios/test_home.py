@@ -4,9 +4,9 @@ import pytest
 
 from tests.helpers import run_summary
 from twin.scenarios.home.config import HomeConfig
+from twin.scenarios.home.flat import HomeMap
 from twin.scenarios.home.reward import EmotionReading, face_positivity, fuse, reward
-
-TASKS = ("navigation", "question", "delivery")
+from twin.scenarios.user_behaviour import OBJECT_ROOMS, OBJECTS, TASKS
 
 
 @pytest.fixture(scope="module")
@@ -28,7 +28,9 @@ def test_scripted_policy_completes_most_tasks(scripted):
 def test_summary_fields(scripted):
     s = scripted[0]
     assert set(s["completion_rate"]) == set(TASKS)
-    assert s["intent_change_latency_s"] is None or s["intent_change_latency_s"] >= 0
+    for summary in scripted:  # the scripted robot follows the intent changes of both runs, within the episode
+        assert summary["intent_changes_followed"] >= 1
+        assert 0.0 < summary["intent_change_latency_s"] < summary["sim_time_s"]
     assert abs(s["feedback_fraction"] - 0.4) < 0.05  # moderate: 60 % of the feedback is lost
     for field in ("steps", "real_time_factor", "episode_return", "can_frames_sent", "policy_timeouts",
                   "trajectory_sha256"):
@@ -63,7 +65,8 @@ def observed(speech=None, face=None, semantic=None, **feedback):
     u = {"home.speech_missing": speech is None, "home.speech_emotion": speech or 0.0,
          "home.face_missing": face is None, "home.semantic_missing": semantic is None,
          "home.semantic_sentiment": semantic or 0.0,
-         "home.feedback_present": feedback.get("present", True), "home.feedback_success": feedback.get("success", False),
+         "home.feedback_present": feedback.get("present", True),
+         "home.feedback_success": feedback.get("success", False),
          "home.feedback_load_change": feedback.get("load", 0.0), "home.feedback_idle": feedback.get("idle", False)}
     aus = face or [0.0] * 7
     u.update({f"home.{a}": v for a, v in zip(("au1", "au2", "au4", "au6", "au12", "au15", "au25"), aus)})
@@ -82,3 +85,9 @@ def test_reward_is_eq_2_on_the_steps_feedback_arrives():
     u = observed(speech=0.9, success=True, load=0.2, idle=True)
     assert reward(c, u, 0.8) == pytest.approx(1.0 * 1 + 0.3 * 0.8 - 0.5 * 0.2 - 0.1 * 1)
     assert reward(c, observed(speech=0.9, present=False, success=True), 0.8) == 0.0
+
+
+def test_the_flat_puts_each_object_in_the_room_the_user_model_expects():
+    home = HomeMap()
+    assert len(home.approach) == len(OBJECTS)
+    assert [home.room_of(*spot[:2]) for spot in home.approach] == list(OBJECT_ROOMS)

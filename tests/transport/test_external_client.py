@@ -40,7 +40,7 @@ def home_went_well(result):
                                                   ("home", home_went_well)])
 def test_external_client_drives_a_whole_episode(tmp_path, port, user_fmu, scenario, went_well):
     summary = tmp_path / "summary.json"
-    twin = subprocess.Popen([sys.executable, "-m", "twin", "run", scenario, "--policy", "external",
+    twin = subprocess.Popen([sys.executable, "-m", "twin_cli", "run", scenario, "--policy", "external",
                              "--zenoh-port", str(port), "--summary-json", str(summary)], cwd=REPO,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:

@@ -29,7 +29,8 @@ def sessions(port):
 
 
 def host_thread(session, participant):
-    thread = threading.Thread(target=serve, args=(session, TWIN, participant.name, lambda spec: participant), daemon=True)
+    thread = threading.Thread(target=serve, args=(session, TWIN, participant.name, lambda spec: participant),
+                              daemon=True)
     thread.start()
     return thread
 

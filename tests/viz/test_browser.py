@@ -10,9 +10,9 @@ import pytest
 
 from tests.helpers import REPO
 from tests.viz.browser import Browser
-from twin.scenarios.hallway.robot import HallwayRobot
-from twin.scenarios.home.robot import HomeRobot
-from twin.scenarios.reaching.robot import ReachingRobot
+from twin.scenarios.hallway.world import HallwayWorld
+from twin.scenarios.home.world import HomeWorld
+from twin.scenarios.reaching.world import ReachingWorld
 
 
 def orange(image):
@@ -35,9 +35,9 @@ def not_sky(image):
 
 # scenario -> (robot class, (mask, fewest pixels) the view must show)
 SCENES = {
-    "reaching": (ReachingRobot, [(orange, 300), (not_sky, 0.2)]),
-    "hallway": (HallwayRobot, [(teal, 50), (not_sky, 0.25)]),
-    "home": (HomeRobot, [(teal, 15), (not_sky, 0.15)]),
+    "reaching": (ReachingWorld, [(orange, 300), (not_sky, 0.2)]),
+    "hallway": (HallwayWorld, [(teal, 50), (not_sky, 0.25)]),
+    "home": (HomeWorld, [(teal, 15), (not_sky, 0.15)]),
 }
 
 
@@ -61,7 +61,8 @@ def check_view(browser: Browser, scenario: str) -> None:
 
 @pytest.mark.parametrize("scenario", SCENES)
 def test_live_view_draws_the_twin(user_fmu, scenario):
-    run = subprocess.Popen([sys.executable, "-m", "twin", "run", scenario, "--viz", "--realtime", "--steps", "20000"],
+    run = subprocess.Popen([sys.executable, "-m", "twin_cli", "run", scenario, "--viz", "--realtime",
+                            "--steps", "20000"],
                            cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     try:
         url = None
@@ -86,8 +87,8 @@ def test_live_view_draws_the_twin(user_fmu, scenario):
 @pytest.mark.parametrize("scenario", SCENES)
 def test_html_replay_draws_the_twin(tmp_path, user_fmu, scenario):
     replay = tmp_path / "replay.html"
-    subprocess.run([sys.executable, "-m", "twin", "run", scenario, "--steps", "200", "--html", str(replay)], cwd=REPO,
-                   check=True, capture_output=True)
+    subprocess.run([sys.executable, "-m", "twin_cli", "run", scenario, "--steps", "200", "--html", str(replay)],
+                   cwd=REPO, check=True, capture_output=True)
     with Browser() as browser:
         browser.open(replay.as_uri())
         browser.wait_for("viewer.animator.actions.length > 0")  # the animation is the file's last command

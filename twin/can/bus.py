@@ -2,11 +2,12 @@
 
 Default: python-can's `virtual` interface, which joins buses inside one
 process. When a node lives in another process, the frames travel over Zenoh
-(interface "zenoh", see zenoh_bus.py). A python-can configuration of the
-user's own always wins: the `[twin]` section (or `[default]`) of ~/.canrc or
-can.ini, or the CAN_INTERFACE / CAN_CHANNEL / CAN_BITRATE environment
-variables, e.g. CAN_INTERFACE=socketcan CAN_CHANNEL=vcan0, or a real adapter
-for hardware in the loop.
+(interface "zenoh", see zenoh_bus.py). Only when the user asks for it
+(`twin run --can-user-config`) does python-can's own configuration choose the
+bus: the `[twin]` section (or `[default]`) of ~/.canrc or can.ini, or the
+CAN_INTERFACE / CAN_CHANNEL / CAN_BITRATE environment variables, e.g.
+CAN_INTERFACE=socketcan CAN_CHANNEL=vcan0, or a real adapter for hardware in
+the loop. Otherwise neither file nor variables change a run.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ import can
 from twin.errors import TwinError
 
 
-def user_config() -> dict[str, Any] | None:
+def python_can_config() -> dict[str, Any] | None:
     """The user's python-can configuration for twin, or None when there is none."""
     try:
         config = can.util.load_config(context="twin")
@@ -29,12 +30,14 @@ def user_config() -> dict[str, Any] | None:
     return dict(config)
 
 
-def bus_spec(twin_id: str, bus: str, across_processes: bool) -> dict[str, Any]:
-    """JSON description of the bus a twin's CAN nodes should join."""
-    config = user_config()
+def bus_spec(twin_id: str, bus: str, across_processes: bool, user_config: bool = False) -> dict[str, Any]:
+    """JSON description of the bus a twin's CAN nodes should join; user_config: take python-can's
+    configuration of the user's (a file or CAN_* variables) where there is one."""
+    config = python_can_config() if user_config else None
     if config is not None:
         return {key: value for key, value in config.items() if value is not None}
-    return {"interface": "zenoh" if across_processes else "virtual", "channel": f"twin/{twin_id}/can/{bus}"}
+    return {"interface": "zenoh" if across_processes else "virtual", "channel": f"twin/{twin_id}/can/{bus}",
+            "ignore_config": True}
 
 
 def open_bus(spec: dict[str, Any], **extra: Any) -> can.BusABC:

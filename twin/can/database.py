@@ -54,7 +54,8 @@ def decode(db: cantools.database.can.Database, arbitration_id: int, data: bytes,
     signals = message.decode(bytes(data), decode_choices=False, scaling=True)
     for signal in message.signals:
         value = signals[signal.name]
-        if (signal.minimum is not None and value < signal.minimum) or (signal.maximum is not None and value > signal.maximum):
+        if ((signal.minimum is not None and value < signal.minimum)
+                or (signal.maximum is not None and value > signal.maximum)):
             raise Rejected("out of range", f"{message.name}.{signal.name} = {value:g} outside "
                                            f"[{signal.minimum:g}, {signal.maximum:g}]")
     return Decoded(message.name, signals)

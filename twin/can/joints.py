@@ -68,7 +68,8 @@ class DriverSide:
         self._position = [_range(node, messages.state_of(j), "Position") for j in self.joints]
         self._velocity = [_range(node, messages.state_of(j), "Velocity") for j in self.joints]
 
-    def receive_commands(self, tick: int, now_s: float, expected: int, safe_torque_off: bool, timeout: float) -> np.ndarray:
+    def receive_commands(self, tick: int, now_s: float, expected: int, safe_torque_off: bool,
+                         timeout: float) -> np.ndarray:
         """Applies the commands for `tick` and returns the setpoints to apply over the next step."""
         frames = self.node.collect(counter(tick), 0 if safe_torque_off else expected, timeout)
         self.safe_torque_off = safe_torque_off

@@ -22,6 +22,8 @@ from typing import Any
 import can
 import zenoh
 
+from twin.transport.session import open_session
+
 FRAME = struct.Struct("<IB3x8s")
 EFF_FLAG, RTR_FLAG, ERR_FLAG = 0x80000000, 0x40000000, 0x20000000
 
@@ -63,8 +65,6 @@ class ZenohBus(can.BusABC):
         self.channel_info = f"Zenoh CAN bus on {channel}"
         self._owns_session = session is None
         if session is None:
-            from twin.transport.session import open_session
-
             session = open_session(connect=list(connect or []))
         self._session = session
         self._tag = os.urandom(8)

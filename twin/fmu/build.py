@@ -77,7 +77,8 @@ def source_hash(model: str = DEFAULT_MODEL) -> str:
 
 def _cmake() -> str:
     # The cmake wheel installs next to this interpreter, which need not be on PATH.
-    search = os.pathsep.join([sysconfig.get_path("scripts"), os.path.dirname(sys.executable), os.environ.get("PATH", "")])
+    search = os.pathsep.join([sysconfig.get_path("scripts"), os.path.dirname(sys.executable),
+                              os.environ.get("PATH", "")])
     found = shutil.which("cmake", path=search)
     if not found:
         raise TwinError("cmake not found: install it with 'pip install cmake'")

@@ -18,8 +18,15 @@ from typing import Any
 
 import fmpy
 from fmpy.fmi1 import FMICallException, printLogMessage
-from fmpy.fmi2 import FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions, \
-    fmi2CallbackLoggerTYPE, calloc, free
+from fmpy.fmi2 import (
+    FMU2Slave,
+    calloc,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+    free,
+)
 
 from twin.clock import Clock
 from twin.errors import TwinError
@@ -185,13 +192,13 @@ class FmuParticipant(Participant):
             vals.append(cast)
         setters = {"Real": self._slave.setReal, "Integer": self._slave.setInteger, "Boolean": self._slave.setBoolean}
         for kind, (vrs, vals) in by_type.items():
-            self._checked(f"fmi2Set{kind}", lambda: setters[kind](vrs, vals))
+            self._checked(f"fmi2Set{kind}", lambda kind=kind, vrs=vrs, vals=vals: setters[kind](vrs, vals))
 
     def _get_outputs(self) -> Values:
         getters = {"Real": self._slave.getReal, "Integer": self._slave.getInteger, "Boolean": self._slave.getBoolean}
         outputs: Values = {}
         for kind, (names, vrs) in self._outputs_by_type.items():
-            values = self._checked(f"fmi2Get{kind}", lambda: getters[kind](vrs))
+            values = self._checked(f"fmi2Get{kind}", lambda kind=kind, vrs=vrs: getters[kind](vrs))
             cast = _CASTS[kind]
             outputs.update(zip(names, (cast(x) for x in values)))
         return outputs
@@ -205,11 +212,13 @@ class FmuParticipant(Participant):
         except FMICallException as error:
             when = f" at t={time:g} s" if time is not None else ""
             detail = self._messages[-1] if self._messages else "no message logged"
-            raise ParticipantError(f"FMU '{self.name}' ({self.path.name}) returned {_STATUS.get(error.status, error.status)} "
+            raise ParticipantError(f"FMU '{self.name}' ({self.path.name}) returned "
+                                   f"{_STATUS.get(error.status, error.status)} "
                                    f"from {function}{when}: {detail}") from None
         except Exception as error:
             if function == "fmi2Instantiate":
                 detail = self._messages[-1] if self._messages else str(error)
-                raise ParticipantError(f"FMU '{self.name}' ({self.path.name}) failed to instantiate: {detail}") from None
+                raise ParticipantError(f"FMU '{self.name}' ({self.path.name}) failed to instantiate: "
+                                       f"{detail}") from None
             raise
         return result

@@ -3,9 +3,8 @@ variability, model structure, units) plus twin's own (every variable documented)
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import zipfile
+from pathlib import Path
 
 import fmpy
 from fmpy.validation import validate_fmu

@@ -9,7 +9,8 @@ import os
 
 @contextlib.contextmanager
 def _quiet_stdout():
-    """PyBullet's C code prints its build time and URDF warnings straight to fds 1 and 2; keep them off twin's output."""
+    """PyBullet's C code prints its build time and URDF warnings straight to fds 1 and 2;
+    keep them off twin's output."""
     try:
         saved = [os.dup(1), os.dup(2)]
     except OSError:

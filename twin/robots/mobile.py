@@ -57,7 +57,8 @@ class MobileBase:
     def __init__(self, physics: Physics, x: float, y: float, yaw: float) -> None:
         self.physics, self.client = physics, physics.client
         self.body = physics.load_urdf(robots.path("mobile_base.urdf"), (x, y, 0.0), fixed_base=True)
-        joints = {self.client.getJointInfo(self.body, i)[1].decode(): i for i in range(self.client.getNumJoints(self.body))}
+        joints = {self.client.getJointInfo(self.body, i)[1].decode(): i
+                  for i in range(self.client.getNumJoints(self.body))}
         self.wheels = [joints[j] for j in JOINTS]
         self.pose = np.array([x, y, yaw], dtype=float)
         self.wheel_angle = np.zeros(2)
@@ -84,7 +85,8 @@ class MobileBase:
 
     def _place(self) -> None:
         x, y, yaw = self.pose
-        self.client.resetBasePositionAndOrientation(self.body, [x, y, 0.0], self.client.getQuaternionFromEuler([0, 0, yaw]))
+        self.client.resetBasePositionAndOrientation(self.body, [x, y, 0.0],
+                                                    self.client.getQuaternionFromEuler([0, 0, yaw]))
         for joint, angle, speed in zip(self.wheels, self.wheel_angle, self.wheel_speed):
             self.client.resetJointState(self.body, joint, float(angle), float(speed))
 

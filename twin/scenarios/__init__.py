@@ -1,22 +1,37 @@
-"""Scenarios: which participants a task needs, how they are wired, what a run reports."""
+"""Scenarios: one plug-in package per task, found by name (twin.plugins, group `twin.scenarios`).
+
+    from twin import scenarios
+    Reaching = scenarios.get("reaching")
+
+Shared machinery beside the plug-ins: core.py (what a scenario is), physics_twin.py (the world
+participants' base), participants.py (building a scenario's participants from specs), env.py (the
+co-simulation as a Gymnasium env), task.py (the learner's view), run.py (`twin run`), and
+user_behaviour.py (the UserBehaviour FMU's enumerations, generated).
+"""
 
 from __future__ import annotations
 
-import importlib
+from twin import plugins
 
-from twin.errors import TwinError
-
-_CLASSES = {
-    "reaching": "twin.scenarios.reaching.scenario:ReachingScenario",
-    "hallway": "twin.scenarios.hallway.scenario:HallwayScenario",
-    "home": "twin.scenarios.home.scenario:HomeScenario",
-}
-NAMES = tuple(_CLASSES)
+GROUP = "twin.scenarios"
 
 
-def scenario_class(name: str):
-    try:
-        module, _, attribute = _CLASSES[name].partition(":")
-    except KeyError:
-        raise TwinError(f"unknown scenario '{name}' (known: {', '.join(NAMES)})") from None
-    return getattr(importlib.import_module(module), attribute)
+def names() -> list[str]:
+    """The scenarios installed."""
+    return plugins.names(GROUP)
+
+
+def get(name: str):
+    """The Scenario class registered as `name`."""
+    return plugins.load(GROUP, name, "scenario")
+
+
+def register_envs() -> None:
+    """Registers every scenario's Gymnasium env (called by Gymnasium through its `gymnasium.envs` entry
+    point, so `gymnasium.make("twin/Reaching-v0")` needs no import of twin)."""
+    import gymnasium
+
+    for name in names():
+        scenario = get(name)
+        if scenario.env_id not in gymnasium.registry:
+            gymnasium.register(id=scenario.env_id, entry_point=scenario.env)

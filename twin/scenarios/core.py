@@ -1,10 +1,31 @@
-"""What every scenario has: a configuration, participants and their wiring, metrics, a summary."""
+"""What a scenario is: the one class that names everything a task is made of.
+
+A scenario plug-in is a package with a Scenario subclass, found by name in
+the `twin.scenarios` plug-in group (twin.plugins; pyproject.toml registers
+the three shipped ones). Its class attributes name its parts, so that
+`twin run`, the Gymnasium env, the policy participant and the learners all
+take them from one place:
+
+    config_class   the configuration (a frozen dataclass of twin.config settings; its
+                   fmu_start_values() give the user model's profile and parameters)
+    fmu_model      the user model's FMU, built from fmus/ (UserBehaviour) unless --fmu names another
+    world          the physics participant (a PhysicsTwin: PyBullet, the robot on its CAN drivers)
+    controller     the robot-side half of every policy (twin.policy.controller.Controller)
+    observation    the module that defines the policy's observation vector (named slices, SIZE)
+    metrics        the observer that sums a run up and gives the per-tick reward
+    env            the scenario's Gymnasium env (twin.scenarios.env.CoSimEnv), registered as env_id
+    task           what a learner needs to know: state, masks, deviation, intents, hyperparameters
+
+Participants, in Gauss-Seidel order: user (the UserBehaviour FMU), policy
+(a PolicyParticipant: the controller and a policy), world (the physics).
+"""
 
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import asdict
 from pathlib import Path
+from types import ModuleType
 from typing import Any, ClassVar
 
 from twin import config as configuration
@@ -14,26 +35,51 @@ from twin.participant import ParticipantSpec, Values
 
 
 class Metrics(Observer):
-    """An observer that sums a run up for the scenario's summary."""
+    """An observer that sums a run up for the scenario's summary and scores each step.
+
+    The user-behaviour FMU scores what the robot did in the previous tick, so a step's reward exists once
+    the user has stepped: `reward` is then the reward of the transition that just ended (what the env
+    gives a learner for its last decision), and episode_return sums it.
+    """
+
+    reward = 0.0
+    episode_return = 0.0
+
+    def step_reward(self, master) -> float:
+        """The reward of the transition that ended with the user's step that just happened."""
+        return 0.0
+
+    def on_participant_step(self, master, name: str) -> None:
+        if name == "user":
+            self.reward = self.step_reward(master)
+            self.episode_return += self.reward
 
     def summary(self, master) -> dict[str, Any]:
-        return {}
+        return {"episode_return": self.episode_return}
 
 
 class Scenario(ABC):
     """A task: who takes part, how they are wired, what a run reports.
 
-    Participants are named user (the UserBehaviour FMU), policy (the policy
-    service) and robot (the physics twin) and step in that order.
+    config: the run's configuration. fmu: the user-behaviour FMU. policy: the --policy value.
     """
 
     name: ClassVar[str]
     title: ClassVar[str]
     config_class: ClassVar[type]
+    fmu_model: ClassVar[str] = "UserBehaviour"
+    world: ClassVar[type]
+    controller: ClassVar[type]
+    observation: ClassVar[ModuleType]
+    metrics_class: ClassVar[type[Metrics]]
+    env: ClassVar[type]
+    env_id: ClassVar[str]
+    task: ClassVar[type]
     # CLI flags that set configuration fields: flag destination -> field name.
     flags: ClassVar[dict[str, str]] = {}
-    order = ("user", "policy", "robot")
-    topics = {"user": "user/observation", "policy": "policy/action", "robot": "robot/state"}
+    order = ("user", "policy", "world")
+    topics = {"user": "user/observation", "policy": "policy/action", "world": "world/state"}
+    hash_names = {"world": "robot"}  # see twin.observers.TrajectoryHash
 
     def __init__(self, config, fmu: Path, policy: str = "scripted") -> None:
         self.config, self.fmu, self.policy = config, Path(fmu), policy
@@ -52,6 +98,16 @@ class Scenario(ABC):
     def default_file(cls) -> str:
         return configuration.dump(cls.config_class(), cls.name, cls.title)
 
+    @classmethod
+    def config_from_json(cls, data: dict[str, Any]):
+        return cls.config_class(**data)
+
+    @classmethod
+    def make_task(cls, config=None):
+        """The learner's view of this scenario run with `config` (the defaults if None)."""
+        config = config or cls.config_class()
+        return cls.task(config, cls.controller(config).action_space)
+
     @property
     def steps(self) -> int:
         return self.config.steps
@@ -60,17 +116,18 @@ class Scenario(ABC):
     def control_step(self) -> float:
         return self.config.control_step
 
-    def config_json(self) -> dict[str, Any]:
-        return asdict(self.config)
-
-    def policy_spec(self, can: dict[str, Any], extra: dict[str, Any] | None) -> ParticipantSpec:
-        return ParticipantSpec("policy", "policy", {
-            "policy": self.policy, "scenario": self.name, "seed": self.config.seed, "can": can,
-            "can_timeout": self.config.can_timeout_s, "controller": self.config_json(), **(extra or {})})
-
-    @abstractmethod
-    def specs(self, can: dict[str, Any], policy_extra: dict[str, Any] | None = None) -> list[ParticipantSpec]:
-        """Participant specs in stepping order; `can` is the CAN bus spec both CAN nodes join."""
+    def specs(self, can: dict[str, Any], policy_options: dict[str, Any] | None = None) -> list[ParticipantSpec]:
+        """Participant specs in stepping order; `can` is the CAN bus spec both CAN nodes join;
+        policy_options: the run's settings for the policy's factory (twin.policy.core.PolicyRequest)."""
+        config = asdict(self.config)
+        return [
+            ParticipantSpec("fmu", "user", {"path": str(self.fmu), "start": self.config.fmu_start_values()}),
+            ParticipantSpec("policy", "policy", {
+                "scenario": self.name, "policy": self.policy, "seed": self.config.seed, "can": can,
+                "can_timeout": self.config.can_timeout_s, "scenario_config": config,
+                "options": dict(policy_options or {})}),
+            ParticipantSpec("world", "world", {"scenario": self.name, "scenario_config": config, "can": can}),
+        ]
 
     @abstractmethod
     def connections(self) -> list[Connection]:
@@ -79,14 +136,12 @@ class Scenario(ABC):
     def safe_outputs(self, name: str) -> Values:
         """What a missed step of a remote participant is replaced by."""
         if name == "policy":
-            from policies.service import controller_for
-
-            return {**controller_for(self.name, self.config_json()).idle_outputs(), "can_frames": 0, "safe": True}
+            return {**self.controller(self.config).idle_outputs(), "can_frames": 0, "safe": True}
         return {}
 
-    @abstractmethod
     def metrics(self) -> Metrics:
         """A fresh observer for the scenario's figures."""
+        return self.metrics_class(self.config)
 
     def summary_lines(self, summary: dict[str, Any]) -> list[str]:
         """The scenario's own lines of the printed summary."""

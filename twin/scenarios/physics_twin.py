@@ -4,7 +4,7 @@ and what a viewer needs to draw it."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Callable, ClassVar
+from typing import Any, Callable
 
 import numpy as np
 
@@ -13,7 +13,7 @@ from twin.can.bus import open_bus
 from twin.can.joints import DriverSide, JointMessages
 from twin.can.node import CanNode
 from twin.clock import Clock
-from twin.participant import Participant, ParticipantSpec, Values
+from twin.participant import Participant, Values
 from twin.physics.pybullet import Physics
 
 
@@ -25,8 +25,6 @@ class PhysicsTwin(Participant):
     the view on `camera_target` and puts its camera at `camera_view` from there (world axes, m).
     """
 
-    config_class: ClassVar[type]
-    config_key: ClassVar[str]  # where the scenario's configuration is in the participant spec's config
     camera_target: Any = (0.0, 0.0, 0.0)
     camera_view: Any = (3.0, -3.0, 2.0)
 
@@ -35,10 +33,6 @@ class PhysicsTwin(Participant):
         self.physics: Physics | None = None
         self.drivers: DriverSide | None = None
         self._clock: Clock | None = None
-
-    @classmethod
-    def from_spec(cls, spec: ParticipantSpec, session=None) -> "PhysicsTwin":
-        return cls(spec.name, cls.config_class(**spec.config[cls.config_key]), spec.config["can"], session)
 
     @property
     def bodies(self) -> dict[str, int]:

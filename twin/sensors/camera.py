@@ -72,7 +72,8 @@ class KeypointDetector:
         crowd = 1.0 / (1.0 + 0.15 * max(0, len(seen) - 1))
         for slot, (_, body, keypoints, heading, pixels, depth, visible) in enumerate(seen[: self.max_people]):
             hidden = self._occluded(body, keypoints, position)
-            facing = np.cos(heading) * (position[0] - keypoints[1, 0]) + np.sin(heading) * (position[1] - keypoints[1, 1])
+            facing = (np.cos(heading) * (position[0] - keypoints[1, 0])
+                      + np.sin(heading) * (position[1] - keypoints[1, 1]))
             score = BASE_SCORE * np.exp(-np.maximum(0.0, depth - 2.0) / 4.0) * crowd
             score = np.where(hidden, 0.2 * score, score)
             if facing < 0:  # seen from behind: no face

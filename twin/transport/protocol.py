@@ -7,7 +7,7 @@ Keys, for a twin with id <id>:
     twin/<id>/participant/<name>/alive      liveliness token of a participant
     twin/<id>/master/alive                  liveliness token of the master
     twin/<id>/clock                         put: tick and time after every tick
-    twin/<id>/robot/state                   put: the robot's outputs
+    twin/<id>/world/state                   put: the world participant's outputs (the robot, sensors, people)
     twin/<id>/user/observation              put: the user-behaviour outputs
     twin/<id>/policy/action                 put: the policy's outputs
     twin/<id>/can/<bus>                     put: raw CAN frames (16-byte SocketCAN layout)

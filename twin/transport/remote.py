@@ -174,7 +174,8 @@ def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[Part
                     elif operation == "terminate":
                         report = participant.terminate() if participant else {}
                         participant = None
-                        query.reply(query.key_expr, protocol.encode("report", report=report), encoding=protocol.ENCODING)
+                        query.reply(query.key_expr, protocol.encode("report", report=report),
+                                    encoding=protocol.ENCODING)
                         return
                     else:
                         raise protocol.ProtocolError(f"unknown operation '{operation}'")

@@ -11,9 +11,9 @@ import gymnasium
 import numpy as np
 
 from policies.agents.common.safety import DeviationSignal
-from policies.agents.tasks.core import Task
 from policies.belief.model import IntentBelief
-from policies.core import Observation
+from twin.policy.core import Observation
+from twin.scenarios.task import Task
 
 Box = gymnasium.spaces.Box
 

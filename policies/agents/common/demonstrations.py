@@ -14,7 +14,8 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from policies.agents.common.env import AgentEnv
+from policies.agents.common.view import agent_env
+from policies.scripted import baseline
 from twin.errors import TwinError
 
 
@@ -53,11 +54,9 @@ def discounted_returns(rewards: np.ndarray, gamma: float) -> np.ndarray:
 def demonstrations(scenario: str, config, episodes: int, seed: int, gamma: float, belief: Path | None = None,
                    kl_weight: float | None = None, masking: bool = True) -> Demonstrations:
     """The scripted policy's safe steps over `episodes` episodes on run seeds seed + 50000 + i (belief,
-    kl_weight, masking: see AgentEnv); returns discounted by `gamma`."""
-    from policies.service import scripted_for
-
-    env = AgentEnv(scenario, config, belief, kl_weight, masking)
-    scripted = scripted_for(scenario, env.inner.controller)
+    kl_weight, masking: see agent_env); returns discounted by `gamma`."""
+    env = agent_env(scenario, config, belief, kl_weight, masking)
+    scripted = baseline(scenario, config)
     kept = []
     try:
         for episode in tqdm(range(episodes), desc="demonstrations", unit="episode", leave=False):
@@ -66,7 +65,8 @@ def demonstrations(scenario: str, config, episodes: int, seed: int, gamma: float
             obs, _ = env.reset(options={"run_seed": run_seed})
             steps, done = [], False
             while not done:
-                action = env.task.action_of(scripted.act(env.inner.last_observation))
+                cosim = env.unwrapped
+                action = cosim.controller.to_action(scripted.act(cosim.last_observation))
                 next_obs, reward, terminated, truncated, info = env.step(action)
                 steps.append((obs, action, reward, next_obs, terminated, env.task.safe(reward, info)))
                 obs, done = next_obs, terminated or truncated

@@ -3,9 +3,10 @@
 A matrix product's rounding depends on how many rows it multiplies, so a
 policy asked alone and in a batch of twins would answer a hair apart.
 Every forward pass here therefore multiplies exactly BATCH rows (padding
-the rest), on one thread: a twin's action is then the same bit for bit
-whether it is computed alone, in-process, or in a batch by the policy
-service.
+the rest): a twin's action is then the same bit for bit whether it is
+computed alone, in-process, or in a batch by the policy service. Threads
+round too, so every process of a run uses one: the CLI sets it (twin_cli,
+OMP_NUM_THREADS, inherited by host processes and environment workers).
 """
 
 from __future__ import annotations
@@ -20,7 +21,6 @@ BATCH = 16
 @torch.no_grad()
 def act(model, observations: list[dict[str, np.ndarray]]) -> list[np.ndarray]:
     """The deterministic actions of a Stable-Baselines3 model for each observation dict."""
-    torch.set_num_threads(1)
     policy, actions = model.policy, []
     for start in range(0, len(observations), BATCH):
         chunk = observations[start:start + BATCH]

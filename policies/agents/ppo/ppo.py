@@ -44,7 +44,7 @@ class IntentPPO(PPO):
         self.consistency_discount = consistency_discount
 
     def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "safe_policy"]  # saved on its own (see agents.common.store)
+        return [*super()._excluded_save_params(), "safe_policy"]  # saved on its own (see agents.store)
 
     @th.no_grad()
     def rollout_entropy(self) -> float:
@@ -73,7 +73,7 @@ class IntentPPO(PPO):
 
         entropy_losses, pg_losses, value_losses, kl_losses, clip_fractions = [], [], [], [], []
         continue_training = True
-        for epoch in range(self.n_epochs):
+        for _ in range(self.n_epochs):
             approx_kl_divs = []
             for rollout_data in self.rollout_buffer.get(self.batch_size):
                 actions = rollout_data.actions

@@ -286,7 +286,8 @@ def test_warm_start_clones_the_demonstrated_torques_and_their_returns_into_the_a
         with torch.no_grad():
             values = (model.policy.predict_values(obs) if algo == "ppo"
                       else model.critic(obs, torch.as_tensor(test_actions))[0])
-        return float(np.abs(predicted - test_actions).mean()), float(np.abs(values.numpy().ravel() - test_returns).mean())
+        return (float(np.abs(predicted - test_actions).mean()),
+                float(np.abs(values.numpy().ravel() - test_returns).mean()))
 
     before = errors()
     warm_start(model, {"state": state}, actions, returns, epochs=30)

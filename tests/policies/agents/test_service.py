@@ -19,7 +19,7 @@ RUN = ["hallway", "--seed", "5", "--pedestrians", "2", "--steps", "300"]
 
 def serve(folder, listen, name="agent", *extra):
     """`twin policy serve` in the background; returns once the service is up."""
-    process = subprocess.Popen([sys.executable, "-m", "twin", "policy", "serve", str(folder), "--name", name,
+    process = subprocess.Popen([sys.executable, "-m", "twin_cli", "policy", "serve", str(folder), "--name", name,
                                 "--listen", listen, *extra], cwd=REPO, stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True)
     line = process.stdout.readline()
@@ -82,7 +82,7 @@ def test_one_service_serves_several_twins_at_once_in_batches(tmp_path, hallway_a
     service = serve(hallway_agent, listen, "shared", "--window-ms", "20")
     try:
         seeds = ["5", "6", "7"]
-        runs = [subprocess.Popen([sys.executable, "-m", "twin", "run", "hallway", "--seed", seed, "--pedestrians",
+        runs = [subprocess.Popen([sys.executable, "-m", "twin_cli", "run", "hallway", "--seed", seed, "--pedestrians",
                                   "2", "--steps", "200", "--policy", "service:shared", "--service-endpoint", listen,
                                   "--summary-json", str(tmp_path / f"{seed}.json")], cwd=REPO,
                                  stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True) for seed in seeds]
@@ -105,7 +105,7 @@ def test_a_twin_outlives_its_policy_service_and_picks_up_a_restarted_one(tmp_pat
     listen = endpoint(free_port())
     service = serve(hallway_agent, listen, "flaky")
     summary = tmp_path / "summary.json"
-    twin = subprocess.Popen([sys.executable, "-m", "twin", "run", "hallway", "--seed", "5", "--realtime", "--speed",
+    twin = subprocess.Popen([sys.executable, "-m", "twin_cli", "run", "hallway", "--seed", "5", "--realtime", "--speed",
                              "2", "--policy", "service:flaky", "--service-endpoint", listen, "--step-timeout", "1",
                              "--summary-json", str(summary)], cwd=REPO, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)

@@ -3,10 +3,11 @@
 import numpy as np
 import pytest
 
-from policies.belief.intents import HomeIntents, ReachingIntents, intents_for
 from policies.belief.likelihood import fit
-from policies.belief.model import IntentBelief
+from policies.belief.model import IntentBelief, intents_for
 from tests.helpers import run_twin
+from twin.scenarios.home.task import HomeIntents
+from twin.scenarios.reaching.task import ReachingIntents
 
 
 def test_maximum_likelihood_fit_learns_the_posterior_and_scales_it_by_the_prior():
@@ -61,7 +62,7 @@ def test_unknown_targets_are_refused():
 
     with pytest.raises(TwinError, match="tracks 'intent' or 'category'"):
         intents_for("home", target="mood")
-    with pytest.raises(TwinError, match="tracks 'intent' only"):
+    with pytest.raises(TwinError, match="tracks 'intent', not 'category'"):
         intents_for("hallway", target="category")
 
 

@@ -6,14 +6,13 @@ import math
 from dataclasses import dataclass
 
 from twin.config import setting
+from twin.scenarios.user_behaviour import Scenario
 
 # The study's Table 3: of the frames with one person detected, how many had at least 2, 3, 4, 5.
 _AT_LEAST = (2736825, 381775, 161800, 40325, 2725)
 COUNT_WEIGHTS = [round((_AT_LEAST[i] - (_AT_LEAST[i + 1] if i < 4 else 0)) / _AT_LEAST[0], 6) for i in range(5)]
 
-SOUNDS = ("no_sound", "happy", "hello", "oops", "oh_surprised_block", "request_assistance", "thankyou-bye")
-MOTIONS = ("go", "slow", "stop", "keep_right", "follow")
-EVENTS = ("block", "guide", "greet")
+MOTIONS = ("go", "slow", "stop", "keep_right", "follow")  # the controller's motions (controller.py)
 
 
 @dataclass(frozen=True)
@@ -93,7 +92,7 @@ class HallwayConfig:
         return math.radians(self.lidar_fov_deg)
 
     def fmu_start_values(self) -> dict:
-        values = {"scenario": 2, "seed": self.seed, "control_period": self.control_step}
+        values = {"scenario": int(Scenario.HALLWAY), "seed": self.seed, "control_period": self.control_step}
         for name in ("length", "width", "pedestrians", "speed_mean", "speed_sd", "speed_min", "speed_max",
                      "body_radius", "personal_space", "event_start", "event_spacing", "step_aside_probability",
                      "greeting_patience", "block_patience", "guide_speed", "guide_stop_duration", "oops_window"):

@@ -19,9 +19,11 @@ from __future__ import annotations
 
 import math
 
-from twin.scenarios.hallway.config import SOUNDS
+from twin.scenarios.user_behaviour import SOUNDS, PersonState
 
-ABSENT, WALKING, APPROACHING, GREETING, BLOCKING, STEPPING_ASIDE, ASIDE, GUIDING, STOPPED, LEAVING = range(10)
+ABSENT, WALKING, GREETING, BLOCKING, STEPPING_ASIDE, ASIDE, GUIDING, LEAVING = (
+    PersonState.ABSENT, PersonState.WALKING, PersonState.GREETING, PersonState.BLOCKING, PersonState.STEPPING_ASIDE,
+    PersonState.ASIDE, PersonState.GUIDING, PersonState.LEAVING)
 _SOUND = {name: i for i, name in enumerate(SOUNDS)}
 
 
@@ -36,10 +38,11 @@ class Demonstrator:
         self._greetings_handled = 0
         self._goodbye_in: float | None = None
 
-    def label(self, user, robot) -> int:
-        """The sound for this step (index into SOUNDS), from the FMU's and the robot's outputs of this step."""
+    def label(self, user, world) -> int:
+        """The sound for this step (index into SOUNDS), from the FMU's and the world's outputs of this step."""
         state, previous = user["hallway.person0.state"], self._state
-        near = math.hypot(user["hallway.person0.x"] - robot["pose_x"], user["hallway.person0.y"] - robot["pose_y"]) < 2.0
+        near = math.hypot(user["hallway.person0.x"] - world["pose_x"],
+                          user["hallway.person0.y"] - world["pose_y"]) < 2.0
         if state == BLOCKING and not near:
             state = ABSENT  # not met yet: nothing to react to
         self._state = state

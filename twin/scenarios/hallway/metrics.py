@@ -1,11 +1,12 @@
-"""What a hallway run reports: the events, the sounds against the demonstrator's, collisions, time to goal."""
+"""What a hallway run reports: the events, the sounds against the demonstrator's, collisions, time to goal;
+and each step's reward."""
 
 from __future__ import annotations
 
 from twin.master import Master
 from twin.scenarios.core import Metrics
-from twin.scenarios.hallway.config import EVENTS, SOUNDS
 from twin.scenarios.hallway.demonstrator import Demonstrator
+from twin.scenarios.user_behaviour import EVENTS, SOUNDS
 
 
 def match(played: list[int], labels: list[int], window: int) -> int:
@@ -24,18 +25,16 @@ def match(played: list[int], labels: list[int], window: int) -> int:
     return pairs
 
 
-def reward(previous: dict | None, user: dict, robot: dict, goal_x: float) -> float:
+def reward(previous: dict, user: dict, world: dict, goal_x: float) -> float:
     """The hallway's task reward for a step: +1 for each event handled, -1 for running into a person,
     -0.2 for bumping into anything else, +2 on reaching the goal, -0.01 a step until then."""
-    if previous is None:
-        return 0.0
     handled = sum(user[f"hallway.events_handled_{e}"] - previous["user"][f"hallway.events_handled_{e}"] for e in EVENTS)
-    r = handled - (0.01 if previous["robot"]["pose_x"] < goal_x else 0.0)
-    if robot["person_contact"]:
+    r = handled - (0.01 if previous["world"]["pose_x"] < goal_x else 0.0)
+    if world["person_contact"]:
         r -= 1.0
-    elif robot["collision"] and not previous["robot"]["collision"]:
+    elif world["collision"] and not previous["world"]["collision"]:
         r -= 0.2
-    if robot["pose_x"] >= goal_x > previous["robot"]["pose_x"]:
+    if world["pose_x"] >= goal_x > previous["world"]["pose_x"]:
         r += 2.0
     return r
 
@@ -48,22 +47,30 @@ class HallwayMetrics(Metrics):
         self.labels: dict[int, list[int]] = {i: [] for i in range(len(SOUNDS))}
         self.collisions = 0
         self.goal_tick: int | None = None
-        self.episode_return = 0.0
-        self._previous: dict | None = None
+        self._previous_world: dict | None = None
+        self._scored: dict | None = None  # the outputs the last reward was scored on
+
+    def _snapshot(self, master: Master) -> dict:
+        return {"user": dict(master.outputs["user"]), "world": dict(master.outputs["world"])}
 
     def on_start(self, master: Master) -> None:
-        self._previous = {"user": dict(master.outputs["user"]), "robot": dict(master.outputs["robot"])}
+        self._previous_world = dict(master.outputs["world"])
+
+    def step_reward(self, master: Master) -> float:
+        # The user's first step has no transition of the world's before it to score.
+        now, previous = self._snapshot(master), self._scored
+        self._scored = now
+        return 0.0 if previous is None else reward(previous, now["user"], now["world"], self.config.goal_x)
 
     def on_tick(self, master: Master, tick: int) -> None:
-        user, robot = master.outputs["user"], master.outputs["robot"]
-        self.labels[self.demonstrator.label(user, robot)].append(tick)
-        self.played[robot["sound_started"]].append(tick)
-        if robot["collision"] and not self._previous["robot"]["collision"]:
+        user, world = master.outputs["user"], master.outputs["world"]
+        self.labels[self.demonstrator.label(user, world)].append(tick)
+        self.played[world["sound_started"]].append(tick)
+        if world["collision"] and not self._previous_world["collision"]:
             self.collisions += 1
-        if self.goal_tick is None and robot["pose_x"] >= self.config.goal_x:
+        if self.goal_tick is None and world["pose_x"] >= self.config.goal_x:
             self.goal_tick = tick
-        self.episode_return += reward(self._previous, user, robot, self.config.goal_x)
-        self._previous = {"user": dict(user), "robot": dict(robot)}
+        self._previous_world = dict(world)
 
     def summary(self, master: Master) -> dict:
         user = master.outputs["user"]

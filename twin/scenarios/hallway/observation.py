@@ -13,10 +13,12 @@ from __future__ import annotations
 import numpy as np
 
 PEOPLE, PARTS, FIELDS = 5, 25, 4
+PIXEL, DEPTH, SCORE = slice(0, 2), 2, 3  # the fields of a keypoint: pixel_x, pixel_y; point_z (m); score
 KEYPOINTS = slice(0, PEOPLE * PARTS * FIELDS)
 BLOCKED = 500
 AHEAD = 501
 ODOMETRY = slice(502, 507)
+SPEED, TURN_RATE = 505, 506  # the odometry's forward speed and turn rate
 SPEAKING = 507
 SIZE = 508
 INPUTS = ("keypoints", "blocked_path", "obstacle_ahead", "speaking")

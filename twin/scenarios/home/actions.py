@@ -8,9 +8,9 @@ in or out of the gripper.
 
 from __future__ import annotations
 
-from twin.scenarios.home.world import OBJECTS, ROOMS, TOPICS
+from twin.scenarios.user_behaviour import ACTION_KINDS as KINDS
+from twin.scenarios.user_behaviour import OBJECTS, ROOMS, TOPICS
 
-KINDS = ("none", "wait", "answer", "acknowledge", "clarify", "chat", "nod", "wave", "point", "navigate", "pick", "place")
 K = {name: i for i, name in enumerate(KINDS)}
 
 ACTIONS: tuple[tuple[int, int], ...] = (

@@ -5,11 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from twin.config import setting
-
-INTENTS = ("navigation_instruction", "information_request", "action_request")
-CATEGORIES = ("request_help", "idle", "urgent", "chatting", "busy")
-TASKS = ("navigation", "question", "delivery")  # the task each intent asks for, in intent order
-SPARSITY = ("light", "moderate", "heavy")
+from twin.scenarios.user_behaviour import SPARSITY, Scenario
 
 # Per 0.1 s step: intents last about 100 s, requests are kept up for a minute or two; a satisfied
 # person goes idle, then asks again.
@@ -74,7 +70,7 @@ class HomeConfig:
                                                "process, s", minimum=0.001)
 
     def fmu_start_values(self) -> dict:
-        values = {"scenario": 3, "seed": self.seed, "control_period": self.control_step,
+        values = {"scenario": int(Scenario.HOME), "seed": self.seed, "control_period": self.control_step,
                   "home.sparsity": SPARSITY.index(self.sparsity)}
         for i, row in enumerate(self.intent_transition):
             for j, p in enumerate(row):

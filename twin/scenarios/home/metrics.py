@@ -1,4 +1,5 @@
-"""What a home run reports: task completion per type, intent-change latency, feedback fraction, return."""
+"""What a home run reports: task completion per type, intent-change latency, feedback fraction, return; and
+each step's reward, eq. (2)."""
 
 from __future__ import annotations
 
@@ -7,8 +8,8 @@ from statistics import fmean
 from twin.master import Master
 from twin.scenarios.core import Metrics
 from twin.scenarios.home.actions import FITS
-from twin.scenarios.home.config import TASKS
 from twin.scenarios.home.reward import EmotionReading, reward
+from twin.scenarios.user_behaviour import TASKS
 
 
 class HomeMetrics(Metrics):
@@ -18,7 +19,6 @@ class HomeMetrics(Metrics):
     def __init__(self, config) -> None:
         self.config = config
         self.emotion = EmotionReading(config.emotion_window, config.emotion_weights)
-        self.episode_return = 0.0
         self.feedback_steps = self.steps = 0
         self.latencies: list[float] = []
         self._changes = 0
@@ -27,11 +27,14 @@ class HomeMetrics(Metrics):
     def on_start(self, master: Master) -> None:
         self._changes = master.outputs["user"]["home.intent_changes"]
 
+    def step_reward(self, master: Master) -> float:
+        user = master.outputs["user"]
+        return reward(self.config, user, self.emotion.update(user))
+
     def on_tick(self, master: Master, tick: int) -> None:
         user, policy = master.outputs["user"], master.outputs["policy"]
         self.steps += 1
         self.feedback_steps += bool(user["home.feedback_present"])
-        self.episode_return += reward(self.config, user, self.emotion.update(user))
         if user["home.intent_changes"] > self._changes:
             self._changes = user["home.intent_changes"]
             self._changed_at = master.time if user["home.request_active"] else None

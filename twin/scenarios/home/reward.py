@@ -17,6 +17,8 @@ import collections
 import math
 from typing import Sequence
 
+from twin.scenarios.user_behaviour import AUS
+
 
 def face_positivity(aus: Sequence[float]) -> float:
     """aus: AU1, AU2, AU4, AU6, AU12, AU15, AU25 intensities (0-5)."""
@@ -42,9 +44,7 @@ class EmotionReading:
     def update(self, user) -> float:
         """Reads the FMU's modalities of this step; returns the smoothed score (0.5 before any reading)."""
         speech = None if user["home.speech_missing"] else user["home.speech_emotion"]
-        face = None if user["home.face_missing"] else face_positivity([user[f"home.{a}"] for a in
-                                                                        ("au1", "au2", "au4", "au6", "au12", "au15",
-                                                                         "au25")])
+        face = None if user["home.face_missing"] else face_positivity([user[f"home.{a}"] for a in AUS])
         semantic = None if user["home.semantic_missing"] else user["home.semantic_sentiment"]
         fused = fuse(speech, face, semantic, self.weights)
         if fused is not None:
@@ -57,4 +57,5 @@ def reward(config, user, emotion: float) -> float:
     if not user["home.feedback_present"]:
         return 0.0
     return (config.reward_success * float(user["home.feedback_success"]) + config.reward_emotion * emotion
-            - config.reward_load * user["home.feedback_load_change"] - config.reward_idle * float(user["home.feedback_idle"]))
+            - config.reward_load * user["home.feedback_load_change"]
+            - config.reward_idle * float(user["home.feedback_idle"]))

@@ -1,181 +1,134 @@
-"""A small flat: five rooms, doors, furniture, four objects, where the person is, a map to plan on.
+"""The physics twin of the home: the service robot on its CAN wheel drivers, the flat, its objects, the person.
 
-All geometry in metres, world frame, z up; the flat spans x 0-10 and y 0-8.
-HomeMap is plain geometry, used by the physics twin to build the world and
-by the robot's navigation to plan on an occupancy grid.
+Manipulation is abstracted: an object within reach is picked by attaching
+it to the robot's tray, and placed by putting it on the floor in front of
+the robot. The person keeps a delivered object for a while (return_after_s)
+and then puts it back where it belongs.
+
+Inputs: command_frames and safe_torque_off (from the policy); pick (object
+to pick up, -1 for none) and place (put the held object down).
+Outputs: pose_x, pose_y, pose_yaw (localisation), room, near_user, holding
+(-1 for nothing), placed_object (the object put down this step, -1 for
+none), collision (the bumper stopped the robot this step), joint_frames.
 """
 
 from __future__ import annotations
 
-import heapq
 import math
-from dataclasses import dataclass, field
+from typing import Any
 
-import numpy as np
+import robots
+from twin.can.joints import WHEEL_SPEED
+from twin.clock import Clock
+from twin.participant import Values
+from twin.people.body import PersonBody
+from twin.physics.pybullet import Physics, pybullet
+from twin.robots.mobile import CAN_JOINTS, MAX_WHEEL_SPEED, MobileBase
+from twin.scenarios.home.config import HomeConfig
+from twin.scenarios.home.flat import HomeMap
+from twin.scenarios.physics_twin import PhysicsTwin
+from twin.scenarios.user_behaviour import OBJECTS
 
-ROOMS = ("living_room", "kitchen", "bedroom", "bathroom", "study")
-OBJECTS = ("cup", "book", "remote", "medicine")
-TOPICS = ("weather", "schedule", "medication", "news")
-
-
-@dataclass(frozen=True)
-class Box:
-    x0: float
-    y0: float
-    x1: float
-    y1: float
-    height: float
-    rgba: tuple = (0.6, 0.5, 0.4, 1.0)
-
-    def contains(self, x: float, y: float, margin: float = 0.0) -> bool:
-        return self.x0 - margin <= x <= self.x1 + margin and self.y0 - margin <= y <= self.y1 + margin
+OBJECT_RGBA = ((0.9, 0.2, 0.2, 1.0), (0.2, 0.5, 0.9, 1.0), (0.15, 0.15, 0.15, 1.0), (0.95, 0.85, 0.2, 1.0))
+TRAY = (0.05, 0.0, 0.99)  # where a held object rides, in the base frame
+RETURN_AFTER_S = 5.0
 
 
-WALL_RGBA = (0.9, 0.88, 0.84, 1.0)
-_T = 0.05  # half a wall's thickness
+def _box(client, box, collides=True) -> int:
+    half = [(box.x1 - box.x0) / 2, (box.y1 - box.y0) / 2, box.height / 2]
+    shape = client.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half) if collides else -1
+    visual = client.createVisualShape(pybullet.GEOM_BOX, halfExtents=half, rgbaColor=list(box.rgba))
+    return client.createMultiBody(0.0, shape, visual, [(box.x0 + box.x1) / 2, (box.y0 + box.y1) / 2, box.height / 2])
 
 
-def _wall(x0, y0, x1, y1, gaps=()) -> list[Box]:
-    """An axis-aligned wall from (x0, y0) to (x1, y1) with door gaps (start, end) along it."""
-    horizontal = y0 == y1
-    start, end = (x0, x1) if horizontal else (y0, y1)
-    pieces, at = [], start
-    for gap_start, gap_end in sorted(gaps) + [(end, end)]:
-        if gap_start > at:
-            if horizontal:
-                pieces.append(Box(at, y0 - _T, gap_start, y0 + _T, 2.4, WALL_RGBA))
-            else:
-                pieces.append(Box(x0 - _T, at, x0 + _T, gap_start, 2.4, WALL_RGBA))
-        at = gap_end
-    return pieces
+class HomeWorld(PhysicsTwin):
+    """config: the run's HomeConfig."""
 
 
-@dataclass
-class HomeMap:
-    """The flat. Rooms are rectangles; objects sit on furniture at `spots` and are picked from `approach`."""
+    def __init__(self, name: str, config: HomeConfig, can: dict[str, Any], session=None) -> None:
+        super().__init__(name, config, can, session)
+        self.map = HomeMap()
+        self.holding = -1
+        self._returns: dict[int, float] = {}
 
-    rooms: tuple = ((0, 0, 5, 4), (5, 0, 10, 4), (0, 4, 4, 8), (4, 4, 6.5, 8), (6.5, 4, 10, 8))
-    # where the robot goes when told to go to a room
-    service_points: tuple = ((2.9, 1.45), (7.8, 3.2), (2.8, 5.5), (5.2, 5.3), (7.8, 5.6))
-    spots: tuple = ((8.75, 1.5, 0.95), (9.1, 7.0, 0.8), (1.8, 2.35, 0.5), (4.55, 7.35, 0.95))
-    approach: tuple = ((8.05, 1.5), (9.1, 6.3), (1.8, 3.15), (4.55, 6.65))
-    walls: list = field(default_factory=lambda: (
-        _wall(0, 0, 10, 0) + _wall(0, 8, 10, 8) + _wall(0, 0, 0, 8) + _wall(10, 0, 10, 8)
-        + _wall(5, 0, 5, 4, gaps=[(1.4, 2.6)])
-        + _wall(0, 4, 10, 4, gaps=[(1.4, 2.6), (5.3, 6.45), (7.9, 9.1)])
-        + _wall(4, 4, 4, 8) + _wall(6.5, 4, 6.5, 8)))
-    furniture: list = field(default_factory=lambda: [
-        Box(0.3, 0.15, 2.6, 0.85, 0.8, (0.35, 0.45, 0.7, 1.0)),     # sofa
-        Box(1.2, 2.0, 2.4, 2.7, 0.45, (0.55, 0.4, 0.25, 1.0)),      # coffee table
-        Box(8.6, 0.15, 9.85, 3.0, 0.9, (0.8, 0.8, 0.78, 1.0)),      # kitchen counter
-        Box(6.0, 1.2, 7.0, 2.2, 0.75, (0.6, 0.45, 0.3, 1.0)),       # kitchen table
-        Box(0.15, 5.6, 2.1, 7.85, 0.5, (0.75, 0.7, 0.85, 1.0)),     # bed
-        Box(3.0, 7.25, 3.9, 7.85, 1.9, (0.5, 0.35, 0.25, 1.0)),     # wardrobe
-        Box(4.1, 7.45, 5.0, 7.9, 0.9, (0.85, 0.85, 0.9, 1.0)),      # bathroom cabinet
-        Box(5.5, 6.1, 6.4, 7.9, 0.55, (0.95, 0.95, 0.97, 1.0)),     # bathtub
-        Box(8.5, 7.15, 9.85, 7.85, 0.75, (0.55, 0.42, 0.3, 1.0)),   # desk
-        Box(6.6, 7.5, 7.6, 7.9, 1.8, (0.5, 0.4, 0.3, 1.0)),         # shelf
-    ])
-    user: tuple = (1.5, 1.25)
-    place_point: tuple = (2.9, 1.45)  # where the robot stands to hand things to the person
-    start: tuple = (3.5, 2.6, 0.0)
+    @property
+    def bodies(self) -> dict[str, int]:
+        return {"floor": self.floor, **{f"wall{i}": b for i, b in enumerate(self.walls)},
+                **{f"furniture{i}": b for i, b in enumerate(self.furniture)},
+                **{name: b for name, b in zip(OBJECTS, self.objects)}, "person": self.person.body,
+                "robot": self.base.body}
 
-    def room_of(self, x: float, y: float) -> int:
-        for i, (x0, y0, x1, y1) in enumerate(self.rooms):
-            if x0 <= x < x1 and y0 <= y < y1:
-                return i
+    camera_target = (5.0, 4.0, 0.0)
+    camera_view = (0.0, -6.5, 10.0)
+
+    def initialize(self, clock: Clock) -> Values:
+        c = self.config
+        self._clock = clock
+        self.physics = Physics(clock.step / c.physics_substeps)
+        client = self.physics.client
+        self.floor = self.physics.add_plane(half_size=(5.2, 4.2), rgba=(0.82, 0.78, 0.7, 1.0), center=(5.0, 4.0))
+        self.walls = [_box(client, w) for w in self.map.walls]
+        self.furniture = [_box(client, f) for f in self.map.furniture]
+        self.objects = []
+        for (x, y, z), rgba in zip(self.map.spots, OBJECT_RGBA):
+            shape = client.createCollisionShape(pybullet.GEOM_BOX, halfExtents=[0.05, 0.05, 0.06])
+            visual = client.createVisualShape(pybullet.GEOM_BOX, halfExtents=[0.05, 0.05, 0.06], rgbaColor=list(rgba))
+            self.objects.append(client.createMultiBody(0.0, shape, visual, [x, y, z + 0.06]))
+        ux, uy = self.map.user
+        self.person = PersonBody(self.physics, 0.25, rgba=(0.7, 0.3, 0.45, 1.0))
+        self.person.place(ux, uy, math.atan2(2.0 - uy, 5.0 - ux))
+        x, y, yaw = self.map.start
+        self.base = MobileBase(self.physics, x, y, yaw)
+        self.base.fixtures = self.walls + self.furniture + [self.person.body]
+        self.drivers = self._join_bus(robots.path("mobile_base.dbc"), CAN_JOINTS, [MAX_WHEEL_SPEED] * 2, WHEEL_SPEED)
+        self.holding, self._returns = -1, {}
+        return self._outputs(self._report_wheels(0), collision=False, placed=-1)
+
+    def step(self, tick: int, inputs: Values) -> Values:
+        c = self.config
+        bumped = self.base.drive(self._receive_commands(tick, inputs), self._clock.step, c.physics_substeps)
+        placed = self._manipulate(int(inputs.get("pick", -1)), bool(inputs.get("place", False)), self._clock.time(tick))
+        self._carry()
+        return self._outputs(self._report_wheels(tick + 1), collision=bumped, placed=placed)
+
+    def _object_position(self, o: int):
+        return self.physics.client.getBasePositionAndOrientation(self.objects[o])[0]
+
+    def _manipulate(self, pick: int, place: bool, now: float) -> int:
+        """Attaches an object within reach, or puts the held one down; returns the object put down."""
+        x, y, yaw = self.base.pose
+        if pick >= 0 and self.holding < 0 and 0 <= pick < len(self.objects) and pick not in self._returns:
+            ox, oy, _ = self._object_position(pick)
+            if math.hypot(ox - x, oy - y) <= self.config.reach:
+                self.holding = pick
+        if place and self.holding >= 0:
+            placed, self.holding = self.holding, -1
+            front = [x + 0.45 * math.cos(yaw), y + 0.45 * math.sin(yaw), 0.06]
+            self.physics.client.resetBasePositionAndOrientation(self.objects[placed], front, [0, 0, 0, 1])
+            self._returns[placed] = now + RETURN_AFTER_S
+            return placed
+        for o, due in list(self._returns.items()):
+            if now >= due:  # the person has put it back
+                sx, sy, sz = self.map.spots[o]
+                self.physics.client.resetBasePositionAndOrientation(self.objects[o], [sx, sy, sz + 0.06], [0, 0, 0, 1])
+                del self._returns[o]
         return -1
 
-    def obstacles(self) -> list[Box]:
-        """Everything the robot must keep clear of, the person included."""
-        x, y = self.user
-        return self.walls + self.furniture + [Box(x - 0.25, y - 0.25, x + 0.25, y + 0.25, 1.7)]
+    def _carry(self) -> None:
+        if self.holding < 0:
+            return
+        x, y, yaw = self.base.pose
+        c, s = math.cos(yaw), math.sin(yaw)
+        position = [x + c * TRAY[0] - s * TRAY[1], y + s * TRAY[0] + c * TRAY[1], TRAY[2] + 0.06]
+        self.physics.client.resetBasePositionAndOrientation(self.objects[self.holding], position,
+                                                            self.physics.client.getQuaternionFromEuler([0, 0, yaw]))
 
+    def _report_wheels(self, tick: int) -> int:
+        return self.drivers.send_state(tick, self._clock.time(tick), self.base.wheel_angle, self.base.wheel_speed)
 
-class OccupancyGrid:
-    """The map rasterised at `resolution`, obstacles grown by `inflation` (the robot's radius and a margin)."""
-
-    def __init__(self, home: HomeMap, resolution: float = 0.1, inflation: float = 0.42) -> None:
-        self.resolution = resolution
-        self.width, self.height = int(round(10 / resolution)), int(round(8 / resolution))
-        xs = (np.arange(self.width) + 0.5) * resolution
-        ys = (np.arange(self.height) + 0.5) * resolution
-        gx, gy = np.meshgrid(xs, ys, indexing="ij")
-        blocked = np.zeros((self.width, self.height), dtype=bool)
-        for box in home.obstacles():
-            blocked |= (gx >= box.x0 - inflation) & (gx <= box.x1 + inflation) & \
-                       (gy >= box.y0 - inflation) & (gy <= box.y1 + inflation)
-        self.blocked = blocked
-
-    def cell(self, x: float, y: float) -> tuple[int, int]:
-        return (min(self.width - 1, max(0, int(x / self.resolution))),
-                min(self.height - 1, max(0, int(y / self.resolution))))
-
-    def centre(self, cell) -> tuple[float, float]:
-        return ((cell[0] + 0.5) * self.resolution, (cell[1] + 0.5) * self.resolution)
-
-    def free(self, cell) -> bool:
-        return not self.blocked[cell]
-
-    def line_free(self, a, b) -> bool:
-        steps = int(max(abs(b[0] - a[0]), abs(b[1] - a[1])) / (self.resolution / 2)) + 1
-        for t in np.linspace(0.0, 1.0, steps + 1):
-            if not self.free(self.cell(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]))):
-                return False
-        return True
-
-    def plan(self, start, goal) -> list[tuple[float, float]] | None:
-        """A* over free cells (8-connected), shortcut where the line of sight is free; None when unreachable."""
-        source, target = self._nearest_free(self.cell(*start)), self._nearest_free(self.cell(*goal))
-        if source is None or target is None:
-            return None
-        frontier = [(0.0, 0.0, source)]
-        came = {source: None}
-        cost = {source: 0.0}
-        while frontier:
-            _, g, current = heapq.heappop(frontier)
-            if current == target:
-                break
-            if g > cost[current]:
-                continue
-            for dx in (-1, 0, 1):
-                for dy in (-1, 0, 1):
-                    nxt = (current[0] + dx, current[1] + dy)
-                    if (dx or dy) and 0 <= nxt[0] < self.width and 0 <= nxt[1] < self.height and self.free(nxt):
-                        step = math.hypot(dx, dy)
-                        if g + step < cost.get(nxt, math.inf):
-                            cost[nxt] = g + step
-                            came[nxt] = current
-                            heapq.heappush(frontier, (g + step + math.dist(nxt, target), g + step, nxt))
-        if target not in came:
-            return None
-        cells, at = [], target
-        while at is not None:
-            cells.append(at)
-            at = came[at]
-        points = [tuple(start)] + [self.centre(c) for c in reversed(cells[:-1])] + [tuple(goal)]
-        path = [points[0]]
-        i = 0
-        while i < len(points) - 1:  # keep the farthest point still in line of sight
-            j = len(points) - 1
-            while j > i + 1 and not self.line_free(points[i], points[j]):
-                j -= 1
-            path.append(points[j])
-            i = j
-        return path
-
-    def _nearest_free(self, cell):
-        if self.free(cell):
-            return cell
-        best = None
-        for radius in range(1, 8):
-            for dx in range(-radius, radius + 1):
-                for dy in range(-radius, radius + 1):
-                    c = (cell[0] + dx, cell[1] + dy)
-                    if 0 <= c[0] < self.width and 0 <= c[1] < self.height and self.free(c):
-                        d = math.hypot(dx, dy)
-                        if best is None or d < best[0]:
-                            best = (d, c)
-            if best:
-                return best[1]
-        return None
+    def _outputs(self, frames: int, collision: bool, placed: int) -> Values:
+        x, y, yaw = self.base.pose
+        ux, uy = self.map.user
+        return {"pose_x": float(x), "pose_y": float(y), "pose_yaw": float(yaw), "room": self.map.room_of(x, y),
+                "near_user": math.hypot(x - ux, y - uy) <= self.config.near_user, "holding": self.holding,
+                "placed_object": placed, "collision": bool(collision), "joint_frames": frames}

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from twin.config import setting
+from twin.scenarios.user_behaviour import Scenario
 
 SU = 0.04  # metres per study unit
 SHOULDER = (0.0, 0.0, 1.0)  # world position of the shoulder, m
@@ -51,7 +52,7 @@ class ReachingConfig:
     def fmu_start_values(self) -> dict:
         """The UserBehaviour FMU's parameters for this run."""
         return {
-            "scenario": 1,
+            "scenario": int(Scenario.REACHING),
             "seed": self.seed,
             "control_period": self.control_step,
             "reaching.episode_steps": self.steps,

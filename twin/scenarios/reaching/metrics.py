@@ -20,23 +20,23 @@ class ReachingMetrics(Metrics):
     half, p_right in the second.
     """
 
-    def __init__(self, p_right: float = 0.5, user: str = "user", robot: str = "robot") -> None:
-        self.user, self.robot = user, robot
-        self.optimum = {1: optimal_centering(0.5), 2: optimal_centering(p_right)}
+    def __init__(self, config) -> None:
+        self.optimum = {1: optimal_centering(0.5), 2: optimal_centering(config.p_right)}
         self.centering_distance: dict[int, list[float]] = {1: [], 2: []}
-        self.episode_return = 0.0
         self.steps_to_touch: list[int] = []
         self.hand_x_at_isi_end: dict[int, list[float]] = {1: [], 2: []}
         self._onset_tick: int | None = None
         self._presented = self._touched = 0
 
+    def step_reward(self, master: Master) -> float:
+        return float(master.outputs["user"]["reaching.reward"])
+
     def on_start(self, master: Master) -> None:
-        self._presented = master.outputs[self.user]["reaching.targets_presented"]
-        self._touched = master.outputs[self.user]["reaching.targets_touched"]
+        self._presented = master.outputs["user"]["reaching.targets_presented"]
+        self._touched = master.outputs["user"]["reaching.targets_touched"]
 
     def on_tick(self, master: Master, tick: int) -> None:
-        user, robot = master.outputs[self.user], master.outputs[self.robot]
-        self.episode_return += user["reaching.reward"]
+        user, world = master.outputs["user"], master.outputs["world"]
         if user["reaching.targets_presented"] > self._presented:
             self._onset_tick = tick
         if user["reaching.targets_touched"] > self._touched and self._onset_tick is not None:
@@ -44,12 +44,13 @@ class ReachingMetrics(Metrics):
         self._presented, self._touched = user["reaching.targets_presented"], user["reaching.targets_touched"]
         if user["reaching.isi_end"]:
             phase = user["reaching.curriculum_phase"]
-            self.hand_x_at_isi_end[phase].append(robot["hand_x"])
-            hand = np.array([robot["hand_x"], robot["hand_y"], robot["hand_z"]])
+            self.hand_x_at_isi_end[phase].append(world["hand_x"])
+            hand = np.array([world["hand_x"], world["hand_y"], world["hand_z"]])
             self.centering_distance[phase].append(float(np.linalg.norm(hand - self.optimum[phase])))
 
     def summary(self, master: Master) -> dict:
-        user = master.outputs[self.user]
+        user = master.outputs["user"]
+
         def halves(values):
             return {"first_half": fmean(values[1]) if values[1] else None,
                     "second_half": fmean(values[2]) if values[2] else None}

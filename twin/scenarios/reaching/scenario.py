@@ -2,18 +2,21 @@
 
 Participants, in Gauss-Seidel order within a tick:
     user    UserBehaviour.fmu, reaching profile: presents the targets, scores touches
-    policy  the policy service: encoder frames in, torque frames out over CAN
-    robot   the PyBullet arm twin on its motor drivers
+    policy  the policy participant: encoder frames in, torque frames out over CAN
+    world   the PyBullet arm twin on its motor drivers, and the target
 """
 
 from __future__ import annotations
 
 from twin.master import Connection, connect
-from twin.participant import ParticipantSpec
 from twin.scenarios.core import Scenario
+from twin.scenarios.reaching import observation
 from twin.scenarios.reaching.config import ReachingConfig
+from twin.scenarios.reaching.controller import ReachingController
+from twin.scenarios.reaching.env import ReachingEnv
 from twin.scenarios.reaching.metrics import ReachingMetrics
-from twin.scenarios.reaching.observation import INPUTS as OBSERVATION_INPUTS
+from twin.scenarios.reaching.task import ReachingTask
+from twin.scenarios.reaching.world import ReachingWorld
 
 _TARGET = ("target_x", "target_y", "target_z", "target_present")
 
@@ -22,37 +25,33 @@ class ReachingScenario(Scenario):
     name = "reaching"
     title = "The serial-reaction-time reaching task of the Reacher study (van Sinttruije 2023)"
     config_class = ReachingConfig
+    world = ReachingWorld
+    controller = ReachingController
+    observation = observation
+    metrics_class = ReachingMetrics
+    env, env_id = ReachingEnv, "twin/Reaching-v0"
+    task = ReachingTask
     flags = {"steps": "steps", "seed": "seed", "p_right": "p_right"}
-
-    def specs(self, can, policy_extra=None) -> list[ParticipantSpec]:
-        return [
-            ParticipantSpec("fmu", "user", {"path": str(self.fmu), "start": self.config.fmu_start_values()}),
-            self.policy_spec(can, policy_extra),
-            ParticipantSpec("reaching.robot", "robot", {"reaching": self.config_json(), "can": can}),
-        ]
 
     def connections(self) -> list[Connection]:
         pairs = [
-            ("robot.touch", "user.reaching.touch"),
-            ("robot.hand_x", "user.reaching.hand_x"),
-            ("robot.hand_y", "user.reaching.hand_y"),
-            ("robot.hand_z", "user.reaching.hand_z"),
-            ("robot.joint_frames", "policy.joint_frames"),
-            ("robot.arm", "policy.arm"),
-            ("policy.can_frames", "robot.command_frames"),
-            ("policy.safe", "robot.safe_torque_off"),
+            ("world.touch", "user.reaching.touch"),
+            ("world.hand_x", "user.reaching.hand_x"),
+            ("world.hand_y", "user.reaching.hand_y"),
+            ("world.hand_z", "user.reaching.hand_z"),
+            ("world.joint_frames", "policy.joint_frames"),
+            ("world.arm", "policy.arm"),
+            ("policy.can_frames", "world.command_frames"),
+            ("policy.safe", "world.safe_torque_off"),
         ]
-        pairs += [(f"user.reaching.{name}", f"policy.{name}") for name in OBSERVATION_INPUTS if name != "arm"]
-        pairs += [(f"user.reaching.{name}", f"robot.{name}") for name in _TARGET]
+        pairs += [(f"user.reaching.{name}", f"policy.{name}") for name in observation.INPUTS if name != "arm"]
+        pairs += [(f"user.reaching.{name}", f"world.{name}") for name in _TARGET]
         return connect(pairs)
 
     def safe_outputs(self, name):
         if name == "user":
             return {"reaching.reward": 0.0, "reaching.reward_touch": 0.0, "reaching.penalty_motion": 0.0}
         return super().safe_outputs(name)
-
-    def metrics(self) -> ReachingMetrics:
-        return ReachingMetrics(self.config.p_right)
 
     def summary_lines(self, s):
         halves = s.get("hand_x_at_isi_end", {})

@@ -1,0 +1,115 @@
+"""An agent's folder: everything needed to run, evaluate, serve or resume it.
+
+    agent.json        what was trained: scenario, algorithm, options, hyperparameters, steps, wall time
+    config.toml       the scenario configuration it was trained with
+    model.zip         the Stable-Baselines3 model (its own format)
+    belief.pt         the intent belief (unless --no-intent)
+    safe_policy.pt    π_safe of the KL penalty (with --safe-kl)
+    checkpoints/      model_<steps>_steps.zip, every --checkpoint-every steps
+    monitor/          per-episode returns and lengths (Stable-Baselines3 Monitor CSV)
+    eval/             periodic evaluations (evaluations.npz)
+    tb/               TensorBoard logs
+    learning_curve.png
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import torch
+
+from policies.agents.common.context import AgentContext
+from policies.agents.common.safety import SafePolicy
+from policies.agents.common.view import make_context
+from policies.agents.ppo.ppo import IntentPPO
+from policies.agents.sac.sac import IntentSAC
+from twin.errors import TwinError
+
+AGENT_FILE = "agent.json"
+BELIEF_FILE = "belief.pt"
+# What the agent's state means: bumped whenever a Task's state (scaling, layout) changes, so that an agent
+# trained on other inputs is refused instead of acting on numbers it never saw.
+STATE_VERSION = 1
+
+
+@dataclass
+class AgentInfo:
+    scenario: str
+    algo: str
+    intent: bool
+    seed: int = 0
+    envs: int = 1
+    target_steps: int = 0
+    steps: int = 0
+    wall_time_s: float = 0.0
+    kl_weight: float | None = None  # λ_δ, None: no KL penalty
+    warm_start: bool = False  # cloned from the scripted policy before learning
+    masking: bool = True
+    entropy_schedule: bool = False
+    consistency_discount: float | None = None
+    hyperparameters: dict[str, Any] = field(default_factory=dict)
+    state_version: int = STATE_VERSION  # agents saved before the field existed had version 1
+
+    def save(self, folder: Path) -> None:
+        (Path(folder) / AGENT_FILE).write_text(json.dumps(self.__dict__, indent=2) + "\n")
+
+    @classmethod
+    def load(cls, folder: Path) -> "AgentInfo":
+        path = Path(folder) / AGENT_FILE
+        try:
+            info = cls(**json.loads(path.read_text()))
+        except FileNotFoundError:
+            raise TwinError(f"{folder} is not a trained agent (no {AGENT_FILE}; see twin train)") from None
+        except (TypeError, ValueError) as error:
+            raise TwinError(f"{path} is broken: {error}") from None
+        if info.state_version != STATE_VERSION:
+            raise TwinError(f"{folder} was trained on state version {info.state_version}; this twin gives agents "
+                            f"state version {STATE_VERSION}: train it again")
+        return info
+
+
+def belief_file(folder: Path, info: AgentInfo) -> Path | None:
+    """The agent's belief model, None for a --no-intent agent."""
+    return Path(folder) / BELIEF_FILE if info.intent else None
+
+
+def agent_context(folder: Path, info: AgentInfo, config, belief=None) -> AgentContext:
+    """The context the trained agent in `folder` decides in; belief: its belief model if already loaded."""
+    return make_context(info.scenario, config, belief or belief_file(folder, info), info.kl_weight, info.masking)
+
+
+def is_agent(folder) -> bool:
+    return (Path(folder) / AGENT_FILE).is_file()
+
+
+def algorithm(name: str):
+    return {"ppo": IntentPPO, "sac": IntentSAC}[name]
+
+
+def save_safe_policy(policy, folder: Path) -> None:
+    torch.save({"state_size": policy.net[0].in_features, "hidden": policy.net[0].out_features, "std": policy.std,
+                "weights": policy.state_dict()}, Path(folder) / "safe_policy.pt")
+
+
+def load_safe_policy(folder: Path, action_space):
+    saved = torch.load(Path(folder) / "safe_policy.pt", weights_only=True)
+    policy = SafePolicy(saved["state_size"], action_space, saved["hidden"], saved["std"])
+    policy.load_state_dict(saved["weights"])
+    policy.eval()
+    return policy
+
+
+def load_model(folder: Path, info: AgentInfo, env=None, space=None):
+    """The Stable-Baselines3 model of an agent folder, with its π_safe attached. space: the observation
+    space it will be given (its AgentContext's); a model trained on another is refused."""
+    folder = Path(folder)
+    model = algorithm(info.algo).load(folder / "model.zip", env=env, device="cpu")
+    if space is not None and model.observation_space != space:
+        raise TwinError(f"{folder}: the agent's observation space does not match this version of twin "
+                        f"or its agent.json")
+    if info.kl_weight is not None:
+        model.safe_policy = load_safe_policy(folder, model.action_space)
+    return model

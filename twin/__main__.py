@@ -1,3 +1,0 @@
-import sys
-from twin.cli import main
-sys.exit(main())

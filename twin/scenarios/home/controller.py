@@ -1,0 +1,163 @@
+"""Home assistant: the policy picks one of the discrete actions when the robot is free; the controller
+carries it out to the end: speech (after walking up to the person, when in their room) and gestures for
+their duration, drives along a planned path (A* on the flat's occupancy grid, pure pursuit on the wheels
+over CAN), picks and places after driving up to the object or the person."""
+
+from __future__ import annotations
+
+import gymnasium
+import numpy as np
+
+import robots
+from twin.can.joints import WHEEL_SPEED
+from twin.errors import TwinError
+from twin.policy.controller import Controller
+from twin.policy.core import Observation
+from twin.robots.mobile import CAN_JOINTS, wheel_speeds
+from twin.robots.navigation import follow
+from twin.scenarios.home import observation
+from twin.scenarios.home.actions import ACTIONS, DURATION_S, K, name
+from twin.scenarios.home.flat import HomeMap, OccupancyGrid
+from twin.scenarios.home.reward import EmotionReading
+
+SPEECH = {K["answer"], K["acknowledge"], K["clarify"], K["chat"]}
+
+
+class HomeController(Controller):
+    dbc = robots.path("mobile_base.dbc")
+    joints = CAN_JOINTS
+    messages = WHEEL_SPEED
+
+    def __init__(self, config) -> None:
+        super().__init__(config)
+        self.map = HomeMap()
+        self.grid = OccupancyGrid(self.map)  # under a millisecond to build
+        self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (observation.SIZE,), np.float64)
+        self.decision_space = gymnasium.spaces.Discrete(len(ACTIONS))
+        self.action_space = self.decision_space
+        self.reset(0)
+
+    def reset(self, seed: int) -> None:
+        self.action: int | None = None
+        self.kind, self.arg = K["none"], -1
+        self.emotion = EmotionReading(self.config.emotion_window, self.config.emotion_weights)
+        self._state: dict = {}
+        self._started = False
+
+    def needs_decision(self) -> bool:
+        return self.action is None
+
+    def observe(self, tick, inputs, positions, velocities) -> Observation:
+        self._inputs = inputs
+        vector = observation.observe(inputs, self.emotion.update(inputs), self.kind)
+        return Observation(tick, vector, positions, velocities)
+
+    def decide(self, decision) -> None:
+        self.action = int(decision)
+        if not 0 <= self.action < len(ACTIONS):
+            raise TwinError(f"home action {self.action} is not one of 0-{len(ACTIONS) - 1}")
+        self.kind, self.arg = ACTIONS[self.action]
+        self._state = {"elapsed": 0.0, "path": None, "phase": "go"}
+        self._started = True
+
+    def command(self, tick, obs):
+        wheels, pick, place, done = (0.0, 0.0), -1, False, False
+        if self.action is not None:
+            wheels, pick, place, done = self._execute()
+        outputs = {"action": -1 if self.action is None else self.action, "action_kind": self.kind,
+                   "action_arg": self.arg, "action_done": done, "action_started": self._started,
+                   "pick": pick, "place": place}
+        self._started = False
+        if done:
+            self.action, self.kind, self.arg = None, K["none"], -1
+        return list(wheels), outputs
+
+    # ------------------------------------------------------------------ execution
+
+    def _pose(self):
+        i = self._inputs
+        return float(i["pose_x"]), float(i["pose_y"]), float(i["pose_yaw"])
+
+    def _drive(self, goal) -> tuple[tuple[float, float], bool]:
+        """Wheel speeds towards goal; True once there (or the drive failed: no path, time out).
+        After a bump the robot backs off for half a second and plans again."""
+        state, pose = self._state, self._pose()
+        if self._inputs.get("collision"):
+            state["backing"], state["path"] = 0.5, None
+        if state.get("backing", 0.0) > 0.0:
+            state["backing"] -= self.config.control_step
+            return wheel_speeds(-0.15, 0.0), False
+        if state["path"] is None:
+            state["path"] = self.grid.plan(pose[:2], goal)
+            if state["path"] is None:
+                return (0.0, 0.0), True
+        v, w, arrived = follow(state["path"], pose, self.config.cruise_speed)
+        timed_out = state["elapsed"] > self.config.navigation_timeout
+        return wheel_speeds(v, w), arrived or timed_out
+
+    def _execute(self):
+        state, dt = self._state, self.config.control_step
+        state["elapsed"] += dt
+        kind, arg, inputs = self.kind, self.arg, self._inputs
+        if kind in SPEECH and state["phase"] == "go":
+            # Talking happens face to face: in the person's room, walk up to them first.
+            if int(inputs["room"]) == self.map.room_of(*self.map.user) and not inputs["near_user"]:
+                wheels, there = self._drive(self.map.place_point)
+                if not there:
+                    return wheels, -1, False, False
+            state["phase"], state["elapsed"] = "speak", 0.0
+        if kind in DURATION_S:
+            return (0.0, 0.0), -1, False, state["elapsed"] >= DURATION_S[kind] - 1e-9
+        if kind == K["navigate"]:
+            wheels, there = self._drive(self.map.service_points[arg])
+            return wheels, -1, False, there
+        if kind == K["pick"]:
+            home_room = self.map.room_of(*self.map.approach[arg][:2])
+            if state["phase"] == "go":
+                if int(inputs["room"]) != home_room or int(inputs["holding"]) >= 0:
+                    return (0.0, 0.0), -1, False, True  # cannot: not here, or the hands are full
+                wheels, there = self._drive(self.map.approach[arg])
+                if there:
+                    state["phase"], state["grip"] = "grip", 0.0
+                return wheels, -1, False, False
+            state["grip"] += dt
+            held = int(inputs["holding"]) == arg
+            return (0.0, 0.0), arg, False, held or state["grip"] > 1.5
+        # place: drive up to the person, put the object down
+        if state["phase"] == "go":
+            if int(inputs["holding"]) < 0 or int(inputs["room"]) != self.map.room_of(*self.map.user):
+                return (0.0, 0.0), -1, False, True
+            wheels, there = self._drive(self.map.place_point)
+            if there:
+                state["phase"] = "release"
+            return wheels, -1, False, False
+        released = int(inputs["holding"]) < 0
+        return (0.0, 0.0), -1, not released, released
+
+    # ------------------------------------------------------------------ outputs
+
+    def idle_outputs(self):
+        return {"action": -1, "action_kind": K["none"], "action_arg": -1, "action_done": False,
+                "action_started": False, "pick": -1, "place": False}
+
+    def from_action(self, action):
+        return int(np.asarray(action).item())
+
+    def to_action(self, decision):
+        return int(decision)
+
+    @property
+    def safe_action(self):
+        return ACTIONS.index((K["wait"], -1))
+
+    def external_description(self):
+        return {"actions": [name(a) for a in range(len(ACTIONS))]}
+
+    def external_decision(self, outputs):
+        try:
+            action = int(outputs["action"])
+        except (KeyError, TypeError, ValueError):
+            raise TwinError(f"the external policy's outputs need 'action': 0-{len(ACTIONS) - 1}") from None
+        if not 0 <= action < len(ACTIONS):
+            raise TwinError(f"the external policy sent action {action}; expected 0-{len(ACTIONS) - 1}")
+        return action

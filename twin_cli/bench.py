@@ -1,0 +1,48 @@
+"""`twin bench`: control steps per second of a scenario in-process, distributed, and as a Gymnasium env.
+
+Every measurement runs in this process, one after the other, so their ratios
+compare like with like on the same machine and load. The baseline is the
+co-simulation with every participant in the master's process.
+"""
+
+from __future__ import annotations
+
+import time
+
+from twin import scenarios
+from twin.scenarios.run import RunOptions, run_scenario
+from twin.transport.session import free_port
+
+BASELINE = "co-simulation in-process"
+DISTRIBUTED = "co-simulation, FMU and policy processes"
+
+
+def _env_rate(scenario: str, steps: int, seed: int) -> tuple[float, int]:
+    """Control steps per second of the scenario's env on random actions, and how many actions it took (an
+    action of twin/HomeAssistant-v0 lasts many control steps)."""
+    env = scenarios.get(scenario).env(steps=steps + 1)
+    try:
+        env.reset(seed=seed)
+        env.action_space.seed(seed)
+        decisions, started = 0, time.perf_counter()
+        while env.master.tick < steps:
+            env.step(env.action_space.sample())
+            decisions += 1
+        return env.master.tick / (time.perf_counter() - started), decisions
+    finally:
+        env.close()
+
+
+def bench(scenario: str, steps: int, seed: int = 0) -> dict[str, float]:
+    rates = {}
+    for label, fmu_process, policy_process in ((BASELINE, False, False), (DISTRIBUTED, True, True)):
+        summary = run_scenario(RunOptions(scenario=scenario, steps=steps, seed=seed, fmu_process=fmu_process,
+                                          policy_process=policy_process, zenoh_port=free_port()), quiet=True)
+        rates[label] = summary["steps_per_second"]
+    env_rate, decisions = _env_rate(scenario, steps, seed)
+    rates[f"{scenarios.get(scenario).env_id} (random actions, {decisions} decisions)"] = env_rate
+    width = max(map(len, rates))
+    print(f"twin bench {scenario}: {steps} control steps each; ratio to the {BASELINE}")
+    for label, rate in rates.items():
+        print(f"  {label:<{width}}  {rate:8.1f} steps/s  {rate / rates[BASELINE]:5.2f}")
+    return rates

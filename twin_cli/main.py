@@ -1,0 +1,455 @@
+"""The `twin` command line. Every user mistake ends in one line on stderr and a non-zero exit.
+
+It also sets, once for every process of a run, how many threads torch uses (`--threads`, default 1, passed to
+host processes and environment workers as OMP_NUM_THREADS): threads round a matrix product differently,
+and a run must give the same actions wherever its policy runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import os
+import signal
+import sys
+import time
+from pathlib import Path
+
+from twin import scenarios
+from twin.errors import TwinError
+from twin.transport.session import POLICY_SERVICE_ENDPOINT as DEFAULT_SERVICE_ENDPOINT
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (no usage dump) naming the problem."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got '{text}'") from None
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"must be positive, got {value}")
+    return value
+
+
+def _non_negative_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got '{text}'") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must not be negative, got {value}")
+    return value
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got '{text}'") from None
+    if not value > 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
+    return value
+
+
+def _probability(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got '{text}'") from None
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"must be within [0, 1], got {text}")
+    return value
+
+
+def _pedestrians(text: str) -> int:
+    value = _positive_int(text)
+    if value > 5:
+        raise argparse.ArgumentTypeError(f"must be 1-5, got {value}")
+    return value
+
+
+def _policy(text: str) -> str:
+    if text in ("scripted", "random", "external"):
+        return text
+    if text.startswith("service:"):
+        if not text.removeprefix("service:").replace("-", "").replace("_", "").isalnum():
+            raise argparse.ArgumentTypeError(f"a service name is letters, digits, - and _, got '{text}'")
+        return text
+    if (Path(text) / "agent.json").is_file():
+        return str(Path(text).resolve())  # the policy may run in another process, elsewhere in the tree
+    raise argparse.ArgumentTypeError(f"expected scripted, random, external, service:NAME or a trained agent's folder, "
+                                     f"got '{text}'")
+
+
+def _port(text: str) -> int:
+    value = _positive_int(text)
+    if value > 65535:
+        raise argparse.ArgumentTypeError(f"must be a TCP port (1-65535), got {value}")
+    return value
+
+
+# ------------------------------------------------------------------ commands
+
+
+def _cmd_fmu_build(args) -> int:
+    from twin.fmu.build import build_fmu
+
+    print(build_fmu(args.model, Path(args.out) if args.out else None))
+    return 0
+
+
+def _cmd_fmu_validate(args) -> int:
+    from twin.fmu.build import built_fmu
+    from twin.fmu.validate import validate
+
+    path = Path(args.file) if args.file else built_fmu()
+    problems = validate(path)
+    for problem in problems:
+        print(problem)
+    print(f"{path}: {len(problems)} problem{'s' if len(problems) != 1 else ''}", file=sys.stderr)
+    return min(len(problems), 255)
+
+
+def _cmd_fmu_simulate(args) -> int:
+    from twin.fmu.simulate import parse_start_values, simulate
+
+    start = parse_start_values(args.file, args.start)
+    print(simulate(args.file, args.stop_time, args.step, start, args.out))
+    return 0
+
+
+def _cmd_run(args) -> int:
+    from twin.scenarios.run import RunOptions, run_scenario
+
+    summary = run_scenario(RunOptions.from_args(args))
+    if args.summary_json:
+        Path(args.summary_json).write_text(json.dumps(summary, indent=2) + "\n")
+    return 0
+
+
+def _cmd_config_show(args) -> int:
+    from twin import scenarios
+
+    print(scenarios.get(args.scenario).default_file(), end="")
+    return 0
+
+
+def _cmd_config_check(args) -> int:
+    from twin.scenarios.run import RunOptions, configure
+
+    cls, _ = configure(RunOptions(scenario=None, config=args.file))
+    print(f"{args.file}: a valid {cls.name} configuration")
+    return 0
+
+
+def _cmd_record(args) -> int:
+    from policies.record import record
+
+    print(record(args.episodes, Path(args.out), args.seed, args.steps, args.pedestrians, args.config))
+    return 0
+
+
+def _cmd_belief_fit(args) -> int:
+    from policies.belief.fit import fit_belief, plot_confusion
+
+    if not 50 <= args.particles <= 200:
+        raise TwinError(f"--particles must be within 50-200 (the filter adapts within that range), "
+                        f"got {args.particles}")
+    if args.beta is not None and not 0.0 < args.beta < 1.0:
+        raise TwinError(f"--beta must be within (0, 1), got {args.beta}")
+    options = {"particles": args.particles, **({"beta": args.beta} if args.beta is not None else {})}
+    belief = fit_belief(args.scenario, args.target, args.episodes, args.held_out, args.seed, args.steps,
+                        args.epochs, options)
+    suffix = "" if args.target == "intent" else f"-{args.target}"
+    out = Path(args.out or f"belief-{args.scenario}{suffix}.pt")
+    belief.save(out)
+    picture = out.with_name(out.stem + "-confusion.png")
+    plot_confusion(belief, picture)
+    m = belief.metrics
+    print(f"{args.scenario} {args.target} belief over {', '.join(belief.names)}: "
+          f"{m['train_ticks']} logged ticks ({m['evidence_ticks']} with evidence), "
+          f"{m['ticks']} held-out ticks")
+    for name in ("prior", "network", "belief"):
+        print(f"  {name + ' accuracy':<18} {m[name + '_accuracy']:.3f}")
+    print(f"  wrote {out} and {picture}")
+    return 0
+
+
+def _cmd_train(args) -> int:
+    from policies.agents.train import TrainOptions, resume, train
+
+    if args.resume:
+        folder = resume(Path(args.resume), args.steps)
+    else:
+        if not args.scenario:
+            raise TwinError("name a scenario to train (or --resume DIR)")
+        folder = train(TrainOptions(
+            scenario=args.scenario, algo=args.algo, intent=not args.no_intent, steps=args.steps or 100_000,
+            seed=args.seed, out=args.out, envs=args.envs, config=args.config, belief=args.belief,
+            belief_episodes=args.belief_episodes, safe_kl=args.safe_kl, demo_episodes=args.demo_episodes,
+            warm_start=args.warm_start, masking=not args.no_masking, entropy_schedule=not args.constant_entropy,
+            consistency_discount=None if args.constant_discount else args.gamma_min,
+            eval_every=args.eval_every, eval_episodes=args.eval_episodes, checkpoint_every=args.checkpoint_every))
+    from policies.agents.store import AgentInfo
+
+    info = AgentInfo.load(folder)
+    print(f"{folder}: {info.scenario} {info.algo.upper()}{'' if info.intent else ' without intent'}, "
+          f"{info.steps} steps in {info.wall_time_s:.0f} s; learning curve {folder / 'learning_curve.png'}")
+    return 0
+
+
+def _cmd_eval(args) -> int:
+    from policies.agents.evaluate import evaluate, table, write
+
+    result = evaluate(Path(args.folder), args.episodes, args.seed, args.policy)
+    print(table(result))
+    out = Path(args.json) if args.json else Path(args.folder) / ("eval.json" if not args.policy else
+                                                                  f"eval-{Path(args.policy).name}.json")
+    write(result, out)
+    print(f"  wrote {out}")
+    return 0
+
+
+def _cmd_policy_serve(args) -> int:
+    from policies.service import PolicyServer
+
+    server = PolicyServer(Path(args.folder), args.name, args.listen, args.window_ms / 1000.0)
+    print(f"serving {server.folder} ({server.info.scenario} {server.info.algo.upper()}) as policy service "
+          f"'{server.name}' on {server.endpoint}; twin run {server.info.scenario} --policy service:{server.name}"
+          f"{'' if args.listen == DEFAULT_SERVICE_ENDPOINT else ' --service-endpoint ' + args.listen}", flush=True)
+    try:
+        server.serve(until=time.monotonic() + args.duration if args.duration else None)
+    finally:
+        server.close()
+        print(f"served {server.served} decisions in {server.batches} batches to {len(server.contexts)} twins, "
+              f"rejected {server.rejected} queries", flush=True)
+    return 0
+
+
+def _cmd_report(args) -> int:
+    from policies.agents.report import render, report
+
+    out = render(Path(args.runs), Path(args.out)) if args.render_only else report(args.plan, Path(args.runs),
+                                                                                   Path(args.out), args.jobs)
+    print(f"wrote {out} (figures in {out.with_suffix('')}/, numbers in {Path(args.runs) / 'report.json'})")
+    return 0
+
+
+def _cmd_bench(args) -> int:
+    from twin_cli.bench import bench
+
+    bench(args.scenario, args.steps, args.seed)
+    return 0
+
+
+def _add_run_arguments(p: argparse.ArgumentParser, names: list[str]) -> None:
+    p.add_argument("scenario", nargs="?", choices=names, default=None,
+                   help="scenario to run (optional with --config)")
+    p.add_argument("--config", default=None, help="scenario configuration file (TOML; see twin config show)")
+    p.add_argument("--steps", type=_positive_int, default=None, help="control steps to run (default: one episode)")
+    p.add_argument("--seed", type=_non_negative_int, default=None, help="seed of every random stream (default 0)")
+    p.add_argument("--p-right", type=_probability, default=None,
+                   help="reaching: P(target on the right) in the episode's second half (default 0.5)")
+    p.add_argument("--pedestrians", type=_pedestrians, default=None,
+                   help="hallway: people in the corridor, 1-5 (default: drawn as in the study)")
+    p.add_argument("--sparsity", choices=["light", "moderate", "heavy"], default=None,
+                   help="home: how sparse the feedback is (default moderate)")
+    p.add_argument("--policy", type=_policy, default="scripted",
+                   help="who controls the robot: scripted (default), random, external (waits for a Zenoh client), "
+                        "the folder of a trained agent (twin train --out), or service:NAME (twin policy serve)")
+    p.add_argument("--service-endpoint", default=None,
+                   help="with --policy service:NAME: where the service listens (default tcp/127.0.0.1:7460)")
+    p.add_argument("--fmu-process", action="store_true", help="run the user-behaviour FMU in its own process")
+    p.add_argument("--policy-process", action="store_true", help="run the policy in its own process")
+    p.add_argument("--fmu", default=None, help="user-behaviour FMU to use (default: the one built from fmus/)")
+    p.add_argument("--realtime", action="store_true", help="pace the run to the wall clock")
+    p.add_argument("--speed", type=_positive_float, default=1.0, help="with --realtime: simulated s per wall s")
+    p.add_argument("--viz", action="store_true", help="serve a live Meshcat view (printed URL)")
+    p.add_argument("--html", default=None, help="write a self-contained Meshcat replay of the run to FILE")
+    p.add_argument("--summary-json", default=None, help="write the run's summary as JSON to FILE")
+    p.add_argument("--zenoh-port", type=_port, default=7447, help="loopback TCP port the master listens on")
+    p.add_argument("--step-timeout", type=_positive_float, default=2.0,
+                   help="seconds a participant in another process has to answer a step (default 2)")
+    p.add_argument("--connect-timeout", type=_positive_float, default=60.0,
+                   help="seconds to wait for participants in other processes to appear (default 60)")
+    p.add_argument("--twin-id", default="0", help="twin id in Zenoh key expressions (default 0)")
+    p.add_argument("--can-user-config", action="store_true",
+                   help="let python-can's own configuration (~/.canrc, can.ini, CAN_* variables) choose the CAN bus, "
+                        "e.g. socketcan or a real adapter (default: twin's own bus, whatever they say)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="twin", description="Co-simulation digital twin for service and social robots.")
+    names = scenarios.names()
+    parser.add_argument("-v", "--verbose", action="store_true", help="log more")
+    parser.add_argument("--threads", type=_positive_int, default=1,
+                        help="threads torch uses in each process of a run (default 1; the same in every process "
+                             "keeps actions bit-identical wherever the policy runs)")
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    run = commands.add_parser("run", help="run a scenario")
+    _add_run_arguments(run, names)
+    run.set_defaults(func=_cmd_run)
+
+    fmu = commands.add_parser("fmu", help="build, validate and simulate FMUs")
+    fmu_commands = fmu.add_subparsers(dest="fmu_command", required=True, parser_class=_Parser)
+    build = fmu_commands.add_parser("build", help="compile an FMU from fmus/ and print its path")
+    build.add_argument("model", nargs="?", default="UserBehaviour",
+                       help="model folder in fmus/ (default UserBehaviour)")
+    build.add_argument("--out", default=None, help="output folder (default: twin's cache)")
+    build.set_defaults(func=_cmd_fmu_build)
+    validate = fmu_commands.add_parser("validate", help="validate an FMU; exits with the number of problems")
+    validate.add_argument("file", nargs="?", default=None, help="FMU file (default: the built UserBehaviour.fmu)")
+    validate.set_defaults(func=_cmd_fmu_validate)
+    simulate = fmu_commands.add_parser("simulate", help="co-simulate one FMU through the master, write CSV")
+    simulate.add_argument("file", help="FMI 2.0 co-simulation FMU")
+    simulate.add_argument("--stop-time", type=_positive_float, default=None, help="end time in s (default: the FMU's)")
+    simulate.add_argument("--step", type=_positive_float, default=None, help="communication step in s")
+    simulate.add_argument("--start", action="append", default=[], metavar="NAME=VALUE", help="start value")
+    simulate.add_argument("--out", default=None, help="CSV file (default <model>.csv)")
+    simulate.set_defaults(func=_cmd_fmu_simulate)
+
+    config = commands.add_parser("config", help="scenario configuration files")
+    config_commands = config.add_subparsers(dest="config_command", required=True, parser_class=_Parser)
+    show = config_commands.add_parser("show", help="print a scenario's default configuration, to copy and edit")
+    show.add_argument("scenario", choices=names)
+    show.set_defaults(func=_cmd_config_show)
+    check = config_commands.add_parser("check", help="validate a configuration file")
+    check.add_argument("file")
+    check.set_defaults(func=_cmd_config_check)
+
+    record = commands.add_parser("record", help="record demonstrations as a Minari dataset (learning from "
+                                                "demonstration)")
+    record.add_argument("scenario", choices=["hallway"])
+    record.add_argument("--episodes", type=_positive_int, default=10, help="episodes to record (default 10)")
+    record.add_argument("--out", required=True, help="folder for the dataset (becomes MINARI_DATASETS_PATH)")
+    record.add_argument("--seed", type=_non_negative_int, default=0, help="seed of the first episode (default 0)")
+    record.add_argument("--steps", type=_positive_int, default=None, help="steps per episode")
+    record.add_argument("--pedestrians", type=_pedestrians, default=None, help="people in the corridor, 1-5")
+    record.add_argument("--config", default=None, help="hallway configuration file")
+    record.set_defaults(func=_cmd_record)
+
+    belief = commands.add_parser("belief", help="the intent belief: particle filter with a learned likelihood")
+    belief_commands = belief.add_subparsers(dest="belief_command", required=True, parser_class=_Parser)
+    fit = belief_commands.add_parser("fit", help="log FMU episodes, fit the likelihood and transitions, evaluate")
+    fit.add_argument("scenario", choices=names)
+    fit.add_argument("--target", choices=["intent", "category"], default="intent",
+                     help="what to track (home also has the behaviour category)")
+    fit.add_argument("--episodes", type=_positive_int, default=16, help="logged episodes to fit on (default 16)")
+    fit.add_argument("--held-out", type=_positive_int, default=5, help="episodes to evaluate on (default 5)")
+    fit.add_argument("--seed", type=_non_negative_int, default=0, help="seed of the first logged episode")
+    fit.add_argument("--steps", type=_positive_int, default=None, help="steps per episode (default: the scenario's)")
+    fit.add_argument("--epochs", type=_positive_int, default=100, help="training epochs of the likelihood network")
+    fit.add_argument("--particles", type=_positive_int, default=128, help="particles at the start (50-200)")
+    fit.add_argument("--beta", type=float, default=None, help="resample when ESS < beta * M (default 0.5)")
+    fit.add_argument("--out", default=None, help="file to write (default belief-SCENARIO.pt)")
+    fit.set_defaults(func=_cmd_belief_fit)
+
+    train = commands.add_parser("train", help="train an intent-aware PPO or SAC agent in the co-simulation")
+    train.add_argument("scenario", nargs="?", choices=names, default=None)
+    train.add_argument("--algo", choices=["ppo", "sac"], default="ppo", help="ppo (any scenario) or sac (reaching)")
+    train.add_argument("--no-intent", action="store_true", help="the same agent without the intent belief")
+    train.add_argument("--steps", type=_positive_int, default=None, help="training steps (default 100000)")
+    train.add_argument("--seed", type=_non_negative_int, default=0)
+    train.add_argument("--out", default=None, help="folder to write (default runs/SCENARIO-ALGO[-no-intent])")
+    train.add_argument("--envs", type=_positive_int, default=1, help="parallel environments (default 1)")
+    train.add_argument("--resume", default=None, metavar="DIR", help="continue the agent in DIR")
+    train.add_argument("--config", default=None, help="scenario configuration file")
+    train.add_argument("--belief", default=None, help="use this belief model (twin belief fit) instead of fitting one")
+    train.add_argument("--belief-episodes", type=_positive_int, default=8, help="FMU episodes to fit the belief on")
+    train.add_argument("--safe-kl", type=_positive_float, default=None, metavar="LAMBDA",
+                       help="PPO: KL penalty towards a cloned safe policy, weight lambda_delta (eqs. 7-9)")
+    train.add_argument("--warm-start", action="store_true", help="clone the scripted policy into the agent before it "
+                                                                  "learns (learning from demonstration)")
+    train.add_argument("--demo-episodes", type=_positive_int, default=4, help="scripted episodes to clone "
+                                                                               "(--safe-kl, --warm-start)")
+    train.add_argument("--no-masking", action="store_true", help="do not mask unsafe actions")
+    train.add_argument("--constant-entropy", action="store_true",
+                       help="PPO: a constant entropy coefficient, not eq. 17")
+    train.add_argument("--constant-discount", action="store_true", help="PPO: a constant discount, not modulated by "
+                                                                        "the belief's consistency")
+    train.add_argument("--gamma-min", type=_probability, default=0.9, help="PPO: the discount at zero consistency")
+    train.add_argument("--eval-every", type=_non_negative_int, default=0, help="steps between evaluations (default: "
+                                                                              "a tenth of the run)")
+    train.add_argument("--eval-episodes", type=_positive_int, default=2, help="episodes per evaluation")
+    train.add_argument("--checkpoint-every", type=_non_negative_int, default=0, help="steps between checkpoints "
+                                                                                    "(default: a fifth of the run)")
+    train.set_defaults(func=_cmd_train)
+
+    evaluate = commands.add_parser("eval", help="a trained agent's scenario metrics over episodes, as a table and JSON")
+    evaluate.add_argument("folder", help="the agent's folder (twin train --out)")
+    evaluate.add_argument("--episodes", type=_positive_int, default=5)
+    evaluate.add_argument("--seed", type=_non_negative_int, default=1000, help="seed of the first episode")
+    evaluate.add_argument("--policy", type=_policy, default=None,
+                          help="run this policy in the agent's place, for comparison (e.g. random)")
+    evaluate.add_argument("--json", default=None, help="file for the JSON (default DIR/eval.json)")
+    evaluate.set_defaults(func=_cmd_eval)
+
+    policy = commands.add_parser("policy", help="serve trained agents over Zenoh")
+    policy_commands = policy.add_subparsers(dest="policy_command", required=True, parser_class=_Parser)
+    serve = policy_commands.add_parser("serve", help="answer any number of twins (twin run --policy service:NAME)")
+    serve.add_argument("folder", help="the agent's folder (twin train --out)")
+    serve.add_argument("--name", default=None, help="the service's name in keys (default: the folder's name)")
+    serve.add_argument("--listen", default=DEFAULT_SERVICE_ENDPOINT,
+                       help=f"Zenoh endpoint to listen on (default {DEFAULT_SERVICE_ENDPOINT})")
+    serve.add_argument("--window-ms", type=_positive_float, default=2.0,
+                       help="ms to wait for other twins' queries of the same tick, to batch them (default 2)")
+    serve.add_argument("--duration", type=_positive_float, default=None, help="stop after this many s (default: "
+                                                                              "run until interrupted)")
+    serve.set_defaults(func=_cmd_policy_serve)
+
+    report = commands.add_parser("report", help="train, evaluate and write up the runs of docs/results.md")
+    report.add_argument("--plan", choices=["full", "quick"], default="full",
+                        help="full: the results' budgets (about an hour on 2 cores); quick: tiny, to check the "
+                             "pipeline")
+    report.add_argument("--runs", default="runs", help="folder of the runs (kept runs are reused; default runs)")
+    report.add_argument("--out", default="docs/results.md", help="the Markdown to write (figures beside it)")
+    report.add_argument("--jobs", type=_positive_int, default=2, help="runs in parallel (default 2)")
+    report.add_argument("--render-only", action="store_true", help="write the Markdown and figures again from "
+                                                                   "RUNS/report.json, running nothing")
+    report.set_defaults(func=_cmd_report)
+
+    bench = commands.add_parser("bench", help="measure control steps per second")
+    bench.add_argument("scenario", choices=names)
+    bench.add_argument("--steps", type=_positive_int, default=2000, help="steps per measurement (default 2000)")
+    bench.add_argument("--seed", type=_non_negative_int, default=0)
+    bench.set_defaults(func=_cmd_bench)
+    return parser
+
+
+def _interrupt(signum, frame) -> None:
+    """SIGTERM unwinds like Ctrl-C, so host processes and sessions are closed on the way out."""
+    raise KeyboardInterrupt
+
+
+def set_threads(count: int) -> None:
+    """torch's thread count in this process and every process it starts (hosts, environment workers)."""
+    os.environ["OMP_NUM_THREADS"] = str(count)
+    if "torch" in sys.modules:
+        sys.modules["torch"].set_num_threads(count)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    set_threads(args.threads)
+    signal.signal(signal.SIGTERM, _interrupt)
+    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="twin: %(message)s")
+    try:
+        return args.func(args)
+    except TwinError as error:
+        print(f"twin: error: {error}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("twin: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
