@@ -1,7 +1,7 @@
 """An external policy that talks to a twin with nothing but zenoh and Python's standard library.
 
     twin run reaching --policy external        # in one terminal (or hallway, or home)
-    python examples/external_policy.py         # in another
+    python examples/external_policy.py         # in another: joins with the configuration the twin wrote
 
 It answers the twin's participant protocol (docs/protocol.md) as participant
 "policy"; the init query says which scenario it is in. For every step query
@@ -15,14 +15,21 @@ it reads the inputs and replies with a decision:
     home       an action: do what the person's last understood request asks (the semantic input's
                largest intent axis and target slot), from the action names the init query lists
 
-Usage: external_policy.py [--endpoint tcp/127.0.0.1:7447] [--twin-id 0]
+The twin admits only peers with its run's credentials; it writes them, with its endpoint, into a Zenoh
+configuration only you can read (the path it prints; ~/.cache/twin/twins/0/zenoh-client.json5 unless
+--client-config says otherwise), and this client opens its session from that file. Every reply names
+the run its query came from ("run").
+
+Usage: external_policy.py [--zenoh-config FILE] [--endpoint tcp/127.0.0.1:7447] [--twin-id 0]
 """
 
 import argparse
 import json
 import math
+import os
 import queue
 import sys
+import time
 
 import zenoh
 
@@ -151,21 +158,27 @@ def decide(scenario, description, inputs, state):
 
 def main():
     parser = argparse.ArgumentParser()
-    parser.add_argument("--endpoint", default="tcp/127.0.0.1:7447")
+    parser.add_argument("--zenoh-config", default=os.path.expanduser("~/.cache/twin/twins/0/zenoh-client.json5"),
+                        help="the Zenoh configuration the twin wrote for its client (where to connect, and the "
+                             "run's credentials); `twin run ... --policy external` prints its path")
+    parser.add_argument("--endpoint", default=None, help="connect here instead of where the configuration says")
     parser.add_argument("--twin-id", default="0")
     args = parser.parse_args()
 
-    config = zenoh.Config()
-    config.insert_json5("mode", '"peer"')
-    config.insert_json5("connect/endpoints", json.dumps([args.endpoint]))
+    for _ in range(300):  # the twin writes the configuration once it listens; give it 30 s
+        if os.path.exists(args.zenoh_config):
+            break
+        time.sleep(0.1)
+    config = zenoh.Config.from_file(args.zenoh_config)
+    if args.endpoint:
+        config.insert_json5("connect/endpoints", json.dumps([args.endpoint]))
     config.insert_json5("listen/endpoints", "[]")
-    config.insert_json5("scouting/multicast/enabled", "false")
     prefix = f"twin/{args.twin_id}/participant/policy"
     queries = queue.Queue()
     with zenoh.open(config) as session:
         queryable = session.declare_queryable(prefix + "/*", queries.put)
         token = session.liveliness().declare_token(prefix + "/alive")
-        steps, description, state = 0, {}, {}
+        steps, description, state, run = 0, {}, {}, None
         while True:
             try:
                 query = queries.get(timeout=30.0)
@@ -177,13 +190,13 @@ def main():
                 message = json.loads(query.payload.to_bytes())
                 if operation == "step":
                     outputs = decide(description["scenario"], description, message["inputs"], state)
-                    reply = {"v": 1, "type": "outputs", "tick": message["tick"] + 1, "outputs": outputs}
+                    reply = {"v": 1, "type": "outputs", "run": run, "tick": message["tick"] + 1, "outputs": outputs}
                     steps += 1
                 elif operation == "init":
-                    description = message["spec"]["config"]
-                    reply = {"v": 1, "type": "outputs", "tick": 0, "outputs": {}}
+                    description, run = message["spec"]["config"], message["run"]  # every reply names the run
+                    reply = {"v": 1, "type": "outputs", "run": run, "tick": 0, "outputs": {}}
                 else:  # terminate
-                    reply = {"v": 1, "type": "report", "report": {"steps": steps}}
+                    reply = {"v": 1, "type": "report", "run": run, "report": {"steps": steps}}
                 query.reply(query.key_expr, json.dumps(reply), encoding=zenoh.Encoding.APPLICATION_JSON)
             if operation == "terminate":
                 print(f"episode over after {steps} decisions")

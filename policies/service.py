@@ -10,6 +10,13 @@ Protocol (JSON, like the participant protocol, docs/protocol.md):
             the last answered query, oldest first)
     action  action (the agent's action, a list), tick
 
+Only twins that have the service's credentials reach it: `twin policy serve`
+makes them once per service name and keeps them, with the endpoint, in a
+Zenoh client configuration only the user can read (mode 0600,
+service_config(NAME) unless told otherwise); ServedPolicy joins with that
+file, so a restarted service is found again and a stranger is refused at the
+handshake. With --zenoh-config the user's own configuration decides instead.
+
 The service keeps one context (belief, deviation signal) per client; a
 client it does not know yet (a new run, or one that was running when the
 service restarted) gets a fresh one. Queries that arrive within the
@@ -25,6 +32,7 @@ robot gets the controller's safe action
 
 from __future__ import annotations
 
+import json
 import logging
 import queue
 import threading
@@ -42,15 +50,21 @@ from policies.agents.store import AgentInfo, agent_context, belief_file, load_mo
 from policies.belief.model import IntentBelief
 from twin import scenarios
 from twin.errors import TwinError
+from twin.fmu.build import cache_dir
 from twin.policy.controller import Controller
 from twin.policy.core import Observation, Policy
 from twin.policy.factory import PolicyRequest
 from twin.transport import protocol
 from twin.transport.session import POLICY_SERVICE_ENDPOINT as DEFAULT_ENDPOINT
-from twin.transport.session import open_session
+from twin.transport.session import Credentials, Gate, client_config, open_session, read_client_config, write_private
 
 log = logging.getLogger(__name__)
 MAX_PENDING = 1000  # observations a client keeps for the service while it is away
+
+
+def service_config(name: str) -> Path:
+    """Where the service `name` keeps the Zenoh configuration its twins join with."""
+    return cache_dir() / "services" / name / "zenoh-client.json5"
 
 
 def act_key(name: str) -> str:
@@ -63,10 +77,12 @@ def alive_key(name: str) -> str:
 
 class PolicyServer:
     """folder: the trained agent. name: the service's name in keys. listen: its Zenoh endpoint.
-    window: seconds to wait, after a query, for other twins' queries of the same tick."""
+    window: seconds to wait, after a query, for other twins' queries of the same tick. config: where its
+    twins' Zenoh configuration is kept (default service_config(name)). zenoh_config: the user's own Zenoh
+    configuration, in place of the service's credentials."""
 
     def __init__(self, folder: Path, name: str | None = None, listen: str = DEFAULT_ENDPOINT,
-                 window: float = 0.002) -> None:
+                 window: float = 0.002, config: Path | None = None, zenoh_config: str | None = None) -> None:
         self.folder = Path(folder)
         self.info = AgentInfo.load(self.folder)
         self.name = name or self.folder.name
@@ -82,10 +98,23 @@ class PolicyServer:
         self.observation_size = scenario.observation.SIZE
         self.served = self.batches = self.rejected = 0
         self._queries: queue.Queue = queue.Queue()
-        self.session = open_session(listen=[listen])
-        self.endpoint = listen
+        self.endpoint, self.client_config, self._gate = listen, None, None
+        if zenoh_config is None:
+            self.client_config = Path(config or service_config(self.name))
+            self._gate = Gate(self._credentials())
+        self.session = open_session(listen=[listen], gate=self._gate, config_file=zenoh_config)
         self._queryable = self.session.declare_queryable(act_key(self.name), self._queries.put)
         self._token = self.session.liveliness().declare_token(alive_key(self.name))
+
+    def _credentials(self) -> Credentials:
+        """The service's credentials: those of its configuration file if it has one (so twins find a
+        restarted service again), else new ones, written there for its twins."""
+        if self.client_config.is_file():
+            _, credentials = read_client_config(self.client_config)
+        else:
+            credentials = Credentials.new()
+        write_private(self.client_config, json.dumps(client_config([self.endpoint], credentials), indent=2) + "\n")
+        return credentials
 
     def _context(self, client: str, seed: int):
         """The client's context and how many of its observations it has had."""
@@ -161,18 +190,24 @@ class PolicyServer:
         self._token.undeclare()
         self._queryable.undeclare()
         self.session.close()
+        if self._gate is not None:
+            self._gate.close()
 
 
 class ServedPolicy(Policy):
-    """The twin's end of a policy service. name, endpoint: where the service is. controller: the run's
-    (it turns the agent's actions into decisions). timeout: seconds to wait for an answer before the safe
-    action applies. connect_timeout: seconds to wait for the service at the start of a run."""
+    """The twin's end of a policy service. name: the service's. controller: the run's (it turns the agent's
+    actions into decisions). config: the service's Zenoh client configuration (default service_config(name)),
+    or zenoh_config: the user's own. endpoint: where the service is, if not where the configuration says.
+    timeout: seconds to wait for an answer before the safe action applies. connect_timeout: seconds to wait
+    for the service at the start of a run."""
 
-    def __init__(self, name: str, endpoint: str, controller: Controller, timeout: float = 1.0,
-                 connect_timeout: float = 60.0) -> None:
-        self.name, self.endpoint, self.timeout, self.connect_timeout = name, endpoint, timeout, connect_timeout
+    def __init__(self, name: str, controller: Controller, config: Path | None = None, endpoint: str | None = None,
+                 zenoh_config: str | None = None, timeout: float = 1.0, connect_timeout: float = 60.0) -> None:
+        self.name, self.timeout, self.connect_timeout = name, timeout, connect_timeout
         self.controller = controller
-        self.session = open_session(connect=[endpoint])
+        self.config = None if zenoh_config else Path(config or service_config(name))
+        self.endpoint, self.zenoh_config = endpoint, zenoh_config
+        self.session = self._liveliness = None
         self.client = uuid.uuid4().hex
         self.misses = self.dropped = 0
         self._away = False
@@ -182,16 +217,15 @@ class ServedPolicy(Policy):
         # Presence from the service's liveliness token: while it is gone the safe action applies at once,
         # instead of after a timeout on every tick.
         self._present = threading.Event()
-        self._liveliness = self.session.liveliness().declare_subscriber(alive_key(name), self._on_liveliness,
-                                                                        history=True)
 
     @classmethod
     def make(cls, argument: str, request: PolicyRequest) -> "ServedPolicy":
         """The `twin.policies` factory of `--policy service:NAME`."""
         o = request.options
+        config = o.get("service_config")
         # Half the master's step timeout: an answer that comes late still leaves time to apply the safe action.
-        return cls(argument, o.get("service_endpoint", DEFAULT_ENDPOINT), request.controller,
-                   o.get("step_timeout", 2.0) / 2, o.get("connect_timeout", 60.0))
+        return cls(argument, request.controller, Path(config) if config else None, o.get("service_endpoint"),
+                   o.get("zenoh_config"), o.get("step_timeout", 2.0) / 2, o.get("connect_timeout", 60.0))
 
     def _on_liveliness(self, sample: zenoh.Sample) -> None:
         if sample.kind == zenoh.SampleKind.PUT:
@@ -199,13 +233,35 @@ class ServedPolicy(Policy):
         else:
             self._present.clear()
 
+    def _missing(self) -> TwinError:
+        where = f" at {self.endpoint}" if self.endpoint else ""
+        return TwinError(f"no policy service '{self.name}'{where} within {self.connect_timeout:g} s "
+                         f"(start it with twin policy serve DIR --name {self.name})")
+
+    def _connect(self) -> None:
+        """Joins the service's session with its credentials (waiting for a service that has not yet made them)."""
+        credentials, deadline = None, time.monotonic() + self.connect_timeout
+        if self.config is not None:
+            while not self.config.is_file():
+                if time.monotonic() > deadline:
+                    raise self._missing()
+                time.sleep(0.1)
+            endpoints, credentials = read_client_config(self.config)
+            self.endpoint = self.endpoint or endpoints[0]
+        self.endpoint = self.endpoint or DEFAULT_ENDPOINT
+        self.session = open_session(connect=[self.endpoint], credentials=credentials, config_file=self.zenoh_config)
+        self._liveliness = self.session.liveliness().declare_subscriber(alive_key(self.name), self._on_liveliness,
+                                                                        history=True)
+
     def reset(self, seed: int) -> None:
         self._seed = seed
         self._pending.clear()
         self._observed = 0
-        if not self._present.wait(self.connect_timeout):
-            raise TwinError(f"no policy service '{self.name}' at {self.endpoint} within {self.connect_timeout:g} s "
-                            f"(start it with twin policy serve DIR --name {self.name})")
+        started = time.monotonic()
+        if self.session is None:
+            self._connect()
+        if not self._present.wait(max(0.0, self.connect_timeout - (time.monotonic() - started))):
+            raise self._missing()
 
     def observe(self, observation: Observation) -> None:
         if len(self._pending) == MAX_PENDING:
@@ -252,5 +308,6 @@ class ServedPolicy(Policy):
         return {"service_misses": self.misses, "service_observations_dropped": self.dropped}
 
     def close(self) -> None:
-        self._liveliness.undeclare()
-        self.session.close()
+        if self.session is not None:
+            self._liveliness.undeclare()
+            self.session.close()

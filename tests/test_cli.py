@@ -22,7 +22,7 @@ def one_line_error(result, *fragments):
     (["run", "reaching", "--p-right", "1.5"], ["--p-right", "within [0, 1]", "1.5"]),
     (["run", "reaching", "--steps", "-3"], ["--steps", "must be positive"]),
     (["run", "reaching", "--steps", "many"], ["--steps", "whole number"]),
-    (["run", "reaching", "--seed", "-1"], ["--seed", "must not be negative"]),
+    (["run", "reaching", "--seed", "-1"], ["--seed", "must be zero or more"]),
     (["run", "reaching", "--zenoh-port", "70000"], ["--zenoh-port", "1-65535"]),
     (["run", "reaching", "--policy", "clever"], ["expected scripted, random, external, service:NAME", "got 'clever'"]),
     (["run", "reaching", "--policy", "external", "--policy-process"], ["drop --policy-process"]),

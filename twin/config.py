@@ -29,6 +29,10 @@ def setting(default, section: str, help: str, minimum: float | None = None, maxi
     return dataclasses.field(default=default, metadata=metadata)
 
 
+# Whole numbers reach the FMU as 32-bit integers: no field may hold more, whatever its own bounds.
+INT_RANGE = (-(2**31), 2**31 - 1)
+
+
 class ConfigError(TwinError):
     """A configuration file that cannot be used; the message names the field."""
 
@@ -51,6 +55,8 @@ def _check_number(value, kind, where: str, f: dataclasses.Field):
     if kind is int:
         if not isinstance(value, int):
             raise ConfigError(f"{where} must be a whole number, got {value!r}")
+        if not INT_RANGE[0] <= value <= INT_RANGE[1]:
+            raise ConfigError(f"{where} must fit a 32-bit integer, got {value}")
     else:
         value = float(value)
         if not math.isfinite(value):
@@ -128,23 +134,31 @@ def from_mapping(cls, data: dict[str, Any], scenario: str, source: str = "config
 def load(cls, path: str | Path, scenario: str):
     """Reads and validates a configuration file."""
     path = Path(path)
+    return from_mapping(cls, _read(path), scenario, str(path))
+
+
+def _read(path: Path) -> dict[str, Any]:
+    """A configuration file's TOML, or a ConfigError saying in one line why it cannot be read."""
     try:
-        data = tomllib.loads(path.read_text())
+        return tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise ConfigError(f"config file not found: {path}") from None
+    except IsADirectoryError:
+        raise ConfigError(f"{path} is a folder, not a config file") from None
+    except PermissionError:
+        raise ConfigError(f"{path} cannot be read (permission denied)") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"{path} is not a text file (not UTF-8)") from None
     except tomllib.TOMLDecodeError as error:
         raise ConfigError(f"{path}: not valid TOML: {error}") from None
-    return from_mapping(cls, data, scenario, str(path))
 
 
 def scenario_of(path: str | Path) -> str | None:
     """The `scenario` a configuration file names, if any."""
-    try:
-        return tomllib.loads(Path(path).read_text()).get("scenario")
-    except FileNotFoundError:
-        raise ConfigError(f"config file not found: {path}") from None
-    except tomllib.TOMLDecodeError as error:
-        raise ConfigError(f"{path}: not valid TOML: {error}") from None
+    named = _read(Path(path)).get("scenario")
+    if named is not None and not isinstance(named, str):
+        raise ConfigError(f"{path}: field 'scenario' must be a scenario's name, got {named!r}")
+    return named
 
 
 def replace(config, **changes):

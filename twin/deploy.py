@@ -5,11 +5,20 @@ only when something runs outside), the host processes it starts, and the
 choice of CAN bus. It turns participant specs into participants: built
 in-process, or started in a host process and reached through a
 RemoteParticipant.
+
+The session is closed to strangers: the deployment makes credentials for the
+run, its listener admits only them, its host processes get them on their
+standard input (never on a command line others can read), and an external
+client gets them in a file only the user can read (client_config). With the
+user's own Zenoh configuration (config_file) that configuration decides
+instead, for the master and its hosts alike.
 """
 
 from __future__ import annotations
 
+import json
 import sys
+from pathlib import Path
 from typing import Iterable
 
 from twin import registry
@@ -17,8 +26,9 @@ from twin.errors import TwinError
 from twin.participant import Participant, ParticipantSpec, Values
 from twin.transport import protocol
 from twin.transport.launcher import HostProcess
-from twin.transport.remote import RemoteParticipant
-from twin.transport.session import endpoint, open_session
+from twin.transport.remote import RemoteParticipant, new_run_id
+from twin.transport.session import Credentials, Gate, endpoint, open_session, write_private
+from twin.transport.session import client_config as client_config_of
 
 INIT_SECONDS = 60.0  # what building a participant and loading its models may take in its host process
 
@@ -26,15 +36,26 @@ INIT_SECONDS = 60.0  # what building a participant and loading its models may ta
 class Deployment:
     """twin_id: the twin's id in key expressions. port: loopback TCP port of the master's session.
     remote: names of participants to run in their own process. zenoh: open a session even if
-    nothing is remote (for external participants and observers)."""
+    nothing is remote (for external participants and observers). config_file: the user's Zenoh
+    configuration (None: the run's own credentials). client_config: where to write, mode 0600, the
+    configuration an external client joins the run with."""
 
     def __init__(self, twin_id: str, port: int, remote: Iterable[str] = (), zenoh: bool = False,
-                 step_timeout: float = 2.0, connect_timeout: float = 60.0) -> None:
+                 step_timeout: float = 2.0, connect_timeout: float = 60.0, config_file: str | None = None,
+                 client_config: str | Path | None = None, grace: float = 60.0, on_loss: str = "stop") -> None:
         self.twin_id, self.port = twin_id, port
+        self.run_id, self.grace, self.on_loss = new_run_id(), grace, on_loss
         self.remote = set(remote)
         self.step_timeout, self.connect_timeout = step_timeout, connect_timeout
         self.endpoint = endpoint(port)
-        self.session = open_session(listen=[self.endpoint]) if (self.remote or zenoh) else None
+        self.config_file = config_file
+        self.session = self._gate = self.client_config = None
+        if self.remote or zenoh:
+            self._gate = None if config_file else Gate(Credentials.new())
+            self.session = open_session(listen=[self.endpoint], gate=self._gate, config_file=config_file)
+            if client_config is not None and self._gate is not None:
+                self.client_config = write_private(Path(client_config), json.dumps(
+                    client_config_of([self.endpoint], self._gate.credentials), indent=2) + "\n")
         self._token = self.session.liveliness().declare_token(protocol.master_alive_key(twin_id)) \
             if self.session else None
         self.hosts: dict[str, HostProcess] = {}
@@ -43,12 +64,22 @@ class Deployment:
     def participant(self, spec: ParticipantSpec, safe: Values | None = None) -> Participant:
         if spec.name not in self.remote:
             return registry.build(spec, session=self.session)
-        self.hosts[spec.name] = HostProcess(spec.name, self.twin_id, self.endpoint)
+        host = self.hosts[spec.name] = HostProcess(spec.name, self.twin_id, self.endpoint, self.config_file,
+                                                   self._gate.credentials if self._gate else None)
         # Its init may itself wait connect_timeout for a service (a served policy), then build and load.
         proxy = RemoteParticipant(spec.name, self.session, self.twin_id, spec, safe, self.step_timeout,
-                                  self.connect_timeout + INIT_SECONDS)
+                                  self.connect_timeout + INIT_SECONDS, self.run_id, self.grace, host.running,
+                                  self.on_loss)
         self._proxies.append(proxy)
         return proxy
+
+    def lost(self) -> dict[str, str]:
+        """Participants in other processes that were lost, and why."""
+        return {proxy.name: proxy.lost for proxy in self._proxies if proxy.lost}
+
+    def foreign_messages(self) -> dict[str, int]:
+        """Replies that were not this run's participants', by the participant they claimed to answer for."""
+        return {proxy.name: proxy.foreign_messages for proxy in self._proxies}
 
     def wait_until_ready(self) -> None:
         """Returns once every host process has its participant on the bus."""
@@ -69,6 +100,10 @@ class Deployment:
         if self.session is not None:
             self.session.close()
             self.session = None
+        if self._gate is not None:
+            self._gate.close()
+        if self.client_config is not None:
+            self.client_config.unlink(missing_ok=True)
 
     def __enter__(self) -> "Deployment":
         return self

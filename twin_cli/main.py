@@ -8,7 +8,6 @@ and a run must give the same actions wherever its policy runs.
 from __future__ import annotations
 
 import argparse
-import json
 import logging
 import os
 import signal
@@ -18,6 +17,7 @@ from pathlib import Path
 
 from twin import scenarios
 from twin.errors import TwinError
+from twin.transport.remote import ParticipantLost
 from twin.transport.session import POLICY_SERVICE_ENDPOINT as DEFAULT_SERVICE_ENDPOINT
 
 
@@ -25,27 +25,37 @@ class _Parser(argparse.ArgumentParser):
     """argparse with one-line errors (no usage dump) naming the problem."""
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(2, f"{self.prog}: error: {message}\n")
+        self.exit(2, f"{self.prog}: error: {one_line(message)}\n")
+
+
+def one_line(text: str) -> str:
+    """The text with its unprintable characters (line breaks a user typed among them) escaped."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(text))
+
+
+# Whole numbers reach the FMU and the master as 32-bit integers; seconds and speeds stay below eleven days.
+MAX_INT = 2**31 - 1
+MAX_SECONDS = 1e6
+
+
+def _whole(text: str, low: int) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got '{text}'") from None
+    if value < low:
+        raise argparse.ArgumentTypeError(f"must be {'positive' if low else 'zero or more'}, got {value}")
+    if value > MAX_INT:
+        raise argparse.ArgumentTypeError(f"must be at most {MAX_INT} (a 32-bit integer), got {value}")
+    return value
 
 
 def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got '{text}'") from None
-    if value <= 0:
-        raise argparse.ArgumentTypeError(f"must be positive, got {value}")
-    return value
+    return _whole(text, 1)
 
 
 def _non_negative_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got '{text}'") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must not be negative, got {value}")
-    return value
+    return _whole(text, 0)
 
 
 def _positive_float(text: str) -> float:
@@ -55,6 +65,8 @@ def _positive_float(text: str) -> float:
         raise argparse.ArgumentTypeError(f"expected a number, got '{text}'") from None
     if not value > 0 or value == float("inf"):
         raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
+    if value > MAX_SECONDS:
+        raise argparse.ArgumentTypeError(f"must be at most {MAX_SECONDS:g}, got {text}")
     return value
 
 
@@ -86,6 +98,15 @@ def _policy(text: str) -> str:
         return str(Path(text).resolve())  # the policy may run in another process, elsewhere in the tree
     raise argparse.ArgumentTypeError(f"expected scripted, random, external, service:NAME or a trained agent's folder, "
                                      f"got '{text}'")
+
+
+def _readable_file(text: str) -> str:
+    path = Path(text)
+    if not path.is_file():
+        raise argparse.ArgumentTypeError(f"{text} is not a file" if path.exists() else f"no file {text}")
+    if not os.access(path, os.R_OK):
+        raise argparse.ArgumentTypeError(f"{text} is not readable")
+    return str(path.resolve())
 
 
 def _port(text: str) -> int:
@@ -128,9 +149,7 @@ def _cmd_fmu_simulate(args) -> int:
 def _cmd_run(args) -> int:
     from twin.scenarios.run import RunOptions, run_scenario
 
-    summary = run_scenario(RunOptions.from_args(args))
-    if args.summary_json:
-        Path(args.summary_json).write_text(json.dumps(summary, indent=2) + "\n")
+    run_scenario(RunOptions.from_args(args))  # writes --summary-json, however the run ends
     return 0
 
 
@@ -220,10 +239,13 @@ def _cmd_eval(args) -> int:
 def _cmd_policy_serve(args) -> int:
     from policies.service import PolicyServer
 
-    server = PolicyServer(Path(args.folder), args.name, args.listen, args.window_ms / 1000.0)
+    server = PolicyServer(Path(args.folder), args.name, args.listen, args.window_ms / 1000.0,
+                          Path(args.config) if args.config else None, args.zenoh_config)
+    joins = f"; its twins join with {server.client_config} (mode 0600)" if server.client_config else ""
+    config = f" --service-config {server.client_config}" if args.config else ""
     print(f"serving {server.folder} ({server.info.scenario} {server.info.algo.upper()}) as policy service "
-          f"'{server.name}' on {server.endpoint}; twin run {server.info.scenario} --policy service:{server.name}"
-          f"{'' if args.listen == DEFAULT_SERVICE_ENDPOINT else ' --service-endpoint ' + args.listen}", flush=True)
+          f"'{server.name}' on {server.endpoint}{joins}; twin run {server.info.scenario} "
+          f"--policy service:{server.name}{config}", flush=True)
     try:
         server.serve(until=time.monotonic() + args.duration if args.duration else None)
     finally:
@@ -265,7 +287,10 @@ def _add_run_arguments(p: argparse.ArgumentParser, names: list[str]) -> None:
                    help="who controls the robot: scripted (default), random, external (waits for a Zenoh client), "
                         "the folder of a trained agent (twin train --out), or service:NAME (twin policy serve)")
     p.add_argument("--service-endpoint", default=None,
-                   help="with --policy service:NAME: where the service listens (default tcp/127.0.0.1:7460)")
+                   help="with --policy service:NAME: where the service listens (default: as its configuration says)")
+    p.add_argument("--service-config", default=None,
+                   help="with --policy service:NAME: the Zenoh configuration the service wrote for its twins "
+                        "(default ~/.cache/twin/services/NAME/zenoh-client.json5)")
     p.add_argument("--fmu-process", action="store_true", help="run the user-behaviour FMU in its own process")
     p.add_argument("--policy-process", action="store_true", help="run the policy in its own process")
     p.add_argument("--fmu", default=None, help="user-behaviour FMU to use (default: the one built from fmus/)")
@@ -274,9 +299,21 @@ def _add_run_arguments(p: argparse.ArgumentParser, names: list[str]) -> None:
     p.add_argument("--viz", action="store_true", help="serve a live Meshcat view (printed URL)")
     p.add_argument("--html", default=None, help="write a self-contained Meshcat replay of the run to FILE")
     p.add_argument("--summary-json", default=None, help="write the run's summary as JSON to FILE")
-    p.add_argument("--zenoh-port", type=_port, default=7447, help="loopback TCP port the master listens on")
+    p.add_argument("--zenoh-port", type=_port, default=None,
+                   help="loopback TCP port the master listens on (default: a free one; 7447 with --policy external)")
+    p.add_argument("--zenoh-config", type=_readable_file, default=None,
+                   help="your own Zenoh configuration (JSON5: TLS, user/password, access control) for the master and "
+                        "its host processes, instead of the run's own credentials")
+    p.add_argument("--client-config", default=None,
+                   help="with --policy external: where to write the Zenoh configuration (mode 0600) the client "
+                        "joins with (default ~/.cache/twin/twins/ID/zenoh-client.json5)")
     p.add_argument("--step-timeout", type=_positive_float, default=2.0,
                    help="seconds a participant in another process has to answer a step (default 2)")
+    p.add_argument("--on-participant-loss", choices=["stop", "continue"], default="stop",
+                   help="when a participant in another process dies or stays away past the grace: stop the run "
+                        "(exit code 3, default) or continue on its safe outputs")
+    p.add_argument("--participant-grace", type=_positive_float, default=60.0,
+                   help="seconds a participant in another process may stay away before it counts as lost")
     p.add_argument("--connect-timeout", type=_positive_float, default=60.0,
                    help="seconds to wait for participants in other processes to appear (default 60)")
     p.add_argument("--twin-id", default="0", help="twin id in Zenoh key expressions (default 0)")
@@ -399,6 +436,11 @@ def build_parser() -> argparse.ArgumentParser:
     serve.add_argument("--name", default=None, help="the service's name in keys (default: the folder's name)")
     serve.add_argument("--listen", default=DEFAULT_SERVICE_ENDPOINT,
                        help=f"Zenoh endpoint to listen on (default {DEFAULT_SERVICE_ENDPOINT})")
+    serve.add_argument("--config", default=None,
+                       help="where to keep the Zenoh configuration twins join with (mode 0600; default "
+                            "~/.cache/twin/services/NAME/zenoh-client.json5)")
+    serve.add_argument("--zenoh-config", type=_readable_file, default=None,
+                       help="your own Zenoh configuration (TLS, user/password, access control) instead")
     serve.add_argument("--window-ms", type=_positive_float, default=2.0,
                        help="ms to wait for other twins' queries of the same tick, to batch them (default 2)")
     serve.add_argument("--duration", type=_positive_float, default=None, help="stop after this many s (default: "
@@ -424,6 +466,11 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+# Exit codes: 0 done; 1 an error (one line on stderr); 2 a usage mistake; 3 a participant in another process
+# was lost; 130 interrupted (SIGINT or SIGTERM). A run writes its --summary-json whichever way it ends.
+EXIT_PARTICIPANT_LOST = 3
+
+
 def _interrupt(signum, frame) -> None:
     """SIGTERM unwinds like Ctrl-C, so host processes and sessions are closed on the way out."""
     raise KeyboardInterrupt
@@ -443,8 +490,11 @@ def main(argv: list[str] | None = None) -> int:
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="twin: %(message)s")
     try:
         return args.func(args)
+    except ParticipantLost as error:
+        print(f"twin: error: {one_line(error)}", file=sys.stderr)
+        return EXIT_PARTICIPANT_LOST
     except TwinError as error:
-        print(f"twin: error: {error}", file=sys.stderr)
+        print(f"twin: error: {one_line(error)}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         print("twin: interrupted", file=sys.stderr)

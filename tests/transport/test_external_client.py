@@ -39,13 +39,14 @@ def home_went_well(result):
 @pytest.mark.parametrize("scenario, went_well", [("reaching", reaching_went_well), ("hallway", hallway_went_well),
                                                   ("home", home_went_well)])
 def test_external_client_drives_a_whole_episode(tmp_path, port, user_fmu, scenario, went_well):
-    summary = tmp_path / "summary.json"
+    summary, config = tmp_path / "summary.json", tmp_path / "client.json5"
     twin = subprocess.Popen([sys.executable, "-m", "twin_cli", "run", scenario, "--policy", "external",
-                             "--zenoh-port", str(port), "--summary-json", str(summary)], cwd=REPO,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                             "--zenoh-port", str(port), "--summary-json", str(summary), "--client-config", str(config)],
+                            cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        # The client runs in a clean interpreter: only the zenoh package and the standard library.
-        client = subprocess.run([sys.executable, "-I", str(CLIENT), "--endpoint", f"tcp/127.0.0.1:{port}"],
+        # The client runs in a clean interpreter: only the zenoh package and the standard library, and the
+        # configuration (endpoint and the run's credentials) the twin wrote for it.
+        client = subprocess.run([sys.executable, "-I", str(CLIENT), "--zenoh-config", str(config)],
                                 capture_output=True, text=True, timeout=120)
         out, err = twin.communicate(timeout=120)
     finally:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+import os
 import time
 from dataclasses import dataclass, fields
 from pathlib import Path
@@ -14,11 +16,12 @@ from twin.can.timing import bus_load
 from twin.clock import Clock
 from twin.deploy import Deployment, note
 from twin.errors import TwinError
-from twin.fmu.build import built_fmu
+from twin.fmu.build import built_fmu, cache_dir
 from twin.master import Master, Observer
 from twin.observers import Progress, TrajectoryHash
 from twin.pacing import Realtime
 from twin.transport.publisher import ZenohPublisher
+from twin.transport.session import free_port
 
 
 @dataclass
@@ -40,16 +43,30 @@ class RunOptions:
     speed: float = 1.0
     viz: bool = False
     html: str | None = None
-    zenoh_port: int = 7447
+    zenoh_port: int | None = None  # None: a free port, or EXTERNAL_PORT with --policy external
     step_timeout: float = 2.0
     connect_timeout: float = 60.0
     twin_id: str = "0"
     service_endpoint: str | None = None
+    service_config: str | None = None
     can_user_config: bool = False
+    zenoh_config: str | None = None
+    summary_json: str | None = None
+    on_participant_loss: str = "stop"  # or "continue" on its safe outputs
+    participant_grace: float = 60.0  # s a participant in another process may stay away before it is lost
+    client_config: str | None = None  # where an external client's configuration goes (default: client_config())
 
     @classmethod
     def from_args(cls, args) -> "RunOptions":
         return cls(**{f.name: getattr(args, f.name) for f in fields(cls) if hasattr(args, f.name)})
+
+
+EXTERNAL_PORT = 7447  # where a twin waits for an external policy unless told otherwise (docs/protocol.md)
+
+
+def client_config(twin_id: str) -> Path:
+    """Where `--policy external` writes the Zenoh configuration its client joins with (mode 0600)."""
+    return cache_dir() / "twins" / twin_id / "zenoh-client.json5"
 
 
 def configure(args: RunOptions):
@@ -73,31 +90,55 @@ def make_scenario(args: RunOptions):
     return cls(config, Path(args.fmu) if args.fmu else built_fmu(cls.fmu_model), args.policy)
 
 
+def check_output(path: str | None, flag: str) -> None:
+    """Refuses, before anything runs, an output file that could not be written at the end."""
+    if path is None:
+        return
+    target = Path(path)
+    if target.is_dir():
+        raise TwinError(f"{flag} {path} is a folder, not a file")
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.is_dir():
+        raise TwinError(f"{flag} {path}: there is no folder {folder}")
+    if not os.access(folder, os.W_OK) or (target.exists() and not os.access(target, os.W_OK)):
+        raise TwinError(f"{flag} {path} cannot be written")
+
+
 def run_scenario(args: RunOptions, quiet: bool = False, observers: Sequence[Observer] = ()) -> dict[str, Any]:
     """Runs a scenario as `twin run` does; prints (unless quiet) and returns the summary.
 
-    observers: more observers of the run (after the built-in ones).
+    observers: more observers of the run (after the built-in ones). However the run ends (completed, on an
+    error, on SIGINT or SIGTERM) its summary so far is written to args.summary_json with its "status", and
+    the HTML replay up to that point; the error or the interruption then goes on up.
     """
     if args.policy == "external" and args.policy_process:
         raise TwinError("--policy external already runs outside twin; drop --policy-process")
+    check_output(args.summary_json, "--summary-json")
+    check_output(args.html, "--html")
     scenario = make_scenario(args)
     remote = {"user"} if args.fmu_process else set()
     if args.policy_process:
         remote.add("policy")
     external = args.policy == "external"
     clock = Clock.from_seconds(scenario.control_step)
-    with Deployment(args.twin_id, args.zenoh_port, remote, zenoh=external, step_timeout=args.step_timeout,
-                    connect_timeout=args.connect_timeout) as deployment:
+    port = args.zenoh_port or (EXTERNAL_PORT if external else free_port())
+    with Deployment(args.twin_id, port, remote, zenoh=external, step_timeout=args.step_timeout,
+                    connect_timeout=args.connect_timeout, config_file=args.zenoh_config,
+                    client_config=(args.client_config or client_config(args.twin_id)) if external else None,
+                    grace=args.participant_grace, on_loss=args.on_participant_loss) as deployment:
         can = bus_spec(args.twin_id, scenario.name, across_processes="policy" in remote,
                        user_config=args.can_user_config)
         options = {"twin_id": args.twin_id, "step_timeout": args.step_timeout, "connect_timeout": args.connect_timeout,
-                   **({"service_endpoint": args.service_endpoint} if args.service_endpoint else {})}
+                   **{key: getattr(args, key) for key in ("service_endpoint", "service_config", "zenoh_config")
+                      if getattr(args, key)}}
         participants = [deployment.participant(spec, scenario.safe_outputs(spec.name))
                         for spec in scenario.specs(can, options)]
         deployment.wait_until_ready()
         if external:
-            note(f"waiting for an external policy on twin/{args.twin_id}/participant/policy/* "
-                 f"at {deployment.endpoint} (see docs/protocol.md)")
+            joins = f"with the Zenoh configuration in {deployment.client_config}" if deployment.client_config \
+                else f"with your Zenoh configuration {args.zenoh_config}"
+            note(f"waiting for an external policy on twin/{args.twin_id}/participant/policy/* at "
+                 f"{deployment.endpoint}, {joins} (see docs/protocol.md)")
         world = next(p for p in participants if p.name == "world")
         hasher, metrics = TrajectoryHash(scenario.hash_names), scenario.metrics()
         pacer = Realtime(args.speed) if args.realtime else None
@@ -114,26 +155,48 @@ def run_scenario(args: RunOptions, quiet: bool = False, observers: Sequence[Obse
 
             watchers.append(HtmlReplay(world, Path(args.html)))
         master = Master(participants, scenario.connections(), clock, [*watchers, *observers], pacer)
-        started = time.perf_counter()
+        started = stepping = time.perf_counter()
+        status, error, reports = "error", None, {}
         try:
             master.initialize()
             stepping = time.perf_counter()
             master.run(scenario.steps)
-            stepping = time.perf_counter() - stepping
+            status = "completed"
+        except KeyboardInterrupt:
+            status, error = "interrupted", "interrupted (SIGINT or SIGTERM)"
+            raise
+        except Exception as failure:
+            error = str(failure)
+            raise
         finally:
-            reports = master.terminate()
-        wall = time.perf_counter() - started
-    summary = _summary(master, metrics.summary(master), reports, hasher, wall)
-    summary["steps_per_second"] = master.tick / stepping if stepping > 0 else None
-    if pacer is not None:
-        summary["late_ticks"] = pacer.late_ticks
+            stepping = time.perf_counter() - stepping
+            unfinished = None
+            try:
+                reports = master.terminate()
+            except Exception as failure:  # after an error, that error is the one to report
+                if status == "completed":
+                    status, error, unfinished = "error", str(failure), failure
+            summary = _summary(master, metrics, reports, hasher, time.perf_counter() - started, deployment)
+            summary.update(status=status, error=error,
+                           steps_per_second=master.tick / stepping if stepping > 0 and master.tick else None)
+            if pacer is not None:
+                summary["late_ticks"] = pacer.late_ticks
+            if args.summary_json:
+                Path(args.summary_json).write_text(json.dumps(summary, indent=2) + "\n")
+        if unfinished is not None:
+            raise unfinished
     if not quiet:
         print_summary(scenario, summary)
     return summary
 
 
-def _summary(master: Master, scenario_metrics: dict, reports: dict, hasher: TrajectoryHash, wall: float) -> dict:
+def _summary(master: Master, metrics, reports: dict, hasher: TrajectoryHash, wall: float,
+             deployment: Deployment) -> dict:
     sim = master.time
+    try:
+        scenario_metrics = metrics.summary(master)
+    except (KeyError, TypeError, ValueError):  # a run that ended before its first tick has no figures yet
+        scenario_metrics = {}
     can_reports = [r["can"] for r in reports.values() if isinstance(r, dict) and "can" in r]
     bits = sum(r["bits_sent"] for r in can_reports)
     return {
@@ -149,6 +212,8 @@ def _summary(master: Master, scenario_metrics: dict, reports: dict, hasher: Traj
         "policy_timeouts": master.misses.get("policy", 0),
         "policy_service_misses": reports.get("policy", {}).get("service_misses"),
         "participant_misses": master.misses,
+        "participants_lost": deployment.lost(),
+        "foreign_messages": deployment.foreign_messages(),
         "trajectory_sha256": hasher.hexdigest,
     }
 

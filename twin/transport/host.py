@@ -1,14 +1,17 @@
 """A process that hosts one participant for a master, over Zenoh.
 
-    python -m twin.transport.host --twin-id 0 --name user --connect tcp/127.0.0.1:7447
+    python -m twin.transport.host --twin-id 0 --name user --connect tcp/127.0.0.1:7447 [--zenoh-config FILE]
 
-The participant itself arrives with the master's init query, as a spec.
+The participant itself arrives with the master's init query, as a spec. The run's credentials arrive on
+standard input, one JSON line ({"user": ..., "password": ...}, or null with --zenoh-config), so that no
+other process can read them from the command line.
 """
 
 from __future__ import annotations
 
 import argparse
 import ctypes
+import json
 import logging
 import signal
 import sys
@@ -16,7 +19,7 @@ import sys
 from twin import registry
 from twin.errors import TwinError
 from twin.transport.remote import serve
-from twin.transport.session import open_session
+from twin.transport.session import Credentials, open_session
 
 
 def die_with_parent() -> None:
@@ -32,11 +35,17 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--twin-id", required=True)
     parser.add_argument("--name", required=True)
     parser.add_argument("--connect", required=True, help="the master's Zenoh endpoint")
+    parser.add_argument("--zenoh-config", default=None, help="the user's Zenoh configuration")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.WARNING, format=f"twin[{args.name}]: %(message)s")
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))
     try:
-        session = open_session(connect=[args.connect])
+        secret = json.loads(sys.stdin.readline() or "null")
+        credentials = Credentials.from_json(secret) if secret is not None else None
+        session = open_session(connect=[args.connect], credentials=credentials, config_file=args.zenoh_config)
+    except ValueError:
+        print(f"twin[{args.name}]: error: the credentials on standard input are not JSON", file=sys.stderr)
+        return 1
     except TwinError as error:
         print(f"twin[{args.name}]: error: {error}", file=sys.stderr)
         return 1

@@ -2,22 +2,33 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 import tempfile
 
 from twin.transport.host import die_with_parent
+from twin.transport.session import Credentials
 
 
 class HostProcess:
-    """A `python -m twin.transport.host` child serving one participant."""
+    """A `python -m twin.transport.host` child serving one participant. config_file: the user's Zenoh
+    configuration; otherwise the run's credentials, handed over on the child's standard input."""
 
-    def __init__(self, name: str, twin_id: str, connect: str) -> None:
+    def __init__(self, name: str, twin_id: str, connect: str, config_file: str | None = None,
+                 credentials: Credentials | None = None) -> None:
         self.name = name
         self._stderr = tempfile.TemporaryFile()
-        self.process = subprocess.Popen(
-            [sys.executable, "-m", "twin.transport.host", "--twin-id", twin_id, "--name", name, "--connect", connect],
-            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=self._stderr, preexec_fn=die_with_parent)
+        command = [sys.executable, "-m", "twin.transport.host", "--twin-id", twin_id, "--name", name,
+                   "--connect", connect, *(["--zenoh-config", config_file] if config_file else [])]
+        self.process = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
+                                        stderr=self._stderr, preexec_fn=die_with_parent)
+        secret = json.dumps(credentials.to_json() if credentials else None)
+        try:
+            self.process.stdin.write(secret.encode() + b"\n")
+            self.process.stdin.close()
+        except BrokenPipeError:
+            pass  # it died at once; last_error() says why
 
     def running(self) -> bool:
         return self.process.poll() is None

@@ -5,6 +5,13 @@ Zenoh query on twin/<id>/participant/<name>/<operation>, answered by `serve`
 in the participant's process (or by any program that speaks the protocol,
 in any language). Presence is tracked with liveliness tokens, so a vanished
 participant is noticed at once instead of after a timeout.
+
+Every message carries the run's id ("run"): a participant serves one run at a
+time, and the master takes replies only from the run it started; anything
+else is dropped and counted (foreign_messages), never acted on. A participant
+that fell behind (a stalled process) answers only the newest step query and
+drops the stale ones, so it catches up at once instead of working through a
+backlog the master has given up on.
 """
 
 from __future__ import annotations
@@ -12,6 +19,8 @@ from __future__ import annotations
 import logging
 import queue
 import threading
+import time
+import uuid
 from typing import Any, Callable
 
 import zenoh
@@ -24,23 +33,38 @@ from twin.transport import protocol
 log = logging.getLogger(__name__)
 
 
+class ParticipantLost(TwinError):
+    """A participant in another process died, or stayed away longer than its grace."""
+
+
 class RemoteParticipant(Participant):
     """Proxy for a participant that answers over Zenoh.
 
     name: the participant's name (its key chunk).
     session: the master's Zenoh session.
-    twin_id: the twin's id.
+    twin_id: the twin's id. run_id: this run's (new_run_id()).
     spec: what the remote host should build; None for an external participant.
     safe: outputs applied over the last ones when a step is missed.
     step_timeout: seconds a step may take before it counts as missed.
     init_timeout: seconds initialisation may take (building, loading models).
+    grace: seconds it may stay away before it counts as lost; alive: whether its process still runs.
+    on_loss: "stop" (a lost participant ends the run with ParticipantLost) or "continue" (its safe outputs
+    apply until the end).
     """
 
     def __init__(self, name: str, session: zenoh.Session, twin_id: str, spec: ParticipantSpec | None = None,
-                 safe: Values | None = None, step_timeout: float = 2.0, init_timeout: float = 60.0) -> None:
+                 safe: Values | None = None, step_timeout: float = 2.0, init_timeout: float = 60.0,
+                 run_id: str | None = None, grace: float = 60.0, alive: Callable[[], bool] = lambda: True,
+                 on_loss: str = "stop") -> None:
         self.name, self.twin_id, self.spec = name, twin_id, spec
+        self.run_id = run_id or new_run_id()
         self.safe = dict(safe or {})
         self.step_timeout, self.init_timeout = step_timeout, init_timeout
+        self.grace, self._alive, self.on_loss = grace, alive, on_loss
+        self.foreign_messages = 0
+        self.stale_queries = 0  # step queries its host dropped as stale, having fallen behind
+        self.lost: str | None = None  # why, once it is lost
+        self._away_since: float | None = None
         self._session = session
         self._clock: Clock | None = None
         self._present = threading.Event()
@@ -53,12 +77,14 @@ class RemoteParticipant(Participant):
     def _on_liveliness(self, sample: zenoh.Sample) -> None:
         if sample.kind == zenoh.SampleKind.PUT:
             self._present.set()
+            self._away_since = None
             if self._left:
                 log.warning("participant '%s' is back", self.name)
                 self._left = False
         else:
             self._present.clear()
             self._left = True
+            self._away_since = time.monotonic()
             if not self._terminating:
                 log.warning("participant '%s' left; its safe outputs apply until it returns", self.name)
 
@@ -83,9 +109,18 @@ class RemoteParticipant(Participant):
         return self._first(replies, operation)
 
     def _first(self, replies, operation: str) -> dict[str, Any] | None:
+        """The first reply of this run's participant (others are counted as foreign and skipped)."""
         for reply in replies:
             if reply.ok is not None:
-                return protocol.decode(reply.ok.payload.to_bytes(), "outputs", "report")
+                try:
+                    message = protocol.decode(reply.ok.payload.to_bytes(), "outputs", "report")
+                except protocol.ProtocolError:
+                    self.foreign_messages += 1
+                    continue
+                if message.get("run") != self.run_id:
+                    self.foreign_messages += 1
+                    continue
+                return message
             raw = reply.err.payload.to_bytes()
             try:
                 text = protocol.decode(raw, "error").get("message", "")
@@ -98,19 +133,35 @@ class RemoteParticipant(Participant):
 
     def initialize(self, clock: Clock) -> Values:
         self._clock = clock
-        payload = protocol.encode("init", twin=self.twin_id, step_ns=clock.step_ns,
+        payload = protocol.encode("init", twin=self.twin_id, run=self.run_id, step_ns=clock.step_ns,
                                   spec=self.spec.to_json() if self.spec else None)
         reply = self._call("init", payload, self.init_timeout)
         if reply is None:
             raise TwinError(f"participant '{self.name}' did not answer init within {self.init_timeout:g} s")
         return reply["outputs"]
 
+    def _check_lost(self) -> None:
+        """Marks it lost when its process died or it stayed away past the grace; stops the run if asked to."""
+        if self.lost is None:
+            if not self._alive():
+                self.lost = "its process died"
+            elif self._away_since is not None and time.monotonic() - self._away_since > self.grace:
+                self.lost = f"it stayed away longer than {self.grace:g} s"
+            if self.lost is not None:
+                log.warning("participant '%s' is lost: %s", self.name, self.lost)
+        if self.lost is not None and self.on_loss == "stop":
+            raise ParticipantLost(f"participant '{self.name}' was lost ({self.lost}); the run stops "
+                                  f"(--on-participant-loss continue keeps going on its safe outputs)")
+
     def step(self, tick: int, inputs: Values) -> Values:
         if not self._present.is_set():
+            self._check_lost()
             raise StepTimeout(self.name)
-        payload = protocol.encode("step", tick=tick, time=self._clock.time(tick), step=self._clock.step, inputs=inputs)
+        payload = protocol.encode("step", run=self.run_id, tick=tick, time=self._clock.time(tick),
+                                  step=self._clock.step, inputs=inputs)
         reply = self._first(self._step.get(payload=payload, encoding=protocol.ENCODING), "step")
         if reply is None:
+            self._check_lost()
             raise StepTimeout(self.name)
         if reply.get("tick") != tick + 1:
             raise ParticipantError(f"participant '{self.name}' answered step {tick} with tick {reply.get('tick')}")
@@ -124,17 +175,44 @@ class RemoteParticipant(Participant):
         try:
             if not self._present.is_set():
                 return {}
-            reply = self._call("terminate", protocol.encode("terminate"), self.init_timeout)
-            return reply.get("report", {}) if reply else {}
+            reply = self._call("terminate", protocol.encode("terminate", run=self.run_id), self.init_timeout)
+            report = dict(reply.get("report", {})) if reply else {}
+            self.stale_queries = int(report.pop("stale_queries", 0))
+            return report
         finally:
             self._step.undeclare()
             self._liveliness.undeclare()
 
 
+def new_run_id() -> str:
+    return uuid.uuid4().hex
+
+
+def _newest(requests: queue.Queue, query: zenoh.Query) -> tuple[zenoh.Query, int]:
+    """The newest of the step queries waiting after `query` (a step), and how many stale ones were dropped.
+    A query of another kind is put back for after it."""
+    dropped, held = 0, []
+    while True:
+        try:
+            following = requests.get_nowait()
+        except queue.Empty:
+            break
+        if str(following.key_expr).endswith("/step") and not held:
+            query.drop()
+            query, dropped = following, dropped + 1
+        else:
+            held.append(following)
+    for other in held:
+        requests.put(other)
+    return query, dropped
+
+
 def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[ParticipantSpec], Participant]) -> None:
     """Answers the master's queries for participant `name` until it terminates or the master leaves.
 
-    Queries are handled on this thread, one at a time, in arrival order.
+    Queries are handled on this thread one at a time, in arrival order, except that of the step queries
+    waiting only the newest is answered (the master has given up on the others). A query of another run than
+    the one initialised is refused.
     """
     requests: queue.Queue[zenoh.Query] = queue.Queue()
     master_left = threading.Event()
@@ -147,6 +225,8 @@ def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[Part
     master = session.liveliness().declare_subscriber(protocol.master_alive_key(twin_id), on_master, history=True)
     token = session.liveliness().declare_token(protocol.participant_key(twin_id, name, "alive"))
     participant: Participant | None = None
+    run: str | None = None
+    stale = 0
     try:
         while True:
             try:
@@ -156,25 +236,33 @@ def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[Part
                     log.warning("the master left; %s stops", name)
                     return
                 continue
+            if str(query.key_expr).endswith("/step"):
+                query, dropped = _newest(requests, query)
+                stale += dropped
             with query:
                 operation = str(query.key_expr).rsplit("/", 1)[-1]
                 try:
                     message = protocol.decode(query.payload.to_bytes() if query.payload else None, operation)
+                    if operation != "init" and message.get("run") != run:
+                        raise TwinError(f"a {operation} query of run {message.get('run')!r}; this participant "
+                                        f"serves run {run!r}")
                     if operation == "init":
                         if participant is not None:
                             participant.terminate()
+                        run = str(message.get("run"))
                         participant = build(ParticipantSpec.from_json(message["spec"]))
                         outputs = participant.initialize(Clock(int(message["step_ns"])))
-                        reply = protocol.encode("outputs", tick=0, outputs=outputs)
+                        reply = protocol.encode("outputs", run=run, tick=0, outputs=outputs)
                     elif operation == "step":
                         if participant is None:
                             raise TwinError("step before init")
                         outputs = participant.step(int(message["tick"]), message["inputs"])
-                        reply = protocol.encode("outputs", tick=int(message["tick"]) + 1, outputs=outputs)
+                        reply = protocol.encode("outputs", run=run, tick=int(message["tick"]) + 1, outputs=outputs)
                     elif operation == "terminate":
                         report = participant.terminate() if participant else {}
                         participant = None
-                        query.reply(query.key_expr, protocol.encode("report", report=report),
+                        query.reply(query.key_expr, protocol.encode("report", run=run,
+                                                                    report={**report, "stale_queries": stale}),
                                     encoding=protocol.ENCODING)
                         return
                     else:

@@ -14,15 +14,25 @@ from twin.master import Master, Observer
 from twin.viz.scene import PyBulletScene, frame_camera
 
 
-def serve_meshcat() -> str:
-    """Starts Meshcat's ZeroMQ-to-WebSocket server on 127.0.0.1 in a thread of this process, so it
+class _LoopbackBridge(ZMQWebSocketBridge):
+    """Meshcat's server with its web server, too, on its host alone (Meshcat's own listens on every address)."""
+
+    def make_app(self):
+        app = super().make_app()
+        listen = app.listen
+        app.listen = lambda port, **kwargs: listen(port, address=self.host, **kwargs)
+        return app
+
+
+def serve_meshcat(host: str = "127.0.0.1") -> str:
+    """Starts Meshcat's ZeroMQ-to-WebSocket server on `host` in a thread of this process, so it
     ends with the process however that ends; returns its ZeroMQ URL."""
     started = threading.Event()
     urls: dict[str, str] = {}
 
     def run() -> None:
         asyncio.set_event_loop(asyncio.new_event_loop())
-        bridge = ZMQWebSocketBridge(host="127.0.0.1")
+        bridge = _LoopbackBridge(host=host)
         urls["zmq"] = bridge.zmq_url
         started.set()
         bridge.run()
@@ -62,4 +72,6 @@ class LiveView(Observer):
             self._scene.update(self.vis, self.robot.camera_target)
 
     def on_stop(self, master: Master) -> None:
-        self._scene.update(self.vis, self.robot.camera_target)  # the last frame; the server lives on
+        # The last frame drawn stays up (the server lives on); the world's physics is closed by now.
+        if self._scene is not None and self.robot.physics is not None:
+            self._scene.update(self.vis, self.robot.camera_target)

@@ -130,13 +130,19 @@ def test_a_twin_outlives_its_policy_service_and_picks_up_a_restarted_one(tmp_pat
 
 
 def test_malformed_queries_are_rejected_counted_and_the_service_goes_on(tmp_path, hallway_agent):
+    from policies.service import service_config
     from twin.transport import protocol
-    from twin.transport.session import open_session
+    from twin.transport.session import open_session, read_client_config
 
     listen = endpoint(free_port())
     service = serve(hallway_agent, listen, "strict")
-    session = open_session(connect=[listen])
+    config = service_config("strict")
+    assert config.stat().st_mode & 0o777 == 0o600  # the service's credentials: its user's alone
+    stranger = open_session(connect=[listen])  # no credentials: refused at the handshake
+    session = open_session(connect=[listen], credentials=read_client_config(config)[1])
     try:
+        ask = protocol.encode("act", client="s", seed=0, tick=1, first=0, observations=[[0.0] * 508])
+        assert list(stranger.get("twin/policy/strict/act", payload=ask, timeout=2)) == []
         bad = [b"not json", protocol.encode("act", client="c", seed=0, tick=1, first=0, observations=[]),
                protocol.encode("act", client="c", seed=0, tick=1, first=0, observations=[[1.0, 2.0]]),
                protocol.encode("act", seed=0, tick=1, observations=[[0.0] * 508])]
@@ -148,6 +154,7 @@ def test_malformed_queries_are_rejected_counted_and_the_service_goes_on(tmp_path
         assert protocol.decode(ok[0].ok.payload.to_bytes(), "action")["tick"] == 1
     finally:
         session.close()
+        stranger.close()
         stats = stop(service)
     assert "served 1 decisions" in stats and "rejected 4 queries" in stats
 

@@ -17,13 +17,18 @@ MOTIONS = ("go", "slow", "stop", "keep_right", "follow")  # the controller's mot
 
 @dataclass(frozen=True)
 class HallwayConfig:
-    steps: int = setting(900, "run", "control steps in an episode", minimum=1)
-    seed: int = setting(0, "run", "seed of the people, the detector noise and random policies", minimum=0)
-    control_step: float = setting(0.1, "run", "seconds per control step (camera and LiDAR rate)", minimum=0.01)
-    physics_substeps: int = setting(10, "run", "base motion and bumper checks per control step", minimum=1)
+    steps: int = setting(900, "run", "control steps in an episode", minimum=1,
+                       maximum=100_000_000)
+    seed: int = setting(0, "run", "seed of the people, the detector noise and random policies",
+                      minimum=0, maximum=2**31 - 1)
+    control_step: float = setting(0.1, "run", "seconds per control step (camera and LiDAR rate)", minimum=0.01,
+                                  maximum=10.0)
+    physics_substeps: int = setting(10, "run", "base motion and bumper checks per control step", minimum=1,
+                                  maximum=1000)
 
-    length: float = setting(30.0, "corridor", "corridor length, m", minimum=8.0)
-    width: float = setting(2.4, "corridor", "corridor width, m (a hospital corridor: 2.4 m)", minimum=1.6)
+    length: float = setting(30.0, "corridor", "corridor length, m", minimum=8.0, maximum=1000.0)
+    width: float = setting(2.4, "corridor", "corridor width, m (a hospital corridor: 2.4 m)", minimum=1.6,
+                           maximum=50.0)
     wall_height: float = setting(2.5, "corridor", "wall height, m", minimum=0.5)
     door_spacing: float = setting(5.0, "corridor", "distance between doors along each wall, m", minimum=1.5)
     door_width: float = setting(1.2, "corridor", "door width, m", minimum=0.6)
@@ -59,15 +64,15 @@ class HallwayConfig:
     watchdog_s: float = setting(0.3, "robot", "wheel drivers stop after this long without a valid command, s",
                                 minimum=0.0)
 
-    camera_width: int = setting(640, "camera", "image width, px", minimum=16)
-    camera_height: int = setting(480, "camera", "image height, px", minimum=16)
+    camera_width: int = setting(640, "camera", "image width, px", minimum=16, maximum=8192)
+    camera_height: int = setting(480, "camera", "image height, px", minimum=16, maximum=8192)
     fx: float = setting(525.0, "camera", "focal length x, px (Kinect v1)", minimum=1.0)
     fy: float = setting(525.0, "camera", "focal length y, px", minimum=1.0)
     cx: float = setting(319.5, "camera", "principal point x, px", minimum=0.0)
     cy: float = setting(239.5, "camera", "principal point y, px", minimum=0.0)
     keypoint_noise: float = setting(0.05, "camera", "sd of the keypoint score noise", minimum=0.0)
 
-    lidar_rays: int = setting(181, "lidar", "beams per scan", minimum=3)
+    lidar_rays: int = setting(181, "lidar", "beams per scan", minimum=3, maximum=10_000)
     lidar_fov_deg: float = setting(240.0, "lidar", "field of view, degrees", minimum=10.0, maximum=360.0)
     lidar_range: float = setting(8.0, "lidar", "maximum range, m", minimum=1.0)
     blocked_distance: float = setting(1.5, "lidar", "the path is blocked by anything this far ahead of the base, m",

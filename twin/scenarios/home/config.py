@@ -21,10 +21,13 @@ CATEGORY_TRANSITION = [
 
 @dataclass(frozen=True)
 class HomeConfig:
-    steps: int = setting(3000, "run", "control steps in an episode (5 minutes)", minimum=1)
-    seed: int = setting(0, "run", "seed of the person and of random policies", minimum=0)
-    control_step: float = setting(0.1, "run", "seconds per control step", minimum=0.01)
-    physics_substeps: int = setting(5, "run", "base motion and bumper checks per control step", minimum=1)
+    steps: int = setting(3000, "run", "control steps in an episode (5 minutes)", minimum=1,
+                       maximum=100_000_000)
+    seed: int = setting(0, "run", "seed of the person and of random policies", minimum=0,
+                      maximum=2**31 - 1)
+    control_step: float = setting(0.1, "run", "seconds per control step", minimum=0.01, maximum=10.0)
+    physics_substeps: int = setting(5, "run", "base motion and bumper checks per control step", minimum=1,
+                                  maximum=1000)
 
     intent_transition: list[list[float]] = setting(
         INTENT_TRANSITION, "person", "intent Markov chain per step, rows: navigation_instruction, "

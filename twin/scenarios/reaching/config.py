@@ -36,13 +36,18 @@ def world_to_study(point_m) -> np.ndarray:
 class ReachingConfig:
     """One reaching run; defaults are the study's (Method/Setup, Table A1)."""
 
-    steps: int = setting(4000, "run", "control steps in an episode (the study's 4000)", minimum=1)
-    seed: int = setting(0, "run", "seed of the person's target draws and of random policies", minimum=0)
-    control_step: float = setting(0.02, "run", "seconds per control step (one study time step)", minimum=1e-4)
-    physics_substeps: int = setting(10, "run", "physics steps per control step (10 gives 500 Hz)", minimum=1)
+    steps: int = setting(4000, "run", "control steps in an episode (the study's 4000)", minimum=1,
+                       maximum=100_000_000)
+    seed: int = setting(0, "run", "seed of the person's target draws and of random policies",
+                      minimum=0, maximum=2**31 - 1)
+    control_step: float = setting(0.02, "run", "seconds per control step (one study time step)", minimum=1e-4,
+                                  maximum=10.0)
+    physics_substeps: int = setting(10, "run", "physics steps per control step (10 gives 500 Hz)", minimum=1,
+                                  maximum=1000)
     p_right: float = setting(0.5, "targets", "P(target at x = +9) in the second half of the episode", 0.0, 1.0)
-    max_target_steps: int = setting(200, "targets", "a target stays up at most this many steps", minimum=1)
-    isi_steps: int = setting(50, "targets", "inter-stimulus interval, steps", minimum=1)
+    max_target_steps: int = setting(200, "targets", "a target stays up at most this many steps", minimum=1,
+                                  maximum=1_000_000)
+    isi_steps: int = setting(50, "targets", "inter-stimulus interval, steps", minimum=1, maximum=1_000_000)
     target_radius: float = setting(SU, "targets", "radius of a target sphere, m (1 su)", minimum=0.001)
     watchdog_s: float = setting(0.1, "can", "motor drivers stop after this long without a valid command, s",
                                 minimum=0.0)

@@ -1,0 +1,95 @@
+"""Fault injection: participants in other processes killed or stopped mid-run. A run reports what happened
+(misses, losses, status) in its summary, recovers from a stall within a few ticks, and ends with exit code 3
+when a participant is lost, unless told to continue on its safe outputs."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from tests.helpers import REPO
+
+
+def hosts_of(pid: int) -> dict[str, int]:
+    """The participant host processes of the twin process `pid`, by participant name."""
+    found = {}
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            stat = (entry / "stat").read_text()
+            command = (entry / "cmdline").read_bytes().split(b"\0")
+        except OSError:
+            continue
+        if int(stat.rsplit(")", 1)[1].split()[1]) == pid and b"twin.transport.host" in command:
+            found[command[command.index(b"--name") + 1].decode()] = int(entry.name)
+    return found
+
+
+def start(tmp_path, *flags) -> tuple[subprocess.Popen, Path]:
+    summary = tmp_path / "summary.json"
+    twin = subprocess.Popen([sys.executable, "-m", "twin_cli", "run", "reaching", "--summary-json", str(summary),
+                             *flags], cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return twin, summary
+
+
+def wait_for_hosts(twin, names, timeout=60.0) -> dict[str, int]:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        found = hosts_of(twin.pid)
+        if set(names) <= set(found):
+            return found
+        time.sleep(0.05)
+    raise AssertionError(f"no host processes {names} under {twin.pid}")
+
+
+@pytest.mark.parametrize("loss, exit_code, status", [("stop", 3, "error"), ("continue", 0, "completed")])
+def test_a_killed_fmu_host_is_reported_and_stops_the_run_unless_told_to_continue(tmp_path, user_fmu, loss,
+                                                                                  exit_code, status):
+    twin, summary = start(tmp_path, "--fmu-process", "--steps", "3000", "--on-participant-loss", loss)
+    try:
+        host = wait_for_hosts(twin, ["user"])["user"]
+        time.sleep(1.5)
+        os.kill(host, signal.SIGKILL)
+        out, err = twin.communicate(timeout=120)
+    finally:
+        twin.kill()
+    assert twin.returncode == exit_code, err
+    result = json.loads(summary.read_text())
+    assert result["status"] == status
+    assert result["participants_lost"] == {"user": "its process died"}
+    if loss == "stop":
+        assert "twin: error: participant 'user' was lost (its process died)" in err and "Traceback" not in err
+        assert 0 < result["steps"] < 3000 and result["error"].startswith("participant 'user' was lost")
+    else:
+        assert result["steps"] == 3000 and result["participant_misses"]["user"] > 100
+
+
+@pytest.mark.parametrize("seconds", [5])
+def test_a_stalled_policy_host_catches_up_within_a_few_ticks(tmp_path, user_fmu, seconds):
+    twin, summary = start(tmp_path, "--policy-process", "--steps", "2500", "--step-timeout", "1")
+    try:
+        host = wait_for_hosts(twin, ["policy"])["policy"]
+        time.sleep(2.0)
+        os.kill(host, signal.SIGSTOP)
+        time.sleep(seconds)
+        os.kill(host, signal.SIGCONT)
+        continued = time.monotonic()
+        out, err = twin.communicate(timeout=300)
+        after = time.monotonic() - continued
+    finally:
+        twin.kill()
+    assert twin.returncode == 0, err
+    result = json.loads(summary.read_text())
+    assert result["status"] == "completed" and result["steps"] == 2500 and not result["participants_lost"]
+    # While it was stopped each tick waited a step timeout (1 s) and missed; after SIGCONT only a few more.
+    misses = result["participant_misses"]["policy"]
+    assert 1 <= misses <= seconds / 1.0 + 10, misses
+    assert after < 60, after
