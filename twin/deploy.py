@@ -27,7 +27,7 @@ from twin.participant import Participant, ParticipantSpec, Values
 from twin.transport import protocol
 from twin.transport.launcher import HostProcess
 from twin.transport.remote import RemoteParticipant, new_run_id
-from twin.transport.session import Credentials, Gate, endpoint, open_session, write_private
+from twin.transport.session import Credentials, Gate, configured_endpoints, endpoint, open_session, write_private
 from twin.transport.session import client_config as client_config_of
 
 INIT_SECONDS = 60.0  # what building a participant and loading its models may take in its host process
@@ -47,8 +47,10 @@ class Deployment:
         self.run_id, self.grace, self.on_loss = new_run_id(), grace, on_loss
         self.remote = set(remote)
         self.step_timeout, self.connect_timeout = step_timeout, connect_timeout
-        self.endpoint = endpoint(port)
         self.config_file = config_file
+        # With the user's configuration the master listens where it says (a tls/ endpoint, say), if it says.
+        self.endpoint = (configured_endpoints(config_file) if config_file else [])[:1] or [endpoint(port)]
+        self.endpoint = self.endpoint[0]
         self.session = self._gate = self.client_config = None
         if self.remote or zenoh:
             self._gate = None if config_file else Gate(Credentials.new())
@@ -68,10 +70,14 @@ class Deployment:
                                                    self._gate.credentials if self._gate else None)
         # Its init may itself wait connect_timeout for a service (a served policy), then build and load.
         proxy = RemoteParticipant(spec.name, self.session, self.twin_id, spec, safe, self.step_timeout,
-                                  self.connect_timeout + INIT_SECONDS, self.run_id, self.grace, host.running,
+                                  self.connect_timeout + INIT_SECONDS, self.run_id, self.grace, host.death,
                                   self.on_loss)
         self._proxies.append(proxy)
         return proxy
+
+    def proxies(self) -> dict[str, RemoteParticipant]:
+        """The participants in other processes, by name."""
+        return {proxy.name: proxy for proxy in self._proxies}
 
     def lost(self) -> dict[str, str]:
         """Participants in other processes that were lost, and why."""

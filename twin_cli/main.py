@@ -255,6 +255,17 @@ def _cmd_policy_serve(args) -> int:
     return 0
 
 
+def _cmd_keys(args) -> int:
+    from twin.transport.keys import make_keys
+
+    files = make_keys(Path(args.folder), args.host or ["localhost", "127.0.0.1"], args.endpoint, args.days)
+    folder = Path(args.folder)
+    print(f"wrote {', '.join(files)} to {folder} (keys, credentials and configurations mode 0600)")
+    print(f"  the twin:  twin run SCENARIO --fmu-process --policy-process --zenoh-config {folder / 'twin.json5'}")
+    print(f"  a client:  open its Zenoh session with {folder / 'client.json5'}")
+    return 0
+
+
 def _cmd_report(args) -> int:
     from policies.agents.report import render, report
 
@@ -457,6 +468,16 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("--render-only", action="store_true", help="write the Markdown and figures again from "
                                                                    "RUNS/report.json, running nothing")
     report.set_defaults(func=_cmd_report)
+
+    keys = commands.add_parser("keys", help="a CA, certificates, credentials and Zenoh configurations for TLS with "
+                                            "mutual authentication, user/password and access control")
+    keys.add_argument("folder", help="an empty folder to write them to")
+    keys.add_argument("--endpoint", default="tls/localhost:7447",
+                      help="where the twin's master listens (a tls/ endpoint; default tls/localhost:7447)")
+    keys.add_argument("--host", action="append", default=None,
+                      help="a name or address the certificates are for (repeat; default localhost and 127.0.0.1)")
+    keys.add_argument("--days", type=_positive_int, default=365, help="how long the certificates are valid")
+    keys.set_defaults(func=_cmd_keys)
 
     bench = commands.add_parser("bench", help="measure control steps per second")
     bench.add_argument("scenario", choices=names)

@@ -108,3 +108,17 @@ def test_a_non_finite_command_is_replaced_by_zero(sides):
     torque = drivers.receive_commands(0, 0.0, 4, False, 1.0)
     assert list(torque) == [0.0, 1.0, 0.0, -1.0]
     assert controller.non_finite_commands == 2
+
+
+def test_watchdog_trips_clamped_and_missing_commands_are_counted(sides):
+    controller, drivers, _ = sides
+    controller.send_commands(0, [20.0, 0.0, 0.0, 0.0])  # beyond Shoulder1's 12 N.m: the driver clamps it
+    drivers.receive_commands(0, 0.0, 4, False, 1.0)
+    assert drivers.report() == {"watchdog_trips": 0, "clamped_commands": 1, "missing_command_frames": 0}
+    drivers.receive_commands(1, 0.05, 4, False, 0.05)  # nothing sent: four frames missing, within the watchdog
+    assert drivers.report()["missing_command_frames"] == 4 and drivers.report()["watchdog_trips"] == 0
+    for tick in (2, 3):  # still nothing, past the 0.1 s watchdog: each driver trips once, not once a tick
+        drivers.receive_commands(tick, 0.1 * tick, 4, False, 0.01)
+    assert drivers.report() == {"watchdog_trips": 4, "clamped_commands": 1, "missing_command_frames": 12}
+    controller.send_commands(4, [1e9, 0.0, 0.0, 0.0])  # beyond what the CAN signal carries
+    assert controller.clamped_setpoints == 1

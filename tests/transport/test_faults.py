@@ -64,9 +64,10 @@ def test_a_killed_fmu_host_is_reported_and_stops_the_run_unless_told_to_continue
     assert twin.returncode == exit_code, err
     result = json.loads(summary.read_text())
     assert result["status"] == status
-    assert result["participants_lost"] == {"user": "its process died"}
+    assert result["participants_lost"] == {"user": "its process died: killed by SIGKILL"}
     if loss == "stop":
-        assert "twin: error: participant 'user' was lost (its process died)" in err and "Traceback" not in err
+        assert "twin: error: participant 'user' was lost (its process died: killed by SIGKILL)" in err
+        assert "Traceback" not in err
         assert 0 < result["steps"] < 3000 and result["error"].startswith("participant 'user' was lost")
     else:
         assert result["steps"] == 3000 and result["participant_misses"]["user"] > 100

@@ -32,8 +32,11 @@ def test_a_stranger_on_the_port_sees_and_changes_nothing(tmp_path, port, user_fm
         listener.declare_subscriber("twin/**", lambda sample: seen.append(str(sample.key_expr)))
         listener.declare_queryable("twin/0/participant/policy/*",
                                    lambda query: (asked.append(1), query.reply(query.key_expr, b"{}")))
+        forger.liveliness().declare_token("twin/0/participant/policy/alive")  # a stranger posing as the policy
         while not stop.is_set():
-            forger.put("twin/0/can/reaching", bytes(16))
+            for key in ("twin/0/can/reaching", "twin/0/clock", "twin/0/world/state", "twin/0/master/alive"):
+                forger.put(key, bytes(16))
+            list(forger.get("twin/0/participant/user/step", payload=b"{}", timeout=0.01))
             time.sleep(0.01)
 
     threads = [threading.Thread(target=stranger, args=(c,), daemon=True)

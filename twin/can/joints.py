@@ -67,6 +67,10 @@ class DriverSide:
         self.safe_torque_off = False
         self._position = [_range(node, messages.state_of(j), "Position") for j in self.joints]
         self._velocity = [_range(node, messages.state_of(j), "Velocity") for j in self.joints]
+        # Counted for the run's summary: a driver's watchdog going off (from running to zero torque), a
+        # command beyond its driver's limit (clamped), a command frame expected but not there in time.
+        self.watchdog_trips = self.clamped_commands = self.missing_command_frames = 0
+        self._tripped = [False] * len(self.drivers)
 
     def receive_commands(self, tick: int, now_s: float, expected: int, safe_torque_off: bool,
                          timeout: float) -> np.ndarray:
@@ -79,7 +83,17 @@ class DriverSide:
             frame = frames.get(self.messages.command_of(joint))
             if frame is not None:
                 driver.accept(frame[self.messages.setpoint], bool(frame["Enable"]), now_s)
+                self.clamped_commands += driver.limited
+        self.missing_command_frames += max(0, min(expected, len(self.joints)) - len(frames))
+        for i, driver in enumerate(self.drivers):
+            tripped = driver.last_command_s is not None and driver.tripped(now_s)
+            self.watchdog_trips += tripped and not self._tripped[i]
+            self._tripped[i] = tripped
         return np.array([d.torque(now_s) for d in self.drivers])
+
+    def report(self) -> dict[str, int]:
+        return {"watchdog_trips": self.watchdog_trips, "clamped_commands": self.clamped_commands,
+                "missing_command_frames": self.missing_command_frames}
 
     def send_state(self, tick: int, now_s: float, positions, velocities) -> int:
         """Encoder frames for the state at `tick`; returns how many were sent."""
@@ -107,6 +121,7 @@ class ControllerSide:
         self.velocities = np.zeros(len(self.joints))
         self.missing_state_frames = 0
         self.non_finite_commands = 0
+        self.clamped_setpoints = 0  # setpoints beyond what their CAN signal can carry
 
     def read_state(self, tick: int, expected: int, timeout: float) -> tuple[np.ndarray, np.ndarray]:
         """Joint positions and velocities sampled at `tick`; a joint whose frame is missing keeps its last value."""
@@ -128,6 +143,7 @@ class ControllerSide:
                 if self.non_finite_commands <= 3:
                     log.warning("non-finite command %r for %s at tick %d replaced by 0", value, joint, tick)
                 value = 0.0
+            self.clamped_setpoints += not bounds[0] <= value <= bounds[1]
             self.node.send(self.messages.command_of(joint), {self.messages.setpoint: _clamp(value, bounds),
                                                              "Counter": counter(tick), "Enable": 1}, checked=False)
         return len(self.joints)

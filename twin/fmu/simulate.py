@@ -9,6 +9,7 @@ from typing import Any, Sequence
 from twin.clock import Clock
 from twin.errors import TwinError
 from twin.fmu.participant import FmuParticipant, read_fmu
+from twin.fmu.probe import probe
 from twin.master import Master
 from twin.observers import CsvRecorder
 
@@ -67,6 +68,7 @@ def simulate(path: str | Path, stop_time: float | None = None, step: float | Non
     except ValueError as error:
         raise TwinError(f"--stop-time: {error}") from None
     out = Path(out) if out else Path(f"{description.modelName}.csv")
+    probe(path, start)  # an FMU from anywhere: one that crashes its process does so in a child's
     participant = FmuParticipant("fmu", path, start)
     master = Master([participant], [], clock, [CsvRecorder(out, "fmu", participant.output_names)])
     try:

@@ -81,6 +81,7 @@ class PolicyParticipant(Participant):
             report["can"] = self.can.node.report()
             report["missing_state_frames"] = self.can.missing_state_frames
             report["non_finite_commands"] = self.can.non_finite_commands
+            report["clamped_setpoints"] = self.can.clamped_setpoints
             self.can.node.close()
             self.can = None
         report.update(self.policy.report())

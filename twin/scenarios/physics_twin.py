@@ -54,7 +54,7 @@ class PhysicsTwin(Participant):
                                              bool(inputs.get("safe_torque_off", False)), self.config.can_timeout_s)
 
     def terminate(self) -> dict[str, Any]:
-        report = {"can": self.drivers.node.report()} if self.drivers else {}
+        report = {"can": self.drivers.node.report(), **self.drivers.report()} if self.drivers else {}
         if self.drivers:
             self.drivers.node.close()
             self.drivers = None

@@ -17,6 +17,7 @@ from twin.clock import Clock
 from twin.deploy import Deployment, note
 from twin.errors import TwinError
 from twin.fmu.build import built_fmu, cache_dir
+from twin.fmu.probe import probe
 from twin.master import Master, Observer
 from twin.observers import Progress, TrajectoryHash
 from twin.pacing import Realtime
@@ -116,6 +117,8 @@ def run_scenario(args: RunOptions, quiet: bool = False, observers: Sequence[Obse
     check_output(args.summary_json, "--summary-json")
     check_output(args.html, "--html")
     scenario = make_scenario(args)
+    if args.fmu and not args.fmu_process:  # an FMU from elsewhere: let it crash a child, not this process
+        probe(scenario.fmu, scenario.config.fmu_start_values())
     remote = {"user"} if args.fmu_process else set()
     if args.policy_process:
         remote.add("policy")
@@ -214,8 +217,29 @@ def _summary(master: Master, metrics, reports: dict, hasher: TrajectoryHash, wal
         "participant_misses": master.misses,
         "participants_lost": deployment.lost(),
         "foreign_messages": deployment.foreign_messages(),
+        "counters": _counters(reports, deployment),
         "trajectory_sha256": hasher.hexdigest,
     }
+
+
+COUNTERS = ("watchdog_trips", "clamped_commands", "missing_command_frames", "missing_state_frames",
+            "non_finite_commands", "clamped_setpoints")
+
+
+def _counters(reports: dict, deployment: Deployment) -> dict[str, dict[str, int]]:
+    """What went wrong quietly, per participant: its own counters (COUNTERS), the CAN frames it rejected by
+    reason, and for one in another process the stale step queries its host dropped and foreign replies."""
+    counters: dict[str, dict[str, int]] = {}
+    for name, report in reports.items():
+        if not isinstance(report, dict):
+            continue
+        found = {key: int(report[key]) for key in COUNTERS if key in report}
+        found.update({f"can_rejected_{reason.replace(' ', '_')}": count
+                      for reason, count in report.get("can", {}).get("rejected_by_reason", {}).items()})
+        counters[name] = found
+    for name, proxy in deployment.proxies().items():
+        counters.setdefault(name, {}).update(stale_queries=proxy.stale_queries, foreign_messages=proxy.foreign_messages)
+    return counters
 
 
 def print_summary(scenario, s: dict) -> None:
@@ -227,4 +251,9 @@ def print_summary(scenario, s: dict) -> None:
           f"bus load {100 * s['can_bus_load']:.1f}% of 1 Mbit/s; policy timeouts {s['policy_timeouts']}"
           + (f"; policy service misses {s['policy_service_misses']}" if s.get("policy_service_misses") is not None
              else ""))
+    noted = [f"{name} {key.replace('_', ' ')} {value}" for name, values in s.get("counters", {}).items()
+             for key, value in values.items() if value]
+    if noted or s.get("participants_lost"):
+        lost = [f"{name} lost ({why})" for name, why in s.get("participants_lost", {}).items()]
+        print("  counted: " + "; ".join(lost + noted))
     print(f"  trajectory sha256 {s['trajectory_sha256']}")

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import ctypes
+import faulthandler
 import json
 import logging
 import signal
@@ -37,6 +38,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--connect", required=True, help="the master's Zenoh endpoint")
     parser.add_argument("--zenoh-config", default=None, help="the user's Zenoh configuration")
     args = parser.parse_args(argv)
+    faulthandler.enable()  # a participant's native code that crashes this process says where (twin.fmu.probe)
     logging.basicConfig(level=logging.WARNING, format=f"twin[{args.name}]: %(message)s")
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))
     try:

@@ -7,6 +7,7 @@ import subprocess
 import sys
 import tempfile
 
+from twin.fmu.probe import describe_death
 from twin.transport.host import die_with_parent
 from twin.transport.session import Credentials
 
@@ -32,6 +33,13 @@ class HostProcess:
 
     def running(self) -> bool:
         return self.process.poll() is None
+
+    def death(self) -> str | None:
+        """None while it runs; then how it ended (e.g. 'SIGBUS in fmi2Instantiate', 'killed by SIGKILL')."""
+        if self.running():
+            return None
+        self._stderr.seek(0)
+        return describe_death(self.process.returncode, self._stderr.read().decode("utf-8", "replace"))
 
     def last_error(self) -> str:
         self._stderr.seek(0)

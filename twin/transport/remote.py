@@ -47,20 +47,21 @@ class RemoteParticipant(Participant):
     safe: outputs applied over the last ones when a step is missed.
     step_timeout: seconds a step may take before it counts as missed.
     init_timeout: seconds initialisation may take (building, loading models).
-    grace: seconds it may stay away before it counts as lost; alive: whether its process still runs.
+    grace: seconds it may stay away before it counts as lost; death: None while its process runs, then how
+    it ended.
     on_loss: "stop" (a lost participant ends the run with ParticipantLost) or "continue" (its safe outputs
     apply until the end).
     """
 
     def __init__(self, name: str, session: zenoh.Session, twin_id: str, spec: ParticipantSpec | None = None,
                  safe: Values | None = None, step_timeout: float = 2.0, init_timeout: float = 60.0,
-                 run_id: str | None = None, grace: float = 60.0, alive: Callable[[], bool] = lambda: True,
+                 run_id: str | None = None, grace: float = 60.0, death: Callable[[], str | None] = lambda: None,
                  on_loss: str = "stop") -> None:
         self.name, self.twin_id, self.spec = name, twin_id, spec
         self.run_id = run_id or new_run_id()
         self.safe = dict(safe or {})
         self.step_timeout, self.init_timeout = step_timeout, init_timeout
-        self.grace, self._alive, self.on_loss = grace, alive, on_loss
+        self.grace, self._death, self.on_loss = grace, death, on_loss
         self.foreign_messages = 0
         self.stale_queries = 0  # step queries its host dropped as stale, having fallen behind
         self.lost: str | None = None  # why, once it is lost
@@ -70,9 +71,13 @@ class RemoteParticipant(Participant):
         self._present = threading.Event()
         self._left = False
         self._terminating = False
+        self._initialized = False
         self._liveliness = session.liveliness().declare_subscriber(
             protocol.participant_key(twin_id, name, "alive"), self._on_liveliness, history=True)
-        self._step = session.declare_querier(protocol.participant_key(twin_id, name, "step"), timeout=step_timeout)
+        # Every queryable on the key is asked and every reply kept (no consolidation): a reply of another
+        # run's participant must not hide this run's.
+        self._step = session.declare_querier(protocol.participant_key(twin_id, name, "step"), timeout=step_timeout,
+                                             target=zenoh.QueryTarget.ALL, consolidation=zenoh.ConsolidationMode.NONE)
 
     def _on_liveliness(self, sample: zenoh.Sample) -> None:
         if sample.kind == zenoh.SampleKind.PUT:
@@ -85,7 +90,7 @@ class RemoteParticipant(Participant):
             self._present.clear()
             self._left = True
             self._away_since = time.monotonic()
-            if not self._terminating:
+            if not self._terminating and self._initialized:
                 log.warning("participant '%s' left; its safe outputs apply until it returns", self.name)
 
     @property
@@ -104,9 +109,31 @@ class RemoteParticipant(Participant):
                 raise TwinError(f"participant '{self.name}' stopped before it was ready")
 
     def _call(self, operation: str, payload: bytes, timeout: float) -> dict[str, Any] | None:
+        """A query's first reply of this run, waited for while the participant's process lives."""
         replies = self._session.get(protocol.participant_key(self.twin_id, self.name, operation), payload=payload,
-                                    encoding=protocol.ENCODING, timeout=timeout)
-        return self._first(replies, operation)
+                                    encoding=protocol.ENCODING, timeout=timeout, target=zenoh.QueryTarget.ALL,
+                                    consolidation=zenoh.ConsolidationMode.NONE)
+        while True:
+            try:
+                reply = replies.try_recv()
+            except zenoh.ZError:  # no more replies: timed out, or the participant vanished
+                self._raise_if_dead(operation, wait=0.0 if self._present.is_set() else 2.0)
+                return None
+            if reply is not None:
+                message = self._first([reply], operation)
+                if message is not None:
+                    return message
+            else:
+                self._raise_if_dead(operation)
+                time.sleep(0.01)
+
+    def _raise_if_dead(self, operation: str, wait: float = 0.0) -> None:
+        """ParticipantError naming how its process ended, if it did (waiting up to `wait` s to know)."""
+        deadline = time.monotonic() + wait
+        while (cause := self._death()) is None and time.monotonic() < deadline:
+            time.sleep(0.05)
+        if cause is not None:
+            raise ParticipantError(f"participant '{self.name}' died in {operation}: {cause}")
 
     def _first(self, replies, operation: str) -> dict[str, Any] | None:
         """The first reply of this run's participant (others are counted as foreign and skipped)."""
@@ -138,13 +165,14 @@ class RemoteParticipant(Participant):
         reply = self._call("init", payload, self.init_timeout)
         if reply is None:
             raise TwinError(f"participant '{self.name}' did not answer init within {self.init_timeout:g} s")
+        self._initialized = True
         return reply["outputs"]
 
     def _check_lost(self) -> None:
         """Marks it lost when its process died or it stayed away past the grace; stops the run if asked to."""
         if self.lost is None:
-            if not self._alive():
-                self.lost = "its process died"
+            if (cause := self._death()) is not None:
+                self.lost = f"its process died: {cause}"
             elif self._away_since is not None and time.monotonic() - self._away_since > self.grace:
                 self.lost = f"it stayed away longer than {self.grace:g} s"
             if self.lost is not None:

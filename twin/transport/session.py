@@ -107,6 +107,21 @@ def read_client_config(path: str | Path) -> tuple[list[str], Credentials]:
         raise TwinError(f"{path} is not a Zenoh client configuration written by twin ({error})") from None
 
 
+def configured_endpoints(config_file: str | Path) -> list[str]:
+    """The endpoints a Zenoh configuration file says to listen on; [] where it leaves Zenoh's default (which
+    would listen on every address: twin then listens on loopback)."""
+    try:
+        configured = zenoh.Config.from_file(str(config_file)).get_json("listen/endpoints")
+    except (zenoh.ZError, OSError, ValueError) as error:
+        raise TwinError(f"cannot read the Zenoh configuration {config_file}: {error}") from None
+    if configured == zenoh.Config().get_json("listen/endpoints"):
+        return []
+    endpoints = json.loads(configured)
+    if isinstance(endpoints, dict):  # per mode: twin's sessions are peers
+        endpoints = endpoints.get("peer", [])
+    return [str(e) for e in endpoints]
+
+
 def open_session(listen: list[str] = (), connect: list[str] = (), credentials: Credentials | None = None,
                  gate: Gate | None = None, config_file: str | Path | None = None) -> zenoh.Session:
     """Opens a peer session that listens and connects only where told.
@@ -130,11 +145,11 @@ def open_session(listen: list[str] = (), connect: list[str] = (), credentials: C
         if credentials is not None:
             auth = {**credentials.to_json(), **({"dictionary_file": str(gate.dictionary)} if gate else {})}
             config.insert_json5("transport/auth/usrpwd", json.dumps(auth))
-    if listen:
-        config.insert_json5("listen/endpoints", json.dumps(list(listen)))
-    if connect:
-        config.insert_json5("connect/endpoints", json.dumps(list(connect)))
     try:
+        if listen or connect:  # a session that only connects never listens, whatever a shared file says
+            config.insert_json5("listen/endpoints", json.dumps(list(listen)))
+        if connect:
+            config.insert_json5("connect/endpoints", json.dumps(list(connect)))
         return zenoh.open(config)
     except zenoh.ZError as error:
         text = str(error)

@@ -63,4 +63,7 @@ class ReachingController(Controller):
         if torque.shape != (len(self.joints),) or not np.all(np.isfinite(torque)):
             raise TwinError(f"the external policy sent torque {outputs['torque']!r}; "
                             f"expected {len(self.joints)} finite numbers")
+        if np.any(np.abs(torque) > LIMITS):
+            raise TwinError(f"the external policy sent torque {outputs['torque']!r}, beyond the drivers' limits "
+                            f"{list(TORQUE_LIMITS)} N.m")
         return torque
