@@ -158,7 +158,9 @@ def decide(scenario, description, inputs, state):
 
 def main():
     parser = argparse.ArgumentParser()
-    parser.add_argument("--zenoh-config", default=os.path.expanduser("~/.cache/twin/twins/0/zenoh-client.json5"),
+    cache = os.environ.get("TWIN_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "twin")
+    parser.add_argument("--zenoh-config", default=os.path.join(cache, "twins", "0", "zenoh-client.json5"),
                         help="the Zenoh configuration the twin wrote for its client (where to connect, and the "
                              "run's credentials); `twin run ... --policy external` prints its path")
     parser.add_argument("--endpoint", default=None, help="connect here instead of where the configuration says")

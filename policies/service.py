@@ -86,6 +86,9 @@ class PolicyServer:
         self.folder = Path(folder)
         self.info = AgentInfo.load(self.folder)
         self.name = name or self.folder.name
+        if not self.name.replace("-", "").replace("_", "").isalnum() or not self.name.isascii():
+            raise TwinError(f"a policy service's name is letters, digits, - and _ ('{self.name}' is not; "
+                            f"give one with --name)")
         scenario = scenarios.get(self.info.scenario)
         self.config = scenario.configure(self.folder / "config.toml")
         file = belief_file(self.folder, self.info)
@@ -102,7 +105,12 @@ class PolicyServer:
         if zenoh_config is None:
             self.client_config = Path(config or service_config(self.name))
             self._gate = Gate(self._credentials())
-        self.session = open_session(listen=[listen], gate=self._gate, config_file=zenoh_config)
+        try:
+            self.session = open_session(listen=[listen], gate=self._gate, config_file=zenoh_config)
+        except TwinError:
+            if self._gate is not None:
+                self._gate.close()
+            raise
         self._queryable = self.session.declare_queryable(act_key(self.name), self._queries.put)
         self._token = self.session.liveliness().declare_token(alive_key(self.name))
 

@@ -1,5 +1,6 @@
 """Bad input ends in one line naming the problem and a non-zero exit, never a traceback."""
 
+import json
 import socket
 import zipfile
 
@@ -76,3 +77,19 @@ def test_help_lists_the_commands():
     assert result.returncode == 0
     for command in ("run", "fmu", "bench"):
         assert command in result.stdout
+
+
+def test_a_run_that_fails_before_it_starts_still_writes_its_summary(tmp_path, user_fmu):
+    summary = tmp_path / "summary.json"
+    summary.write_text('{"status": "completed", "from": "an older run"}')
+    result = run_twin("run", "reaching", "--fmu", str(tmp_path / "missing.fmu"), "--summary-json", str(summary))
+    assert result.returncode == 1 and "Traceback" not in result.stderr
+    written = json.loads(summary.read_text())
+    assert written["status"] == "error" and "missing.fmu" in written["error"] and written["steps"] == 0
+
+
+@pytest.mark.parametrize("args", [["run", "reaching", "--twin-id", "a*b"], ["run", "reaching", "--twin-id", ""],
+                                  ["policy", "serve", "x", "--name", "two words"]])
+def test_names_that_go_into_zenoh_keys_are_checked(args):
+    result = run_twin(*args)
+    assert result.returncode == 2 and "letters, digits, - and _ only" in result.stderr

@@ -49,12 +49,16 @@ class Deployment:
         self.step_timeout, self.connect_timeout = step_timeout, connect_timeout
         self.config_file = config_file
         # With the user's configuration the master listens where it says (a tls/ endpoint, say), if it says.
-        self.endpoint = (configured_endpoints(config_file) if config_file else [])[:1] or [endpoint(port)]
-        self.endpoint = self.endpoint[0]
+        self.endpoint = next(iter(configured_endpoints(config_file) if config_file else []), endpoint(port))
         self.session = self._gate = self.client_config = None
         if self.remote or zenoh:
             self._gate = None if config_file else Gate(Credentials.new())
-            self.session = open_session(listen=[self.endpoint], gate=self._gate, config_file=config_file)
+            try:
+                self.session = open_session(listen=[self.endpoint], gate=self._gate, config_file=config_file)
+            except TwinError:
+                if self._gate is not None:
+                    self._gate.close()
+                raise
             if client_config is not None and self._gate is not None:
                 self.client_config = write_private(Path(client_config), json.dumps(
                     client_config_of([self.endpoint], self._gate.credentials), indent=2) + "\n")
@@ -67,7 +71,7 @@ class Deployment:
         if spec.name not in self.remote:
             return registry.build(spec, session=self.session)
         host = self.hosts[spec.name] = HostProcess(spec.name, self.twin_id, self.endpoint, self.config_file,
-                                                   self._gate.credentials if self._gate else None)
+                                                   self._gate.credentials if self._gate else None, self.run_id)
         # Its init may itself wait connect_timeout for a service (a served policy), then build and load.
         proxy = RemoteParticipant(spec.name, self.session, self.twin_id, spec, safe, self.step_timeout,
                                   self.connect_timeout + INIT_SECONDS, self.run_id, self.grace, host.death,

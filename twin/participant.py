@@ -56,6 +56,9 @@ class Participant(ABC):
     """
 
     name: str
+    # Whether, having fallen behind in another process, it may answer only the newest step and skip the
+    # others (a policy may; an FMU, whose time must advance step by step, may not).
+    skips_stale_steps = False
 
     @abstractmethod
     def initialize(self, clock: Clock) -> Values:

@@ -100,6 +100,13 @@ def _policy(text: str) -> str:
                                      f"got '{text}'")
 
 
+def _key_chunk(text: str) -> str:
+    """A name that goes into Zenoh keys and folder names: letters, digits, - and _ only (no wildcards)."""
+    if not text or not text.replace("-", "").replace("_", "").isalnum() or not text.isascii():
+        raise argparse.ArgumentTypeError(f"use letters, digits, - and _ only, got '{text}'")
+    return text
+
+
 def _readable_file(text: str) -> str:
     path = Path(text)
     if not path.is_file():
@@ -327,7 +334,7 @@ def _add_run_arguments(p: argparse.ArgumentParser, names: list[str]) -> None:
                    help="seconds a participant in another process may stay away before it counts as lost")
     p.add_argument("--connect-timeout", type=_positive_float, default=60.0,
                    help="seconds to wait for participants in other processes to appear (default 60)")
-    p.add_argument("--twin-id", default="0", help="twin id in Zenoh key expressions (default 0)")
+    p.add_argument("--twin-id", type=_key_chunk, default="0", help="twin id in Zenoh key expressions (default 0)")
     p.add_argument("--can-user-config", action="store_true",
                    help="let python-can's own configuration (~/.canrc, can.ini, CAN_* variables) choose the CAN bus, "
                         "e.g. socketcan or a real adapter (default: twin's own bus, whatever they say)")
@@ -444,7 +451,8 @@ def build_parser() -> argparse.ArgumentParser:
     policy_commands = policy.add_subparsers(dest="policy_command", required=True, parser_class=_Parser)
     serve = policy_commands.add_parser("serve", help="answer any number of twins (twin run --policy service:NAME)")
     serve.add_argument("folder", help="the agent's folder (twin train --out)")
-    serve.add_argument("--name", default=None, help="the service's name in keys (default: the folder's name)")
+    serve.add_argument("--name", type=_key_chunk, default=None,
+                       help="the service's name in keys (default: the folder's name)")
     serve.add_argument("--listen", default=DEFAULT_SERVICE_ENDPOINT,
                        help=f"Zenoh endpoint to listen on (default {DEFAULT_SERVICE_ENDPOINT})")
     serve.add_argument("--config", default=None,

@@ -50,12 +50,16 @@ def wait_for_hosts(twin, names, timeout=60.0) -> dict[str, int]:
     raise AssertionError(f"no host processes {names} under {twin.pid}")
 
 
+PLACED = {"user": "--fmu-process", "policy": "--policy-process"}
+
+
+@pytest.mark.parametrize("name", ["user", "policy"])
 @pytest.mark.parametrize("loss, exit_code, status", [("stop", 3, "error"), ("continue", 0, "completed")])
-def test_a_killed_fmu_host_is_reported_and_stops_the_run_unless_told_to_continue(tmp_path, user_fmu, loss,
-                                                                                  exit_code, status):
-    twin, summary = start(tmp_path, "--fmu-process", "--steps", "3000", "--on-participant-loss", loss)
+def test_a_killed_host_is_reported_and_stops_the_run_unless_told_to_continue(tmp_path, user_fmu, name, loss,
+                                                                             exit_code, status):
+    twin, summary = start(tmp_path, PLACED[name], "--steps", "3000", "--on-participant-loss", loss)
     try:
-        host = wait_for_hosts(twin, ["user"])["user"]
+        host = wait_for_hosts(twin, [name])[name]
         time.sleep(1.5)
         os.kill(host, signal.SIGKILL)
         out, err = twin.communicate(timeout=120)
@@ -64,20 +68,21 @@ def test_a_killed_fmu_host_is_reported_and_stops_the_run_unless_told_to_continue
     assert twin.returncode == exit_code, err
     result = json.loads(summary.read_text())
     assert result["status"] == status
-    assert result["participants_lost"] == {"user": "its process died: killed by SIGKILL"}
+    assert result["participants_lost"] == {name: "its process died: killed by SIGKILL"}
     if loss == "stop":
-        assert "twin: error: participant 'user' was lost (its process died: killed by SIGKILL)" in err
+        assert f"twin: error: participant '{name}' was lost (its process died: killed by SIGKILL)" in err
         assert "Traceback" not in err
-        assert 0 < result["steps"] < 3000 and result["error"].startswith("participant 'user' was lost")
+        assert 0 < result["steps"] < 3000 and result["error"].startswith(f"participant '{name}' was lost")
     else:
-        assert result["steps"] == 3000 and result["participant_misses"]["user"] > 100
+        assert result["steps"] == 3000 and result["participant_misses"][name] > 100
 
 
+@pytest.mark.parametrize("name", ["user", "policy"])
 @pytest.mark.parametrize("seconds", [5])
-def test_a_stalled_policy_host_catches_up_within_a_few_ticks(tmp_path, user_fmu, seconds):
-    twin, summary = start(tmp_path, "--policy-process", "--steps", "2500", "--step-timeout", "1")
+def test_a_stalled_host_catches_up_within_a_few_ticks(tmp_path, user_fmu, name, seconds):
+    twin, summary = start(tmp_path, PLACED[name], "--steps", "2500", "--step-timeout", "1")
     try:
-        host = wait_for_hosts(twin, ["policy"])["policy"]
+        host = wait_for_hosts(twin, [name])[name]
         time.sleep(2.0)
         os.kill(host, signal.SIGSTOP)
         time.sleep(seconds)
@@ -91,6 +96,6 @@ def test_a_stalled_policy_host_catches_up_within_a_few_ticks(tmp_path, user_fmu,
     result = json.loads(summary.read_text())
     assert result["status"] == "completed" and result["steps"] == 2500 and not result["participants_lost"]
     # While it was stopped each tick waited a step timeout (1 s) and missed; after SIGCONT only a few more.
-    misses = result["participant_misses"]["policy"]
+    misses = result["participant_misses"][name]
     assert 1 <= misses <= seconds / 1.0 + 10, misses
     assert after < 60, after

@@ -21,12 +21,14 @@ class ExternalPolicy(Policy):
     """
 
     def __init__(self, controller: Controller, session, twin_id: str, name: str, step_timeout: float,
-                 connect_timeout: float, description: dict[str, Any]) -> None:
+                 connect_timeout: float, description: dict[str, Any], grace: float = 60.0,
+                 on_loss: str = "stop") -> None:
         if session is None:
             raise TwinError("an external policy needs a Zenoh session")
         self.controller, self.connect_timeout = controller, connect_timeout
         self.remote = RemoteParticipant(name, session, twin_id, ParticipantSpec("external-policy", name, description),
-                                        step_timeout=step_timeout, init_timeout=connect_timeout)
+                                        step_timeout=step_timeout, init_timeout=connect_timeout, grace=grace,
+                                        on_loss=on_loss)
 
     @classmethod
     def make(cls, argument: str, request: PolicyRequest) -> "ExternalPolicy":
@@ -35,7 +37,8 @@ class ExternalPolicy(Policy):
         description = {"scenario": request.scenario, "observation_shape": list(c.observation_space.shape or ()),
                        "joints": list(c.joints), **c.external_description()}
         return cls(c, request.session, o["twin_id"], o.get("external_name", "policy"), o.get("step_timeout", 2.0),
-                   o.get("connect_timeout", 60.0), description)
+                   o.get("connect_timeout", 60.0), description, o.get("participant_grace", 60.0),
+                   o.get("on_participant_loss", "stop"))
 
     def start(self, clock: Clock) -> None:
         self.remote.wait_until_present(self.connect_timeout)
@@ -44,6 +47,9 @@ class ExternalPolicy(Policy):
     def act(self, observation: Observation):
         outputs = self.remote.step(observation.tick, self.controller.external_inputs(observation))
         return self.controller.external_decision(outputs)
+
+    def report(self) -> dict[str, Any]:
+        return {"external_lost": self.remote.lost, "foreign_messages": self.remote.foreign_messages}
 
     def close(self) -> None:
         self.remote.terminate()

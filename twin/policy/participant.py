@@ -31,6 +31,8 @@ class PolicyParticipant(Participant):
     can_timeout: seconds to wait for a tick's encoder frames.
     """
 
+    skips_stale_steps = True  # a late decision is worthless; the newest tick's is the one to make
+
     def __init__(self, name: str, controller: Controller, policy: Policy, can: dict[str, Any], seed: int = 0,
                  session=None, can_timeout: float = 2.0) -> None:
         self.name, self.controller, self.policy, self.can_spec, self.seed = name, controller, policy, dict(can), seed

@@ -27,8 +27,7 @@ def get(name: str):
 
 
 def register_envs() -> None:
-    """Registers every scenario's Gymnasium env (called by Gymnasium through its `gymnasium.envs` entry
-    point, so `gymnasium.make("twin/Reaching-v0")` needs no import of twin)."""
+    """Registers every installed scenario's Gymnasium env (`import twin.scenarios.envs` calls it)."""
     import gymnasium
 
     for name in names():

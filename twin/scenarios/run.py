@@ -116,6 +116,28 @@ def run_scenario(args: RunOptions, quiet: bool = False, observers: Sequence[Obse
         raise TwinError("--policy external already runs outside twin; drop --policy-process")
     check_output(args.summary_json, "--summary-json")
     check_output(args.html, "--html")
+    check_output(args.client_config, "--client-config")
+    written: list[bool] = []
+    try:
+        return _run(args, quiet, observers, written)
+    except BaseException as failure:  # a run that never started says so too, in place of an older summary
+        if args.summary_json and not written:
+            interrupted = isinstance(failure, KeyboardInterrupt)
+            error = "interrupted (SIGINT or SIGTERM)" if interrupted else str(failure)
+            write_summary(args.summary_json, {"status": "interrupted" if interrupted else "error", "error": error,
+                                              "steps": 0})
+        raise
+
+
+def write_summary(path: str, summary: dict[str, Any]) -> None:
+    """Writes the summary JSON whole or not at all (a signal mid-write leaves the file as it was)."""
+    target = Path(path)
+    partial = target.with_name(f".{target.name}.partial")
+    partial.write_text(json.dumps(summary, indent=2) + "\n")
+    os.replace(partial, target)
+
+
+def _run(args: RunOptions, quiet: bool, observers: Sequence[Observer], written: list[bool]) -> dict[str, Any]:
     scenario = make_scenario(args)
     if args.fmu and not args.fmu_process:  # an FMU from elsewhere: let it crash a child, not this process
         probe(scenario.fmu, scenario.config.fmu_start_values())
@@ -132,6 +154,7 @@ def run_scenario(args: RunOptions, quiet: bool = False, observers: Sequence[Obse
         can = bus_spec(args.twin_id, scenario.name, across_processes="policy" in remote,
                        user_config=args.can_user_config)
         options = {"twin_id": args.twin_id, "step_timeout": args.step_timeout, "connect_timeout": args.connect_timeout,
+                   "participant_grace": args.participant_grace, "on_participant_loss": args.on_participant_loss,
                    **{key: getattr(args, key) for key in ("service_endpoint", "service_config", "zenoh_config")
                       if getattr(args, key)}}
         participants = [deployment.participant(spec, scenario.safe_outputs(spec.name))
@@ -185,7 +208,8 @@ def run_scenario(args: RunOptions, quiet: bool = False, observers: Sequence[Obse
             if pacer is not None:
                 summary["late_ticks"] = pacer.late_ticks
             if args.summary_json:
-                Path(args.summary_json).write_text(json.dumps(summary, indent=2) + "\n")
+                write_summary(args.summary_json, summary)
+                written.append(True)
         if unfinished is not None:
             raise unfinished
     if not quiet:
@@ -215,8 +239,11 @@ def _summary(master: Master, metrics, reports: dict, hasher: TrajectoryHash, wal
         "policy_timeouts": master.misses.get("policy", 0),
         "policy_service_misses": reports.get("policy", {}).get("service_misses"),
         "participant_misses": master.misses,
-        "participants_lost": deployment.lost(),
-        "foreign_messages": deployment.foreign_messages(),
+        "participants_lost": {**deployment.lost(), **({"policy": reports["policy"]["external_lost"]}
+                                                      if reports.get("policy", {}).get("external_lost") else {})},
+        "foreign_messages": {**deployment.foreign_messages(), **({"policy": reports["policy"]["foreign_messages"]}
+                                                               if "foreign_messages" in reports.get("policy", {})
+                                                               else {})},
         "counters": _counters(reports, deployment),
         "trajectory_sha256": hasher.hexdigest,
     }

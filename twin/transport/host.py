@@ -3,8 +3,9 @@
     python -m twin.transport.host --twin-id 0 --name user --connect tcp/127.0.0.1:7447 [--zenoh-config FILE]
 
 The participant itself arrives with the master's init query, as a spec. The run's credentials arrive on
-standard input, one JSON line ({"user": ..., "password": ...}, or null with --zenoh-config), so that no
-other process can read them from the command line.
+standard input, one JSON line ({"credentials": {"user": ..., "password": ...} or null with --zenoh-config,
+"run": the run's id}), so that no other process can read them from the command line, and the host serves
+that run alone.
 """
 
 from __future__ import annotations
@@ -42,7 +43,8 @@ def main(argv: list[str] | None = None) -> int:
     logging.basicConfig(level=logging.WARNING, format=f"twin[{args.name}]: %(message)s")
     signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))
     try:
-        secret = json.loads(sys.stdin.readline() or "null")
+        handed = json.loads(sys.stdin.readline() or "{}")
+        secret, run = handed.get("credentials"), handed.get("run")
         credentials = Credentials.from_json(secret) if secret is not None else None
         session = open_session(connect=[args.connect], credentials=credentials, config_file=args.zenoh_config)
     except ValueError:
@@ -52,7 +54,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"twin[{args.name}]: error: {error}", file=sys.stderr)
         return 1
     try:
-        serve(session, args.twin_id, args.name, lambda spec: registry.build(spec, session=session))
+        serve(session, args.twin_id, args.name, lambda spec: registry.build(spec, session=session), run)
     finally:
         session.close()
     return 0

@@ -15,7 +15,7 @@ It makes, in DIR (every secret file mode 0600):
     client.json5                the same for an external client
 
 and the deployment runs as `twin run ... --zenoh-config DIR/twin.json5` (its host processes get the same
-file), `twin policy serve ... --zenoh-config DIR/twin.json5`, and a client opens its session with
+file; the master listens on the endpoint given here), and a client opens its session with
 DIR/client.json5. Zenoh documents every field (its TLS, user-password and access-control pages).
 """
 
@@ -115,13 +115,20 @@ def make_keys(folder: Path, hosts: list[str], endpoint: str, days: int = 365) ->
     folder = Path(folder)
     if not endpoint.startswith("tls/"):
         raise TwinError(f"the endpoint must be a tls/ endpoint (e.g. tls/localhost:7447), got {endpoint}")
+    if folder.exists() and not folder.is_dir():
+        raise TwinError(f"{folder} is a file; twin keys writes into a folder")
     if folder.exists() and any(folder.iterdir()):
         raise TwinError(f"{folder} is not empty; twin keys writes a new set into an empty folder")
+    if not 1 <= days <= 36_500:
+        raise TwinError(f"--days must be within 1-36500, got {days}")
+    for host in hosts:
+        if not host.isascii() or not host or any(c.isspace() for c in host):
+            raise TwinError(f"--host must be a DNS name or an IP address, got '{host}'")
     folder.mkdir(parents=True, exist_ok=True)
     folder.chmod(0o700)
     ca_key = ec.generate_private_key(ec.SECP256R1())
     ca = _certificate("twin deployment CA", ca_key, None, None, None, True, days)
-    _write(folder / "ca.pem", _pem(ca), public=True)
+    _write_public(folder / "ca.pem", _pem(ca))
     write_private(folder / "ca-key.pem", _key_pem(ca_key))
     issue(folder, "twin", TWIN_NAME, hosts, days)
     issue(folder, "client", CLIENT_NAME, hosts, days)
@@ -144,12 +151,10 @@ def issue(folder: Path, name: str, common_name: str, hosts: list[str], days: int
     ca = x509.load_pem_x509_certificate((folder / "ca.pem").read_bytes())
     ca_key = serialization.load_pem_private_key((folder / "ca-key.pem").read_bytes(), password=None)
     key = ec.generate_private_key(ec.SECP256R1())
-    _write(folder / f"{name}.pem", _pem(_certificate(common_name, key, ca.subject, ca_key, hosts, False, days)),
-           public=True)
+    _write_public(folder / f"{name}.pem", _pem(_certificate(common_name, key, ca.subject, ca_key, hosts, False, days)))
     return write_private(folder / f"{name}-key.pem", _key_pem(key))
 
 
-def _write(path: Path, text: str, public: bool) -> None:
+def _write_public(path: Path, text: str) -> None:
     write_private(path, text)
-    if public:
-        path.chmod(0o644)  # a certificate is public; keys, credentials and configurations are not
+    path.chmod(0o644)  # a certificate is public; keys, credentials and configurations are not

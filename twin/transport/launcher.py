@@ -13,18 +13,18 @@ from twin.transport.session import Credentials
 
 
 class HostProcess:
-    """A `python -m twin.transport.host` child serving one participant. config_file: the user's Zenoh
-    configuration; otherwise the run's credentials, handed over on the child's standard input."""
+    """A `python -m twin.transport.host` child serving one participant of run `run`. config_file: the user's
+    Zenoh configuration; otherwise the run's credentials, handed over (with the run) on its standard input."""
 
     def __init__(self, name: str, twin_id: str, connect: str, config_file: str | None = None,
-                 credentials: Credentials | None = None) -> None:
+                 credentials: Credentials | None = None, run: str | None = None) -> None:
         self.name = name
         self._stderr = tempfile.TemporaryFile()
         command = [sys.executable, "-m", "twin.transport.host", "--twin-id", twin_id, "--name", name,
                    "--connect", connect, *(["--zenoh-config", config_file] if config_file else [])]
         self.process = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
                                         stderr=self._stderr, preexec_fn=die_with_parent)
-        secret = json.dumps(credentials.to_json() if credentials else None)
+        secret = json.dumps({"credentials": credentials.to_json() if credentials else None, "run": run})
         try:
             self.process.stdin.write(secret.encode() + b"\n")
             self.process.stdin.close()

@@ -150,7 +150,11 @@ class RemoteParticipant(Participant):
                 return message
             raw = reply.err.payload.to_bytes()
             try:
-                text = protocol.decode(raw, "error").get("message", "")
+                error = protocol.decode(raw, "error")
+                if "run" in error and error["run"] != self.run_id:
+                    self.foreign_messages += 1
+                    continue
+                text = error.get("message", "")
             except protocol.ProtocolError:
                 text = raw.decode("utf-8", "replace")
                 if text == "Timeout":  # Zenoh's own error reply when the query's timeout expires
@@ -206,6 +210,7 @@ class RemoteParticipant(Participant):
             reply = self._call("terminate", protocol.encode("terminate", run=self.run_id), self.init_timeout)
             report = dict(reply.get("report", {})) if reply else {}
             self.stale_queries = int(report.pop("stale_queries", 0))
+            self.foreign_messages += int(report.pop("foreign_queries", 0))
             return report
         finally:
             self._step.undeclare()
@@ -235,12 +240,15 @@ def _newest(requests: queue.Queue, query: zenoh.Query) -> tuple[zenoh.Query, int
     return query, dropped
 
 
-def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[ParticipantSpec], Participant]) -> None:
+def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[ParticipantSpec], Participant],
+          run: str | None = None) -> None:
     """Answers the master's queries for participant `name` until it terminates or the master leaves.
 
-    Queries are handled on this thread one at a time, in arrival order, except that of the step queries
-    waiting only the newest is answered (the master has given up on the others). A query of another run than
-    the one initialised is refused.
+    Queries are handled on this thread one at a time, in arrival order, except that for a participant that
+    may skip steps (Participant.skips_stale_steps: a policy, not an FMU, whose time must advance step by
+    step) only the newest of the step queries waiting is answered: the master has given up on the others.
+    run: the only run whose queries it takes (its host process is told on standard input); None: the run of
+    the first init. Queries of any other run are dropped unanswered and counted, never acted on.
     """
     requests: queue.Queue[zenoh.Query] = queue.Queue()
     master_left = threading.Event()
@@ -253,8 +261,7 @@ def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[Part
     master = session.liveliness().declare_subscriber(protocol.master_alive_key(twin_id), on_master, history=True)
     token = session.liveliness().declare_token(protocol.participant_key(twin_id, name, "alive"))
     participant: Participant | None = None
-    run: str | None = None
-    stale = 0
+    stale = foreign = 0
     try:
         while True:
             try:
@@ -264,20 +271,23 @@ def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[Part
                     log.warning("the master left; %s stops", name)
                     return
                 continue
-            if str(query.key_expr).endswith("/step"):
+            if str(query.key_expr).endswith("/step") and getattr(participant, "skips_stale_steps", False):
                 query, dropped = _newest(requests, query)
                 stale += dropped
             with query:
                 operation = str(query.key_expr).rsplit("/", 1)[-1]
                 try:
                     message = protocol.decode(query.payload.to_bytes() if query.payload else None, operation)
-                    if operation != "init" and message.get("run") != run:
-                        raise TwinError(f"a {operation} query of run {message.get('run')!r}; this participant "
-                                        f"serves run {run!r}")
+                    claimed = message.get("run")
+                    if (run is not None or operation != "init") and claimed != run:
+                        foreign += 1  # another run's: not ours to answer, not even with an error
+                        if foreign in (1, 100):
+                            log.warning("%s dropped a %s query of another run (%d so far)", name, operation, foreign)
+                        continue
                     if operation == "init":
                         if participant is not None:
                             participant.terminate()
-                        run = str(message.get("run"))
+                        run = claimed
                         participant = build(ParticipantSpec.from_json(message["spec"]))
                         outputs = participant.initialize(Clock(int(message["step_ns"])))
                         reply = protocol.encode("outputs", run=run, tick=0, outputs=outputs)
@@ -289,16 +299,15 @@ def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[Part
                     elif operation == "terminate":
                         report = participant.terminate() if participant else {}
                         participant = None
-                        query.reply(query.key_expr, protocol.encode("report", run=run,
-                                                                    report={**report, "stale_queries": stale}),
-                                    encoding=protocol.ENCODING)
+                        query.reply(query.key_expr, protocol.encode("report", run=run, report={
+                            **report, "stale_queries": stale, "foreign_queries": foreign}), encoding=protocol.ENCODING)
                         return
                     else:
                         raise protocol.ProtocolError(f"unknown operation '{operation}'")
                     query.reply(query.key_expr, reply, encoding=protocol.ENCODING)
                 except Exception as error:  # the master must hear about every failure, not a timeout
                     text = str(error) if isinstance(error, TwinError) else f"{type(error).__name__}: {error}"
-                    query.reply_err(protocol.encode("error", message=text), encoding=protocol.ENCODING)
+                    query.reply_err(protocol.encode("error", run=run, message=text), encoding=protocol.ENCODING)
     finally:
         if participant is not None:
             participant.terminate()

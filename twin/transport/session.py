@@ -83,9 +83,9 @@ def write_private(path: Path, text: str) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     descriptor = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
+    os.fchmod(descriptor, 0o600)  # an existing file too, before the secret goes in
     with os.fdopen(descriptor, "w") as file:
         file.write(text)
-    os.chmod(path, 0o600)
     return path
 
 
@@ -146,7 +146,9 @@ def open_session(listen: list[str] = (), connect: list[str] = (), credentials: C
             auth = {**credentials.to_json(), **({"dictionary_file": str(gate.dictionary)} if gate else {})}
             config.insert_json5("transport/auth/usrpwd", json.dumps(auth))
     try:
-        if listen or connect:  # a session that only connects never listens, whatever a shared file says
+        # A session that only connects never listens, whatever a shared file says; without a file, nothing
+        # listens that was not asked for (Zenoh's default would be every address).
+        if listen or connect or config_file is None:
             config.insert_json5("listen/endpoints", json.dumps(list(listen)))
         if connect:
             config.insert_json5("connect/endpoints", json.dumps(list(connect)))
