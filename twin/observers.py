@@ -38,7 +38,9 @@ class TrajectoryHash(Observer):
         self._add(tick, master)
 
     def _add(self, tick: int, master: Master) -> None:
-        outputs = {self.names.get(name, name): values for name, values in master.outputs.items()}
+        outputs = master.outputs
+        if self.names:  # renamed only where a name is mapped; most observers hash the outputs as they are
+            outputs = {self.names.get(name, name): values for name, values in outputs.items()}
         self._digest.update(json.dumps([tick, outputs], sort_keys=True, separators=(",", ":")).encode())
 
     @property

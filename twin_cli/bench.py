@@ -11,7 +11,6 @@ import time
 
 from twin import scenarios
 from twin.scenarios.run import RunOptions, run_scenario
-from twin.transport.session import free_port
 
 BASELINE = "co-simulation in-process"
 DISTRIBUTED = "co-simulation, FMU and policy processes"
@@ -37,7 +36,7 @@ def bench(scenario: str, steps: int, seed: int = 0) -> dict[str, float]:
     rates = {}
     for label, fmu_process, policy_process in ((BASELINE, False, False), (DISTRIBUTED, True, True)):
         summary = run_scenario(RunOptions(scenario=scenario, steps=steps, seed=seed, fmu_process=fmu_process,
-                                          policy_process=policy_process, zenoh_port=free_port()), quiet=True)
+                                          policy_process=policy_process), quiet=True)
         rates[label] = summary["steps_per_second"]
     env_rate, decisions = _env_rate(scenario, steps, seed)
     rates[f"{scenarios.get(scenario).env_id} (random actions, {decisions} decisions)"] = env_rate
