@@ -74,8 +74,8 @@ def test_safe_torque_off_applies_zero_torque(sides):
     # 32.0 N.m: representable in the signal's 16 bits, outside its [-30, 30] range
     (can.Message(arbitration_id=0x101, data=(32000).to_bytes(2, "little", signed=True) + bytes([0, 1]),
                  is_extended_id=False), "out of range"),
-    (can.Message(arbitration_id=0x101, data=(1000).to_bytes(2, "little", signed=True) + bytes([9, 1]),
-                 is_extended_id=False), "stale"),
+    (can.Message(arbitration_id=0x101, data=(1000).to_bytes(2, "little", signed=True) + bytes([200, 1]),
+                 is_extended_id=False), "stale"),  # counter 200 at tick 0: 56 ticks old
     (can.Message(arbitration_id=0x101, is_error_frame=True), "error frame"),
 ])
 def test_invalid_frames_are_counted_and_never_applied(sides, frame, reason):
@@ -94,6 +94,33 @@ def test_other_nodes_traffic_is_ignored_not_rejected(sides):
     controller.node.collect(0, 4, 1.0)
     drivers.node.collect(0, 4, 1.0)  # ...and the drivers see only the commands, never their own frames
     assert controller.node.frames_rejected == drivers.node.frames_rejected == 0
+
+
+def test_a_frame_that_comes_before_its_tick_is_held_for_it(sides):
+    controller, drivers, _ = sides
+    controller.send_commands(3, [1.0] * 4)
+    assert list(drivers.receive_commands(2, 0.0, 4, False, 0.01)) == [0.0] * 4  # tick 2's are missing...
+    assert list(drivers.receive_commands(3, 0.0, 4, False, 0.0)) == [1.0] * 4  # ...tick 3's were kept for it
+    assert drivers.node.frames_rejected == 0 and drivers.node.frames_accepted == 4
+
+
+def test_held_frames_whose_tick_passed_are_rejected_as_stale(sides):
+    controller, drivers, _ = sides
+    controller.send_commands(3, [1.0] * 4)
+    drivers.receive_commands(2, 0.0, 4, False, 0.01)
+    assert list(drivers.receive_commands(4, 0.0, 4, False, 0.0)) == [0.0] * 4  # tick 3 never collected
+    assert drivers.node.rejected == {"stale": 4}
+
+
+def test_a_node_that_fell_behind_catches_up_at_once(sides):
+    """The livelock a stalled policy host met: waiting for a tick whose frames were lost, it received (and
+    threw away) the next ticks' frames, so it missed those too, and so on, for ever."""
+    controller, drivers, _ = sides
+    drivers.send_state(11, 0.0, [0.5] * 4, [0.0] * 4)
+    drivers.send_state(12, 0.0, [0.6] * 4, [0.0] * 4)  # tick 10's were lost; 11's and 12's came during the wait
+    controller.read_state(10, expected=4, timeout=0.01)
+    q, _ = controller.read_state(12, expected=4, timeout=0.0)  # the master moved on to 12 meanwhile
+    assert list(q) == pytest.approx([0.6] * 4, abs=1e-4) and controller.missing_state_frames == 4
 
 
 def test_missing_state_frames_are_counted(sides):

@@ -78,9 +78,14 @@ def test_a_killed_host_is_reported_and_stops_the_run_unless_told_to_continue(tmp
 
 
 @pytest.mark.parametrize("name", ["user", "policy"])
-@pytest.mark.parametrize("seconds", [5])
+@pytest.mark.parametrize("seconds", [5, pytest.param(30, marks=pytest.mark.slow)])
 def test_a_stalled_host_catches_up_within_a_few_ticks(tmp_path, user_fmu, name, seconds):
-    twin, summary = start(tmp_path, PLACED[name], "--steps", "2500", "--step-timeout", "1")
+    """5 s: shorter than Zenoh's 10 s lease, the host's session lives on and queries queue up for it. 30 s: the
+    master's router closes the session, and the host comes back on a new one. The 30 s run is paced to the
+    wall clock (50 ticks/s), else it would end on safe outputs before the host is back."""
+    paced = seconds > 10
+    twin, summary = start(tmp_path, PLACED[name], "--steps", "3000" if paced else "2500", "--step-timeout", "1",
+                          *(["--realtime"] if paced else []))
     try:
         host = wait_for_hosts(twin, [name])[name]
         time.sleep(2.0)
@@ -94,8 +99,14 @@ def test_a_stalled_host_catches_up_within_a_few_ticks(tmp_path, user_fmu, name, 
         twin.kill()
     assert twin.returncode == 0, err
     result = json.loads(summary.read_text())
-    assert result["status"] == "completed" and result["steps"] == 2500 and not result["participants_lost"]
-    # While it was stopped each tick waited a step timeout (1 s) and missed; after SIGCONT only a few more.
+    assert result["status"] == "completed" and result["steps"] == (3000 if paced else 2500)
+    assert not result["participants_lost"]
     misses = result["participant_misses"][name]
-    assert 1 <= misses <= seconds / 1.0 + 10, misses
-    assert after < 60, after
+    if paced:  # every tick of the stall missed (50 a second), and after SIGCONT only a few more
+        assert 50 * (seconds - 1) <= misses <= 50 * (seconds + 0.5) + 10, misses
+        assert after < 60, after
+    else:  # while it was stopped each tick waited a step timeout (1 s) and missed; after SIGCONT only a few more
+        assert 1 <= misses <= seconds / 1.0 + 10, misses
+        assert after < 60, after
+    if name == "user" and paced:  # the FMU was stepped through the ticks it never heard of, on its last inputs
+        assert result["counters"]["user"]["caught_up_steps"] >= 50 * (seconds - 12), result["counters"]

@@ -24,7 +24,16 @@ class CanNode:
         are other nodes' traffic and are ignored; frames that fail a check
         (unknown id, wrong length, out-of-range value, stale counter) are
         counted by reason, logged and never applied.
+
+    Frames carry the control tick's counter (modulo 256). A frame up to
+    EARLY_TICKS ahead of the tick being collected is held for its own tick,
+    not rejected: a node that fell behind (a stalled process, a late reply)
+    would otherwise throw away the very frames it waits for next, wait its
+    whole timeout on every tick, and never catch up.
     """
+
+    COUNTER_MODULUS = 256
+    EARLY_TICKS = 16
 
     def __init__(self, bus: can.BusABC, db: cantools.database.can.Database, consumes: set[str]) -> None:
         self.bus, self.db, self.consumes = bus, db, set(consumes)
@@ -33,6 +42,7 @@ class CanNode:
         self.frames_accepted = 0
         self.rejected: collections.Counter[str] = collections.Counter()
         self._messages = {m.name: m for m in db.messages}
+        self._early: dict[int, dict[str, dict]] = {}  # frames that came before their tick, by counter
 
     @property
     def frames_rejected(self) -> int:
@@ -53,7 +63,11 @@ class CanNode:
         Waits up to `timeout` seconds until `expected` distinct messages with
         that counter have arrived, then takes whatever else is already queued.
         """
-        received: dict[str, dict] = {}
+        received = self._early.pop(counter, {})
+        self.frames_accepted += len(received)
+        for held in [c for c in self._early if not self._ahead(c, counter)]:
+            for message in self._early.pop(held):
+                self._count(Rejected("stale", f"{message} held for tick {held}, now {counter}"))
         deadline = time.perf_counter() + timeout
         while len(received) < expected:
             remaining = deadline - time.perf_counter()
@@ -76,16 +90,26 @@ class CanNode:
             decoded = decode(self.db, frame.arbitration_id, bytes(frame.data), frame.is_extended_id)
             if decoded.message not in self.consumes:
                 return
-            if "Counter" in decoded.signals and decoded.signals["Counter"] != counter:
-                raise Rejected("stale", f"{decoded.message} for tick {decoded.signals['Counter']}, now {counter}")
+            sent_for = decoded.signals.get("Counter", counter)
+            if sent_for != counter:
+                if not self._ahead(sent_for, counter):
+                    raise Rejected("stale", f"{decoded.message} for tick {sent_for}, now {counter}")
+                self._early.setdefault(sent_for, {})[decoded.message] = decoded.signals
+                return
         except Rejected as rejection:
-            self.rejected[rejection.reason] += 1
-            count = self.rejected[rejection.reason]
-            if count <= 3 or count % 1000 == 0:
-                log.warning("CAN frame rejected (%s, %d so far): %s", rejection.reason, count, rejection)
+            self._count(rejection)
             return
         self.frames_accepted += 1
         received[decoded.message] = decoded.signals
+
+    def _ahead(self, sent_for: int, counter: int) -> bool:
+        return 0 < (sent_for - counter) % self.COUNTER_MODULUS <= self.EARLY_TICKS
+
+    def _count(self, rejection: Rejected) -> None:
+        self.rejected[rejection.reason] += 1
+        count = self.rejected[rejection.reason]
+        if count <= 3 or count % 1000 == 0:
+            log.warning("CAN frame rejected (%s, %d so far): %s", rejection.reason, count, rejection)
 
     def report(self) -> dict:
         return {"frames_sent": self.frames_sent, "bits_sent": self.bits_sent, "frames_accepted": self.frames_accepted,

@@ -109,6 +109,8 @@ class FmuParticipant(Participant):
         self._instance = f"{name}#{next(_instance_numbers)}"
         self._messages: list[str] = _messages.setdefault(self._instance.encode(), [])
         self._clock: Clock | None = None
+        self._next_tick = 0  # the tick the FMU's time is at
+        self.caught_up_steps = 0  # missed ticks it was stepped through after a gap (see step)
 
     @classmethod
     def from_spec(cls, spec: ParticipantSpec, session=None) -> "FmuParticipant":
@@ -141,6 +143,8 @@ class FmuParticipant(Participant):
 
     def initialize(self, clock: Clock) -> Values:
         self._clock = clock
+        self._next_tick = 0
+        self.caught_up_steps = 0
         self._unzipped = tempfile.mkdtemp(prefix="twin-fmu-")
         fmpy.extract(str(self.path), self._unzipped)
         co = self.description.coSimulation
@@ -157,9 +161,19 @@ class FmuParticipant(Participant):
         return self._get_outputs()
 
     def step(self, tick: int, inputs: Values) -> Values:
-        self._set(inputs, "input")
+        """One doStep from tick's time. A step that comes after a gap (this process stalled or was cut off,
+        and the master went on without it) first steps the FMU through the missed ticks on the inputs it
+        had: an FMU's time advances only from where it is, and the master applied its safe outputs then."""
         clock = self._clock
+        if tick < self._next_tick:
+            raise ParticipantError(f"FMU '{self.name}' was asked for step {tick} after step {self._next_tick - 1}")
+        for missed in range(self._next_tick, tick):
+            self._checked("fmi2DoStep", lambda m=missed: self._slave.doStep(clock.time(m), clock.step),
+                          clock.time(missed))
+            self.caught_up_steps += 1
+        self._set(inputs, "input")
         self._checked("fmi2DoStep", lambda: self._slave.doStep(clock.time(tick), clock.step), clock.time(tick))
+        self._next_tick = tick + 1
         return self._get_outputs()
 
     def terminate(self) -> dict[str, Any]:
@@ -174,7 +188,7 @@ class FmuParticipant(Participant):
             shutil.rmtree(self._unzipped, ignore_errors=True)
             self._unzipped = None
         _messages.pop(self._instance.encode(), None)
-        return {}
+        return {"caught_up_steps": self.caught_up_steps}
 
     # ------------------------------------------------------------- values
 

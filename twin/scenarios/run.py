@@ -250,7 +250,7 @@ def _summary(master: Master, metrics, reports: dict, hasher: TrajectoryHash, wal
 
 
 COUNTERS = ("watchdog_trips", "clamped_commands", "missing_command_frames", "missing_state_frames",
-            "non_finite_commands", "clamped_setpoints")
+            "non_finite_commands", "clamped_setpoints", "caught_up_steps")
 
 
 def _counters(reports: dict, deployment: Deployment) -> dict[str, dict[str, int]]:
