@@ -13,15 +13,15 @@ from twin.robots.arm import CAN_JOINTS, TORQUE_LIMITS
 _channels = itertools.count()
 
 
-@pytest.fixture
-def sides():
-    channel = f"test-node-{next(_channels)}"
+@pytest.fixture(params=["local", "virtual"])
+def sides(request):
+    channel, interface = f"test-node-{next(_channels)}", request.param
     db = database.load()
-    controller = ControllerSide(CanNode(can.Bus(interface="virtual", channel=channel), db,
+    controller = ControllerSide(CanNode(can.Bus(interface=interface, channel=channel), db,
                                         {f"JointState_{j}" for j in CAN_JOINTS}), CAN_JOINTS)
-    drivers = DriverSide(CanNode(can.Bus(interface="virtual", channel=channel), db,
+    drivers = DriverSide(CanNode(can.Bus(interface=interface, channel=channel), db,
                                  {f"TorqueCommand_{j}" for j in CAN_JOINTS}), CAN_JOINTS, TORQUE_LIMITS, watchdog_s=0.1)
-    injector = can.Bus(interface="virtual", channel=channel)
+    injector = can.Bus(interface=interface, channel=channel)
     yield controller, drivers, injector
     for bus in (controller.node.bus, drivers.node.bus, injector):
         bus.shutdown()

@@ -50,9 +50,9 @@ def test_user_python_can_configuration_is_taken_only_when_asked_for(monkeypatch,
     monkeypatch.setenv("CAN_CHANNEL", "vcan0")
     monkeypatch.setenv("CAN_BITRATE", "250000")
     monkeypatch.setenv("HOME", str(tmp_path))
-    # A ~/.canrc that would make a virtual bus echo every frame back to its sender.
+    # A ~/.canrc that would make a bus echo every frame back to its sender.
     (tmp_path / ".canrc").write_text("[default]\ninterface = virtual\nreceive_own_messages = True\n")
-    own = {"interface": "virtual", "channel": "twin/7/can/arm", "ignore_config": True}
+    own = {"interface": "local", "channel": "twin/7/can/arm", "ignore_config": True}
     assert bus_spec("7", "arm", across_processes=False) == own
     assert bus_spec("7", "arm", across_processes=True)["interface"] == "zenoh"
     bus = open_bus(own)
@@ -69,6 +69,6 @@ def test_unknown_user_interface_is_a_clear_error(monkeypatch):
     from twin.errors import TwinError
 
     monkeypatch.setenv("CAN_INTERFACE", "nonsense")
-    assert bus_spec("7", "arm", across_processes=False)["interface"] == "virtual"  # not asked for: ignored
+    assert bus_spec("7", "arm", across_processes=False)["interface"] == "local"  # not asked for: ignored
     with pytest.raises(TwinError, match="python-can configuration"):
         bus_spec("7", "arm", across_processes=False, user_config=True)

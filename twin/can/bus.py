@@ -1,7 +1,7 @@
 """Which CAN bus a node opens.
 
-Default: python-can's `virtual` interface, which joins buses inside one
-process. When a node lives in another process, the frames travel over Zenoh
+Default: the `local` interface (twin.can.local_bus), which joins buses inside
+one process without copying frames. When a node lives in another process, the frames travel over Zenoh
 (interface "zenoh", see zenoh_bus.py). Only when the user asks for it
 (`twin run --can-user-config`) does python-can's own configuration choose the
 bus: the `[twin]` section (or `[default]`) of ~/.canrc or can.ini, or the
@@ -36,7 +36,7 @@ def bus_spec(twin_id: str, bus: str, across_processes: bool, user_config: bool =
     config = python_can_config() if user_config else None
     if config is not None:
         return {key: value for key, value in config.items() if value is not None}
-    return {"interface": "zenoh" if across_processes else "virtual", "channel": f"twin/{twin_id}/can/{bus}",
+    return {"interface": "zenoh" if across_processes else "local", "channel": f"twin/{twin_id}/can/{bus}",
             "ignore_config": True}
 
 

@@ -9,6 +9,7 @@ from pathlib import Path
 import cantools
 
 import robots
+from twin.can.codec import codec
 from twin.errors import TwinError
 
 ARM_DBC = robots.path("arm.dbc")
@@ -51,11 +52,15 @@ def decode(db: cantools.database.can.Database, arbitration_id: int, data: bytes,
         raise Rejected("unknown id", f"0x{arbitration_id:X} with the wrong id format")
     if len(data) != message.length:
         raise Rejected("wrong length", f"{message.name} has {len(data)} bytes, expected {message.length}")
-    signals = message.decode(bytes(data), decode_choices=False, scaling=True)
-    for signal in message.signals:
-        value = signals[signal.name]
-        if ((signal.minimum is not None and value < signal.minimum)
-                or (signal.maximum is not None and value > signal.maximum)):
-            raise Rejected("out of range", f"{message.name}.{signal.name} = {value:g} outside "
-                                           f"[{signal.minimum:g}, {signal.maximum:g}]")
+    fast = codec(message)
+    signals = fast.decode(data) if fast else message.decode(bytes(data), decode_choices=False, scaling=True)
+    for name, minimum, maximum in _ranges(message):
+        value = signals[name]
+        if (minimum is not None and value < minimum) or (maximum is not None and value > maximum):
+            raise Rejected("out of range", f"{message.name}.{name} = {value:g} outside [{minimum:g}, {maximum:g}]")
     return Decoded(message.name, signals)
+
+
+@lru_cache(maxsize=None)
+def _ranges(message: cantools.database.can.Message) -> tuple[tuple[str, float | None, float | None], ...]:
+    return tuple((s.name, s.minimum, s.maximum) for s in message.signals if (s.minimum, s.maximum) != (None, None))

@@ -9,6 +9,7 @@ import time
 import can
 import cantools
 
+from twin.can.codec import codec
 from twin.can.database import Rejected, decode
 from twin.can.timing import frame_bits
 
@@ -52,7 +53,8 @@ class CanNode:
         """Encodes and sends one frame. With checked=True cantools refuses values outside the DBC
         ranges; callers that have already clamped to those ranges may skip the check."""
         spec = self._messages[message]
-        data = spec.encode(signals, scaling=True, strict=checked)
+        fast = None if checked else codec(spec)
+        data = fast.encode(signals) if fast else spec.encode(signals, scaling=True, strict=checked)
         self.bus.send(can.Message(arbitration_id=spec.frame_id, data=data, is_extended_id=spec.is_extended_frame))
         self.frames_sent += 1
         self.bits_sent += frame_bits(spec.frame_id, data, spec.is_extended_frame)

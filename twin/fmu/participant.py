@@ -8,6 +8,7 @@ error status becomes a ParticipantError carrying the FMU's own log message.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import shutil
 import tempfile
@@ -21,10 +22,14 @@ from fmpy.fmi1 import FMICallException, printLogMessage
 from fmpy.fmi2 import (
     FMU2Slave,
     calloc,
+    fmi2Boolean,
     fmi2CallbackAllocateMemoryTYPE,
     fmi2CallbackFreeMemoryTYPE,
     fmi2CallbackFunctions,
     fmi2CallbackLoggerTYPE,
+    fmi2Integer,
+    fmi2Real,
+    fmi2ValueReference,
     free,
 )
 
@@ -110,6 +115,8 @@ class FmuParticipant(Participant):
         self._messages: list[str] = _messages.setdefault(self._instance.encode(), [])
         self._clock: Clock | None = None
         self._next_tick = 0  # the tick the FMU's time is at
+        self._setters: dict[str, tuple[str, int, Any]] = {}
+        self._getters: list = []
         self.caught_up_steps = 0  # missed ticks it was stepped through after a gap (see step)
 
     @classmethod
@@ -154,6 +161,10 @@ class FmuParticipant(Participant):
         except Exception as error:
             raise TwinError(f"{self.path.name}: cannot load the FMU binary for {fmpy.platform}: {error}") from None
         self._checked("fmi2Instantiate", lambda: self._slave.instantiate(callbacks=_CALLBACKS))
+        types = {"Real": fmi2Real, "Integer": fmi2Integer, "Boolean": fmi2Boolean}
+        self._getters = [(kind, names, getattr(self._slave, f"fmi2Get{kind}"),
+                          (fmi2ValueReference * len(vrs))(*vrs), types[kind] * len(vrs))
+                         for kind, (names, vrs) in self._outputs_by_type.items()]
         self._checked("fmi2SetupExperiment", lambda: self._slave.setupExperiment(startTime=0.0))
         self._set(self.start, "start value")
         self._checked("fmi2EnterInitializationMode", self._slave.enterInitializationMode)
@@ -195,26 +206,35 @@ class FmuParticipant(Participant):
     def _set(self, values: Values, role: str) -> None:
         by_type: dict[str, tuple[list[int], list]] = {}
         for name, value in values.items():
-            v = self._variable(name, role)
-            kind = "Integer" if v.type == "Enumeration" else v.type
+            kind, vr, cast = self._setters.get(name) or self._setter(name, role)
             try:
-                cast = _CASTS[kind](value)
+                cast_value = cast(value)
             except (TypeError, ValueError):
                 raise TwinError(f"{self.path.name}: {role} '{name}' must be {kind}, got {value!r}") from None
             vrs, vals = by_type.setdefault(kind, ([], []))
-            vrs.append(v.valueReference)
-            vals.append(cast)
+            vrs.append(vr)
+            vals.append(cast_value)
         setters = {"Real": self._slave.setReal, "Integer": self._slave.setInteger, "Boolean": self._slave.setBoolean}
         for kind, (vrs, vals) in by_type.items():
             self._checked(f"fmi2Set{kind}", lambda kind=kind, vrs=vrs, vals=vals: setters[kind](vrs, vals))
 
+    def _setter(self, name: str, role: str) -> tuple[str, int, Any]:
+        """(type, value reference, cast) of a variable that is set, looked up once."""
+        v = self._variable(name, role)
+        kind = "Integer" if v.type == "Enumeration" else v.type
+        if kind not in _CASTS:
+            raise TwinError(f"{self.path.name}: variable '{name}' has type {v.type}, which twin does not exchange")
+        self._setters[name] = kind, v.valueReference, _CASTS[kind]
+        return self._setters[name]
+
     def _get_outputs(self) -> Values:
-        getters = {"Real": self._slave.getReal, "Integer": self._slave.getInteger, "Boolean": self._slave.getBoolean}
+        # One fmi2Get call per type into arrays made once (fmpy's own getReal & co. build them per call).
         outputs: Values = {}
-        for kind, (names, vrs) in self._outputs_by_type.items():
-            values = self._checked(f"fmi2Get{kind}", lambda kind=kind, vrs=vrs: getters[kind](vrs))
-            cast = _CASTS[kind]
-            outputs.update(zip(names, (cast(x) for x in values)))
+        component = self._slave.component
+        for kind, names, getter, vrs, array_type in self._getters:
+            values = array_type()
+            self._checked(f"fmi2Get{kind}", functools.partial(getter, component, vrs, len(names), values))
+            outputs.update(zip(names, map(bool, values) if kind == "Boolean" else values))
         return outputs
 
     # ------------------------------------------------------------- errors

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import functools
 import os
 
 
@@ -33,6 +34,17 @@ with _quiet_stdout():
     from pybullet_utils.bullet_client import BulletClient
 
 
+class _Client(BulletClient):
+    """BulletClient that binds each PyBullet function to its physics server once: BulletClient builds a new
+    functools.partial on every call, which cost more than a small arm's physics step."""
+
+    def __getattr__(self, name):
+        attribute = super().__getattr__(name)
+        if name != "disconnect" and isinstance(attribute, functools.partial):
+            self.__dict__[name] = attribute
+        return attribute
+
+
 class Physics:
     """One PyBullet world.
 
@@ -43,7 +55,7 @@ class Physics:
     def __init__(self, timestep: float, gravity: tuple[float, float, float] = (0.0, 0.0, -9.81)) -> None:
         self.timestep = timestep
         with _quiet_stdout():
-            self.client = BulletClient(connection_mode=pybullet.DIRECT)
+            self.client = _Client(connection_mode=pybullet.DIRECT)
         # Deterministic broad phase: the same calls give the same contacts, run after run.
         self.client.setPhysicsEngineParameter(fixedTimeStep=timestep, numSubSteps=0, deterministicOverlappingPairs=1)
         self.client.setGravity(*gravity)
