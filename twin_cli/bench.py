@@ -10,6 +10,7 @@ from __future__ import annotations
 import time
 
 from twin import scenarios
+from twin.errors import TwinError
 from twin.scenarios.run import RunOptions, run_scenario
 
 BASELINE = "co-simulation in-process"
@@ -32,7 +33,14 @@ def _env_rate(scenario: str, steps: int, seed: int) -> tuple[float, int]:
         env.close()
 
 
-def bench(scenario: str, steps: int, seed: int = 0) -> dict[str, float]:
+def bench(scenario: str, steps: int, seed: int = 0, train: list[str] | tuple = ()) -> dict[str, float]:
+    """The rows: the co-simulation in-process (the baseline) and distributed, the env on random actions,
+    and for each algorithm in `train` its env steps/s while it learns, with one env and with `twin
+    train`'s default number."""
+    learnable = scenarios.get(scenario).task.algorithms
+    for algo in train:
+        if algo not in learnable:
+            raise TwinError(f"--train {algo}: the {scenario} scenario learns with {' or '.join(learnable)}")
     rates = {}
     for label, fmu_process, policy_process in ((BASELINE, False, False), (DISTRIBUTED, True, True)):
         summary = run_scenario(RunOptions(scenario=scenario, steps=steps, seed=seed, fmu_process=fmu_process,
@@ -40,6 +48,13 @@ def bench(scenario: str, steps: int, seed: int = 0) -> dict[str, float]:
         rates[label] = summary["steps_per_second"]
     env_rate, decisions = _env_rate(scenario, steps, seed)
     rates[f"{scenarios.get(scenario).env_id} (random actions, {decisions} decisions)"] = env_rate
+    if train:
+        from policies.agents.train import default_envs, training_rate
+
+        for algo in train:
+            for envs in sorted({1, default_envs()}):
+                rates[f"{algo.upper()} learning, {envs} env{'s' if envs > 1 else ''}"] = training_rate(
+                    scenario, algo, steps, envs, seed)
     width = max(map(len, rates))
     print(f"twin bench {scenario}: {steps} control steps each; ratio to the {BASELINE}")
     for label, rate in rates.items():

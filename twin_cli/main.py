@@ -58,6 +58,10 @@ def _non_negative_int(text: str) -> int:
     return _whole(text, 0)
 
 
+def _gradient_steps(text: str) -> int:
+    return -1 if text.strip() == "-1" else _whole(text, 1)
+
+
 def _positive_float(text: str) -> float:
     try:
         value = float(text)
@@ -209,7 +213,7 @@ def _cmd_belief_fit(args) -> int:
 
 
 def _cmd_train(args) -> int:
-    from policies.agents.train import TrainOptions, resume, train
+    from policies.agents.train import TrainOptions, default_envs, resume, train
 
     if args.resume:
         folder = resume(Path(args.resume), args.steps)
@@ -218,7 +222,9 @@ def _cmd_train(args) -> int:
             raise TwinError("name a scenario to train (or --resume DIR)")
         folder = train(TrainOptions(
             scenario=args.scenario, algo=args.algo, intent=not args.no_intent, steps=args.steps or 100_000,
-            seed=args.seed, out=args.out, envs=args.envs, config=args.config, belief=args.belief,
+            seed=args.seed, out=args.out, envs=args.envs or default_envs(args.env_processes),
+            processes=args.env_processes, train_freq=args.train_freq, gradient_steps=args.gradient_steps,
+            config=args.config, belief=args.belief,
             belief_episodes=args.belief_episodes, safe_kl=args.safe_kl, demo_episodes=args.demo_episodes,
             warm_start=args.warm_start, masking=not args.no_masking, entropy_schedule=not args.constant_entropy,
             consistency_discount=None if args.constant_discount else args.gamma_min,
@@ -285,7 +291,7 @@ def _cmd_report(args) -> int:
 def _cmd_bench(args) -> int:
     from twin_cli.bench import bench
 
-    bench(args.scenario, args.steps, args.seed)
+    bench(args.scenario, args.steps, args.seed, args.train)
     return 0
 
 
@@ -414,7 +420,15 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--steps", type=_positive_int, default=None, help="training steps (default 100000)")
     train.add_argument("--seed", type=_non_negative_int, default=0)
     train.add_argument("--out", default=None, help="folder to write (default runs/SCENARIO-ALGO[-no-intent])")
-    train.add_argument("--envs", type=_positive_int, default=1, help="parallel environments (default 1)")
+    train.add_argument("--envs", type=_positive_int, default=None,
+                       help="environments stepped together (default 8; with --env-processes one per core)")
+    train.add_argument("--env-processes", action="store_true",
+                       help="step the environments in worker processes (SubprocVecEnv), not all in this one")
+    train.add_argument("--train-freq", type=_positive_int, default=None,
+                       help="SAC: env steps per environment between updates (default 1)")
+    train.add_argument("--gradient-steps", type=_gradient_steps, default=None,
+                       help="SAC: gradient steps per update (default -1: one per env step collected, the study's "
+                            "update-to-data ratio of 1)")
     train.add_argument("--resume", default=None, metavar="DIR", help="continue the agent in DIR")
     train.add_argument("--config", default=None, help="scenario configuration file")
     train.add_argument("--belief", default=None, help="use this belief model (twin belief fit) instead of fitting one")
@@ -491,6 +505,9 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("scenario", choices=names)
     bench.add_argument("--steps", type=_positive_int, default=2000, help="steps per measurement (default 2000)")
     bench.add_argument("--seed", type=_non_negative_int, default=0)
+    bench.add_argument("--train", action="append", choices=["ppo", "sac"], default=[],
+                       help="also measure this algorithm learning (repeatable): env steps/s with 1 env and with "
+                            "twin train's default")
     bench.set_defaults(func=_cmd_bench)
     return parser
 

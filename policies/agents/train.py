@@ -10,6 +10,7 @@ demonstrations, and with --warm-start the agent itself is.
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import time
 from dataclasses import asdict, dataclass
@@ -47,6 +48,9 @@ class TrainOptions:
     seed: int = 0
     out: str | None = None
     envs: int = 1
+    processes: bool = False  # the envs in worker processes (SubprocVecEnv), not all in this one
+    train_freq: int | None = None  # SAC: env steps (per env) between updates; None: the task's default
+    gradient_steps: int | None = None  # SAC: gradient steps per update (-1: one per env step collected)
     config: str | None = None
     belief: str | None = None  # a belief model to use instead of fitting one
     belief_episodes: int = 8
@@ -97,8 +101,11 @@ def _env_factory(options: TrainOptions, config, belief: Path | None, rank: int, 
 
 
 def vector_env(options: TrainOptions, config, belief: Path | None, monitor: Path | None, count: int):
+    """`count` environments: in worker processes (SubprocVecEnv) with options.processes, else in this one."""
     factories = [_env_factory(options, config, belief, rank, monitor) for rank in range(count)]
-    return SubprocVecEnv(factories, start_method="spawn") if count > 1 else DummyVecEnv(factories)
+    if count > 1 and options.processes:
+        return SubprocVecEnv(factories, start_method="spawn")
+    return DummyVecEnv(factories)
 
 
 def hyperparameters(options: TrainOptions, task, steps: int) -> dict[str, Any]:
@@ -111,16 +118,32 @@ def hyperparameters(options: TrainOptions, task, steps: int) -> dict[str, Any]:
         params["batch_size"] = min(params["batch_size"], per_env * options.envs)
     else:
         params["learning_starts"] = min(params["learning_starts"], max(steps // 10, 1))
+        for name in ("train_freq", "gradient_steps"):
+            if getattr(options, name) is not None:
+                params[name] = getattr(options, name)
     return params
 
 
-def _check(options: TrainOptions, task) -> Path:
+def default_envs(processes: bool = False) -> int:
+    """`twin train`'s default number of environments. In one process 8: on this 2-core machine PPO reaching
+    learned at 1796 env steps/s with 8, 1617 with 4, 970 with 1 (the learner's forward pass is batched over
+    them); in worker processes one per core (docs/performance.md)."""
+    return (os.cpu_count() or 1) if processes else 8
+
+
+def _check_algorithm(options: TrainOptions, task) -> None:
     if options.algo not in task.algorithms:
         kind = "discrete" if task.mask_size else "continuous"
         raise TwinError(f"--algo {options.algo} does not fit the {options.scenario} scenario's {kind} actions "
                         f"(use {' or '.join(task.algorithms)})")
     if options.safe_kl is not None and options.algo != "ppo":
         raise TwinError("--safe-kl is a PPO mechanism (eq. 8); SAC regulates its policy by its entropy")
+    if options.algo != "sac" and (options.train_freq, options.gradient_steps) != (None, None):
+        raise TwinError("--train-freq and --gradient-steps are SAC settings; PPO updates once per rollout")
+
+
+def _check(options: TrainOptions, task) -> Path:
+    _check_algorithm(options, task)
     out = Path(options.out or f"runs/{options.scenario}-{options.algo}{'' if options.intent else '-no-intent'}")
     if out.exists() and any(out.iterdir()):
         raise TwinError(f"{out} exists and is not empty; pick another --out, or continue it with --resume {out}")
@@ -161,14 +184,7 @@ def train(options: TrainOptions) -> Path:
                      else None, hyperparameters=params)
     env = vector_env(options, config, belief, out / "monitor", options.envs)
     try:
-        kwargs = dict(params, seed=options.seed, device="cpu", tensorboard_log=str(out / "tb"), verbose=0)
-        kwargs["policy_kwargs"] = {**params["policy_kwargs"], "features_extractor_class": IntentFeatures}
-        if options.algo == "ppo":
-            schedule = EntropySchedule(default_target(task.action_space)) if info.entropy_schedule else None
-            model = algorithm("ppo")(env=env, entropy_schedule=schedule, safe_policy=safe,
-                                     consistency_discount=info.consistency_discount, **kwargs)
-        else:
-            model = algorithm("sac")(env=env, **kwargs)
+        model = _model(options, task, env, params, info, safe, out / "tb")
         if options.warm_start:
             warm_start(model, demos.observations, demos.actions, demos.returns, seed=options.seed)
             if options.algo == "sac":  # its critics learn from the demonstrated touches too
@@ -177,6 +193,48 @@ def train(options: TrainOptions) -> Path:
     finally:
         env.close()
     return out
+
+
+def _model(options: TrainOptions, task, env, params: dict[str, Any], info: AgentInfo, safe=None,
+           tensorboard: Path | None = None):
+    """The learner, as the run's options and hyperparameters say."""
+    kwargs = dict(params, seed=options.seed, device="cpu", tensorboard_log=str(tensorboard) if tensorboard else None,
+                  verbose=0)
+    kwargs["policy_kwargs"] = {**params["policy_kwargs"], "features_extractor_class": IntentFeatures}
+    if options.algo == "ppo":
+        schedule = EntropySchedule(default_target(task.action_space)) if info.entropy_schedule else None
+        return algorithm("ppo")(env=env, entropy_schedule=schedule, safe_policy=safe,
+                                consistency_discount=info.consistency_discount, **kwargs)
+    return algorithm("sac")(env=env, **kwargs)
+
+
+def training_rate(scenario: str, algo: str, steps: int, envs: int, seed: int = 0, processes: bool = False) -> float:
+    """Env steps per second of `algo` learning `scenario` in `envs` environments, the learner in the loop
+    (rollouts and updates; no evaluation, checkpoints or logs): what `twin bench --train` reports. The
+    agent is the default one, with its intent belief, fitted first on two short episodes outside the
+    measured time."""
+    import tempfile
+
+    cls = scenarios.get(scenario)
+    config = cls.configure(None, seed=seed)
+    task = cls.make_task(config)
+    options = TrainOptions(scenario, algo, steps=steps, seed=seed, envs=envs, processes=processes, progress=False)
+    _check_algorithm(options, task)
+    with tempfile.TemporaryDirectory(prefix="twin-bench-") as folder:
+        belief = Path(folder) / BELIEF_FILE
+        fit_belief(scenario, episodes=2, held_out=1, seed=seed, steps=500, epochs=5).save(belief)
+        params = hyperparameters(options, task, steps)
+        info = AgentInfo(scenario, algo, True, seed, envs, steps, entropy_schedule=algo == "ppo",
+                         consistency_discount=options.consistency_discount if algo == "ppo" else None,
+                         hyperparameters=params)
+        env = vector_env(options, config, belief, None, envs)
+        try:
+            model = _model(options, task, env, params, info)
+            started = time.perf_counter()
+            model.learn(steps)
+            return model.num_timesteps / (time.perf_counter() - started)
+        finally:
+            env.close()
 
 
 def resume(folder: Path, steps: int | None = None, progress: bool = True) -> Path:

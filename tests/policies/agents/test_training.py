@@ -14,14 +14,16 @@ import pytest
 
 from tests.helpers import run_twin
 
-# scenario -> training flags, evaluation episodes, the episode-return margin over random. Measured on this
+# scenario -> training flags, evaluation episodes, the episode-return margin over random. One env (not
+# twin train's default 8): at these budgets 8 envs get rollouts too short to learn from. Measured on this
 # machine, 2026-12-14: hallway -3.70 vs -5.37 (3 episodes); home 176.9 vs 174.4 (3 episodes; eq. (2) is
 # dominated by the emotion term every policy collects, 0.3 x f_emo on each feedback step) with 1.67 vs 1.00
 # tasks completed per episode; reaching (warm-started) 23.1 vs -0.96 (1 episode; 24 vs 0 targets touched).
 RACES = {
-    "reaching": (["--warm-start", "--demo-episodes", "2", "--steps", "4096", "--belief-episodes", "1"], 1, 5.0),
-    "hallway": (["--steps", "3000", "--belief-episodes", "1"], 3, 1.0),
-    "home": (["--steps", "1024", "--belief-episodes", "4"], 3, 2.0),
+    "reaching": (["--warm-start", "--demo-episodes", "2", "--steps", "4096", "--belief-episodes", "1", "--envs", "1"],
+                 1, 5.0),
+    "hallway": (["--steps", "3000", "--belief-episodes", "1", "--envs", "1"], 3, 1.0),
+    "home": (["--steps", "1024", "--belief-episodes", "4", "--envs", "1"], 3, 2.0),
 }
 
 
@@ -59,6 +61,8 @@ def test_sac_trains_on_reaching_and_its_agent_runs_in_the_twin(tmp_path, user_fm
     folder = tmp_path / "sac"
     info = train(folder, "reaching", "--algo", "sac", "--steps", "1000", "--belief-episodes", "1")
     assert info["algo"] == "sac" and info["steps"] == 1000 and info["hyperparameters"]["batch_size"] == 256
+    # twin train's defaults: 8 envs in one process, one gradient step per env step collected (the study's ratio)
+    assert info["envs"] == 8 and info["hyperparameters"]["gradient_steps"] == -1
     assert (folder / "belief.pt").is_file()
     mean = evaluation(folder, 1)
     assert mean["steps"] == 4000 and mean["policy_decisions"] == 4000 and mean["centering_distance"]["second_half"]
@@ -66,8 +70,8 @@ def test_sac_trains_on_reaching_and_its_agent_runs_in_the_twin(tmp_path, user_fm
 
 def test_a_run_resumes_where_it_stopped(tmp_path, user_fmu):
     folder = tmp_path / "run"
-    run_twin("train", "hallway", "--no-intent", "--steps", "128", "--eval-every", "1000000", "--out", str(folder),
-             check=True)
+    run_twin("train", "hallway", "--no-intent", "--steps", "128", "--envs", "1", "--eval-every", "1000000",
+             "--out", str(folder), check=True)
     first = json.loads((folder / "agent.json").read_text())
     assert first["steps"] == 128 and not (folder / "belief.pt").exists()
     result = run_twin("train", "--resume", str(folder), "--steps", "256", check=True)
@@ -84,6 +88,8 @@ def test_a_run_resumes_where_it_stopped(tmp_path, user_fmu):
     (["reaching", "--algo", "sac", "--safe-kl", "1"], "--safe-kl is a PPO mechanism"),
     (["--resume", "/nonexistent"], "is not a trained agent"),
     ([], "name a scenario to train"),
+    (["home", "--gradient-steps", "4"], "--train-freq and --gradient-steps are SAC settings"),
+    (["reaching", "--algo", "sac", "--gradient-steps", "0"], "must be positive"),
     (["home", "--steps", "0"], "must be positive"),
 ])
 def test_bad_training_requests_are_one_line_errors(tmp_path, args, message):

@@ -137,7 +137,8 @@ class HallwayWorld(PhysicsTwin):
         detections = self.detector.detect(seen, position, camera_yaw)
         return {
             "pose_x": float(x), "pose_y": float(y), "pose_yaw": float(yaw), "speed": float(self.base.velocity[0]),
-            "keypoints": [round(float(v), 4) for v in detections.ravel()],
+            # Most keypoints are zeros (nobody in view); rounding only the others gives the same floats, faster.
+            "keypoints": [round(v, 4) if v else v for v in detections.ravel().tolist()],
             "blocked_path": blocked_path(ranges, self.lidar.angles, BASE_RADIUS + c.blocked_margin,
                                          c.blocked_distance, BASE_RADIUS),
             "obstacle_ahead": min(ahead, c.lidar_range),

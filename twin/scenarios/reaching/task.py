@@ -28,7 +28,10 @@ class ReachingTask(Task):
         "ppo": {"n_steps": 20240, "batch_size": 2024, "n_epochs": 3, "learning_rate": 3e-4, "ent_coef": 0.005,
                 "clip_range": 0.2, "gae_lambda": 0.95, "gamma": 0.995, "policy_kwargs": NET},
         "sac": {"batch_size": 256, "buffer_size": 500_000, "learning_rate": 3e-4, "tau": 0.005,
-                "ent_coef": "auto_1.0", "gamma": 0.995, "learning_starts": 1000, "policy_kwargs": NET},
+                "ent_coef": "auto_1.0", "gamma": 0.995, "learning_starts": 1000, "policy_kwargs": NET,
+                # One gradient step per env step collected, with any number of envs: ML-Agents' SAC
+                # (steps_per_update 1), which the study ran with its defaults.
+                "train_freq": 1, "gradient_steps": -1},
     }
 
     def state(self, vector):
