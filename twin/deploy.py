@@ -16,12 +16,18 @@ instead, for the master and its hosts alike.
 
 from __future__ import annotations
 
+import base64
 import json
 import sys
 from pathlib import Path
 from typing import Iterable
 
+import can
+import zenoh
+
 from twin import registry
+from twin.can.carried_bus import deliver, take
+from twin.can.frames import FRAME, pack, unpack_all
 from twin.errors import TwinError
 from twin.participant import Participant, ParticipantSpec, Values
 from twin.transport import protocol
@@ -70,6 +76,11 @@ class Deployment:
     def participant(self, spec: ParticipantSpec, safe: Values | None = None) -> Participant:
         if spec.name not in self.remote:
             return registry.build(spec, session=self.session)
+        can_bus = spec.config.get("can", {})
+        carried = can_bus.get("interface") == "local"  # its CAN frames ride in its step messages (CanCarrier)
+        if carried:
+            spec = ParticipantSpec(spec.kind, spec.name, {**spec.config, "can": {
+                "interface": "carried", "channel": can_bus["channel"], "ignore_config": True}})
         host = self.hosts[spec.name] = HostProcess(spec.name, self.twin_id, self.endpoint, self.config_file,
                                                    self._gate.credentials if self._gate else None, self.run_id)
         # Its init may itself wait connect_timeout for a service (a served policy), then build and load.
@@ -77,7 +88,7 @@ class Deployment:
                                   self.connect_timeout + INIT_SECONDS, self.run_id, self.grace, host.death,
                                   self.on_loss)
         self._proxies.append(proxy)
-        return proxy
+        return CanCarrier(proxy, can_bus["channel"], self.session) if carried else proxy
 
     def proxies(self) -> dict[str, RemoteParticipant]:
         """The participants in other processes, by name."""
@@ -124,3 +135,102 @@ class Deployment:
 
 def note(text: str) -> None:
     print(f"twin: {text}", file=sys.stderr, flush=True)
+
+
+CARRIED = "can_carried"  # the input and output a carried participant's CAN frames ride in (base64)
+
+
+class CanCarrier(Participant):
+    """The master's end of the CAN bus of a participant in another process (twin.can.carried_bus): a node
+    on the in-process channel whose frames (the other nodes', e.g. the world's encoder frames) go into the
+    participant's next step query, and which sends on the channel the frames its reply brings back (the
+    policy's torque commands). A frame also goes out on Zenoh as twin/<id>/can/<bus>, for anyone with the
+    run's credentials who subscribes (read only: nothing from Zenoh reaches the bus).
+
+    remote: the participant's proxy. channel: the in-process CAN channel (also the Zenoh key). session:
+    the master's."""
+
+    def __init__(self, remote: RemoteParticipant, channel: str, session: zenoh.Session) -> None:
+        self.remote, self.name = remote, remote.name
+        self._port = can.Bus(interface="local", channel=channel)
+        self._tap = session.declare_publisher(channel, encoding=zenoh.Encoding.APPLICATION_OCTET_STREAM,
+                                              express=True)
+
+    @property
+    def skips_stale_steps(self) -> bool:
+        return self.remote.skips_stale_steps
+
+    def _outgoing(self) -> str:
+        frames = []
+        while (message := self._port.recv(timeout=0.0)) is not None:
+            frames.append(pack(message))
+        self._watch(frames)
+        return base64.b64encode(b"".join(frames)).decode("ascii")
+
+    def _incoming(self, outputs: Values) -> Values:
+        carried = outputs.pop(CARRIED, "")
+        if carried:
+            data = base64.b64decode(carried, validate=True)
+            for message in unpack_all(data):
+                self._port.send(message)
+            self._watch([data[i:i + FRAME.size] for i in range(0, len(data), FRAME.size)])
+        return outputs
+
+    def _watch(self, frames: list[bytes]) -> None:
+        if frames and self._tap.matching_status.matching:
+            for frame in frames:
+                self._tap.put(frame)
+
+    def initialize(self, clock) -> Values:
+        return self._incoming(dict(self.remote.initialize(clock)))
+
+    def step(self, tick: int, inputs: Values) -> Values:
+        return self._incoming(dict(self.remote.step(tick, {**inputs, CARRIED: self._outgoing()})))
+
+    def safe_outputs(self, last: Values) -> Values:
+        return self.remote.safe_outputs(last)
+
+    def terminate(self) -> dict:
+        try:
+            return self.remote.terminate()
+        finally:
+            self._port.shutdown()
+            self._tap.undeclare()
+
+
+class CarriedCan(Participant):
+    """A participant's own end of a carried CAN bus, in its host process: hands the step query's frames to
+    its bus before it steps, and puts the frames it sent into its outputs."""
+
+    def __init__(self, inner: Participant, channel: str) -> None:
+        self.inner, self.name, self.channel = inner, inner.name, channel
+
+    @property
+    def skips_stale_steps(self) -> bool:
+        return self.inner.skips_stale_steps
+
+    def _with_frames(self, outputs: Values) -> Values:
+        sent = take(self.channel)
+        return {**outputs, CARRIED: base64.b64encode(sent).decode("ascii")} if sent else outputs
+
+    def initialize(self, clock) -> Values:
+        return self._with_frames(self.inner.initialize(clock))
+
+    def step(self, tick: int, inputs: Values) -> Values:
+        inputs = dict(inputs)
+        carried = inputs.pop(CARRIED, "")
+        if carried:
+            deliver(self.channel, base64.b64decode(carried, validate=True))
+        return self._with_frames(self.inner.step(tick, inputs))
+
+    def safe_outputs(self, last: Values) -> Values:
+        return self.inner.safe_outputs(last)
+
+    def terminate(self) -> dict:
+        return self.inner.terminate()
+
+
+def carried(participant: Participant, spec: ParticipantSpec) -> Participant:
+    """The participant, with its end of a carried CAN bus where its spec's bus is one (in a host process)."""
+    can_bus = spec.config.get("can", {})
+    return CarriedCan(participant, can_bus["channel"]) if can_bus.get("interface") == "carried" else participant

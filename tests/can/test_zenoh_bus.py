@@ -3,7 +3,7 @@
 import can
 import pytest
 
-from twin.can.zenoh_bus import FRAME, pack, unpack
+from twin.can.frames import FRAME, pack, unpack
 from twin.transport.session import endpoint, open_session
 
 
@@ -53,14 +53,13 @@ def test_user_python_can_configuration_is_taken_only_when_asked_for(monkeypatch,
     # A ~/.canrc that would make a bus echo every frame back to its sender.
     (tmp_path / ".canrc").write_text("[default]\ninterface = virtual\nreceive_own_messages = True\n")
     own = {"interface": "local", "channel": "twin/7/can/arm", "ignore_config": True}
-    assert bus_spec("7", "arm", across_processes=False) == own
-    assert bus_spec("7", "arm", across_processes=True)["interface"] == "zenoh"
+    assert bus_spec("7", "arm") == own
     bus = open_bus(own)
     try:
         assert bus.receive_own_messages is False  # neither the file nor the variables reach twin's own bus
     finally:
         bus.shutdown()
-    spec = bus_spec("7", "arm", across_processes=True, user_config=True)
+    spec = bus_spec("7", "arm", user_config=True)
     assert spec["interface"] == "socketcan" and spec["channel"] == "vcan0"
 
 
@@ -69,6 +68,6 @@ def test_unknown_user_interface_is_a_clear_error(monkeypatch):
     from twin.errors import TwinError
 
     monkeypatch.setenv("CAN_INTERFACE", "nonsense")
-    assert bus_spec("7", "arm", across_processes=False)["interface"] == "local"  # not asked for: ignored
+    assert bus_spec("7", "arm")["interface"] == "local"  # not asked for: ignored
     with pytest.raises(TwinError, match="python-can configuration"):
-        bus_spec("7", "arm", across_processes=False, user_config=True)
+        bus_spec("7", "arm", user_config=True)

@@ -140,3 +140,31 @@ def test_replies_of_another_run_are_counted_and_never_acted_on(tmp_path, keys, u
     assert shared["trajectory_sha256"] == alone["trajectory_sha256"]
     assert answered and shared["foreign_messages"]["user"] >= 1
     assert shared["counters"]["user"]["foreign_messages"] == shared["foreign_messages"]["user"]
+
+
+def test_a_client_with_access_rights_watches_the_can_frames_but_cannot_inject_any(tmp_path, keys, user_fmu):
+    """The policy's CAN frames ride in its step messages; the master also puts every frame on
+    twin/<id>/can/<bus> for whoever may subscribe. What is put there by others never reaches the bus."""
+    folder, endpoint = keys
+    alone = run_summary(tmp_path, "reaching", "--steps", "200")
+    frames, stop = [], threading.Event()
+
+    def watcher():
+        session = open_session(connect=[endpoint], config_file=folder / "client.json5")
+        subscriber = session.declare_subscriber("twin/0/can/reaching", lambda s: frames.append(s.payload.to_bytes()))
+        while not stop.wait(0.01):
+            session.put("twin/0/can/reaching", bytes(16))  # a forged frame, for a bus that does not listen
+        subscriber.undeclare()
+        session.close()
+
+    thread = threading.Thread(target=watcher, daemon=True)
+    thread.start()
+    try:
+        time.sleep(0.5)
+        watched = run_summary(tmp_path, "reaching", "--steps", "200", "--policy-process", "--zenoh-config",
+                              str(folder / "twin.json5"))
+    finally:
+        stop.set()
+        thread.join(timeout=10)
+    assert watched["trajectory_sha256"] == alone["trajectory_sha256"] and watched["can_frames_rejected"] == 0
+    assert len(frames) > 100 and {len(frame) for frame in frames} == {16}

@@ -1,9 +1,11 @@
 """Which CAN bus a node opens.
 
 Default: the `local` interface (twin.can.local_bus), which joins buses inside
-one process without copying frames. When a node lives in another process, the frames travel over Zenoh
-(interface "zenoh", see zenoh_bus.py). Only when the user asks for it
-(`twin run --can-user-config`) does python-can's own configuration choose the
+one process without copying frames. A participant placed in its own process
+gets the `carried` interface instead (twin.can.carried_bus, chosen by
+twin.deploy): its frames ride in its step messages. The `zenoh` interface
+(zenoh_bus.py) joins buses across processes over Zenoh, for tools of your
+own. Only when the user asks for it (`twin run --can-user-config`) does python-can's own configuration choose the
 bus: the `[twin]` section (or `[default]`) of ~/.canrc or can.ini, or the
 CAN_INTERFACE / CAN_CHANNEL / CAN_BITRATE environment variables, e.g.
 CAN_INTERFACE=socketcan CAN_CHANNEL=vcan0, or a real adapter for hardware in
@@ -30,13 +32,13 @@ def python_can_config() -> dict[str, Any] | None:
     return dict(config)
 
 
-def bus_spec(twin_id: str, bus: str, across_processes: bool, user_config: bool = False) -> dict[str, Any]:
+def bus_spec(twin_id: str, bus: str, user_config: bool = False) -> dict[str, Any]:
     """JSON description of the bus a twin's CAN nodes should join; user_config: take python-can's
     configuration of the user's (a file or CAN_* variables) where there is one."""
     config = python_can_config() if user_config else None
     if config is not None:
         return {key: value for key, value in config.items() if value is not None}
-    return {"interface": "zenoh" if across_processes else "local", "channel": f"twin/{twin_id}/can/{bus}",
+    return {"interface": "local", "channel": f"twin/{twin_id}/can/{bus}",
             "ignore_config": True}
 
 

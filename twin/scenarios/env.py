@@ -88,7 +88,7 @@ class CoSimEnv(gymnasium.Env):
         scenario = self.scenario(config, self.fmu, "scripted")
         self.controller = scenario.controller(config)
         participants = []
-        for spec in scenario.specs(bus_spec(self._channel, scenario.name, across_processes=False)):
+        for spec in scenario.specs(bus_spec(self._channel, scenario.name)):
             if spec.name == "policy":
                 self._policy = PolicyParticipant(spec.name, self.controller, self._agent, spec.config["can"], run_seed)
                 participants.append(self._policy)

@@ -1,9 +1,11 @@
 """The scenarios' participant kinds, `world` and `policy` (the `twin.participants` plug-in group): each
-finds its scenario by the name in its spec, so the same spec builds the same participant in any process."""
+finds its scenario by the name in its spec, so the same spec builds the same participant in any process (in a
+host process, with its end of a carried CAN bus: twin.deploy.carried)."""
 
 from __future__ import annotations
 
 from twin import scenarios
+from twin.deploy import carried
 from twin.participant import Participant, ParticipantSpec
 from twin.policy.factory import PolicyRequest, make_policy
 from twin.policy.participant import PolicyParticipant
@@ -12,16 +14,16 @@ from twin.policy.participant import PolicyParticipant
 def world(spec: ParticipantSpec, session=None) -> Participant:
     """The scenario's physics participant."""
     scenario = scenarios.get(spec.config["scenario"])
-    return scenario.world(spec.name, scenario.config_from_json(spec.config["scenario_config"]),
-                          spec.config["can"], session)
+    return carried(scenario.world(spec.name, scenario.config_from_json(spec.config["scenario_config"]),
+                                  spec.config["can"], session), spec)
 
 
-def policy(spec: ParticipantSpec, session=None) -> PolicyParticipant:
+def policy(spec: ParticipantSpec, session=None) -> Participant:
     """The policy the spec names, on the scenario's controller."""
     c = spec.config
     scenario = scenarios.get(c["scenario"])
     config = scenario.config_from_json(c["scenario_config"])
     controller = scenario.controller(config)
     chosen = make_policy(c["policy"], PolicyRequest(scenario.name, config, controller, c.get("options", {}), session))
-    return PolicyParticipant(spec.name, controller, chosen, c["can"], c.get("seed", 0), session,
-                             c.get("can_timeout", 2.0))
+    return carried(PolicyParticipant(spec.name, controller, chosen, c["can"], c.get("seed", 0), session,
+                                     c.get("can_timeout", 2.0)), spec)

@@ -151,8 +151,7 @@ def _run(args: RunOptions, quiet: bool, observers: Sequence[Observer], written: 
                     connect_timeout=args.connect_timeout, config_file=args.zenoh_config,
                     client_config=(args.client_config or client_config(args.twin_id)) if external else None,
                     grace=args.participant_grace, on_loss=args.on_participant_loss) as deployment:
-        can = bus_spec(args.twin_id, scenario.name, across_processes="policy" in remote,
-                       user_config=args.can_user_config)
+        can = bus_spec(args.twin_id, scenario.name, user_config=args.can_user_config)
         options = {"twin_id": args.twin_id, "step_timeout": args.step_timeout, "connect_timeout": args.connect_timeout,
                    "participant_grace": args.participant_grace, "on_participant_loss": args.on_participant_loss,
                    **{key: getattr(args, key) for key in ("service_endpoint", "service_config", "zenoh_config")

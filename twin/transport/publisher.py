@@ -27,8 +27,12 @@ class ZenohPublisher(Observer):
             publisher.undeclare()
 
     def _publish(self, master: Master) -> None:
+        # Encoded only for a topic someone subscribes to: the JSON of every output every tick was a tenth of
+        # a distributed tick, for nobody.
         tick, now = master.tick, master.time
-        self._clock.put(protocol.encode("clock", tick=tick, time=now, step=master.clock.step))
+        if self._clock.matching_status.matching:
+            self._clock.put(protocol.encode("clock", tick=tick, time=now, step=master.clock.step))
         for name, publisher in self._topics.items():
-            publisher.put(protocol.encode("values", participant=name, tick=tick, time=now,
-                                          values=master.outputs.get(name, {})))
+            if publisher.matching_status.matching:
+                publisher.put(protocol.encode("values", participant=name, tick=tick, time=now,
+                                              values=master.outputs.get(name, {})))

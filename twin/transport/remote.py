@@ -76,8 +76,10 @@ class RemoteParticipant(Participant):
             protocol.participant_key(twin_id, name, "alive"), self._on_liveliness, history=True)
         # Every queryable on the key is asked and every reply kept (no consolidation): a reply of another
         # run's participant must not hide this run's.
+        # Express: sent at once, not held up to Zenoh's 1 ms batching window (a tick waits for the reply).
         self._step = session.declare_querier(protocol.participant_key(twin_id, name, "step"), timeout=step_timeout,
-                                             target=zenoh.QueryTarget.ALL, consolidation=zenoh.ConsolidationMode.NONE)
+                                             target=zenoh.QueryTarget.ALL, consolidation=zenoh.ConsolidationMode.NONE,
+                                             express=True)
 
     def _on_liveliness(self, sample: zenoh.Sample) -> None:
         if sample.kind == zenoh.SampleKind.PUT:
@@ -304,7 +306,7 @@ def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[Part
                         return
                     else:
                         raise protocol.ProtocolError(f"unknown operation '{operation}'")
-                    query.reply(query.key_expr, reply, encoding=protocol.ENCODING)
+                    query.reply(query.key_expr, reply, encoding=protocol.ENCODING, express=True)
                 except Exception as error:  # the master must hear about every failure, not a timeout
                     text = str(error) if isinstance(error, TwinError) else f"{type(error).__name__}: {error}"
                     query.reply_err(protocol.encode("error", run=run, message=text), encoding=protocol.ENCODING)
