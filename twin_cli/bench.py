@@ -1,4 +1,4 @@
-"""`twin bench`: control steps per second of a scenario in-process, distributed, and as a Gymnasium env.
+"""`twin bench`: control steps per second of a scenario in-process, distributed, as a Gymnasium env, and learning.
 
 Every measurement runs in this process, one after the other, so their ratios
 compare like with like on the same machine and load. The baseline is the
@@ -47,16 +47,20 @@ def bench(scenario: str, steps: int, seed: int = 0, train: list[str] | tuple = (
                                           policy_process=policy_process), quiet=True)
         rates[label] = summary["steps_per_second"]
     env_rate, decisions = _env_rate(scenario, steps, seed)
-    rates[f"{scenarios.get(scenario).env_id} (random actions, {decisions} decisions)"] = env_rate
+    decisions_differ = decisions != steps  # an action lasts many control steps (home)
+    rates[f"{scenarios.get(scenario).env_id} (random actions, {decisions} decisions"
+          + (f", {env_rate * decisions / steps:.1f} decisions/s)" if decisions_differ else ")")] = env_rate
     if train:
         from policies.agents.train import default_envs, training_rate
 
         for algo in train:
             for envs in sorted({1, default_envs()}):
-                rates[f"{algo.upper()} learning, {envs} env{'s' if envs > 1 else ''}"] = training_rate(
-                    scenario, algo, steps, envs, seed)
+                agent_steps, control_steps = training_rate(scenario, algo, steps, envs, seed)
+                decisions = f", {agent_steps:.1f} decisions/s" if decisions_differ else ""
+                rates[f"{algo.upper()} learning, {envs} env{'s' if envs > 1 else ''}{decisions}"] = control_steps
     width = max(map(len, rates))
-    print(f"twin bench {scenario}: {steps} control steps each; ratio to the {BASELINE}")
+    print(f"twin bench {scenario}: {steps} control steps each (learning: {steps} agent steps); "
+          f"control steps per second and the ratio to the {BASELINE}")
     for label, rate in rates.items():
         print(f"  {label:<{width}}  {rate:8.1f} steps/s  {rate / rates[BASELINE]:5.2f}")
     return rates

@@ -208,11 +208,12 @@ def _model(options: TrainOptions, task, env, params: dict[str, Any], info: Agent
     return algorithm("sac")(env=env, **kwargs)
 
 
-def training_rate(scenario: str, algo: str, steps: int, envs: int, seed: int = 0, processes: bool = False) -> float:
-    """Env steps per second of `algo` learning `scenario` in `envs` environments, the learner in the loop
-    (rollouts and updates; no evaluation, checkpoints or logs): what `twin bench --train` reports. The
-    agent is the default one, with its intent belief, fitted first on two short episodes outside the
-    measured time."""
+def training_rate(scenario: str, algo: str, steps: int, envs: int, seed: int = 0,
+                  processes: bool = False) -> tuple[float, float]:
+    """(Agent steps, control steps) per second of `algo` learning `scenario` in `envs` environments, the
+    learner in the loop (rollouts and updates; no evaluation, checkpoints or logs): what `twin bench
+    --train` reports. An agent step is a decision; in home one lasts many control steps. The agent is the
+    default one, with its intent belief, fitted first on two short episodes outside the measured time."""
     import tempfile
 
     cls = scenarios.get(scenario)
@@ -230,9 +231,11 @@ def training_rate(scenario: str, algo: str, steps: int, envs: int, seed: int = 0
         env = vector_env(options, config, belief, None, envs)
         try:
             model = _model(options, task, env, params, info)
+            ticks = sum(env.get_attr("ticks_run"))
             started = time.perf_counter()
             model.learn(steps)
-            return model.num_timesteps / (time.perf_counter() - started)
+            elapsed = time.perf_counter() - started
+            return model.num_timesteps / elapsed, (sum(env.get_attr("ticks_run")) - ticks) / elapsed
         finally:
             env.close()
 

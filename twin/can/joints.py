@@ -67,6 +67,8 @@ class DriverSide:
         self.safe_torque_off = False
         self._position = [_range(node, messages.state_of(j), "Position") for j in self.joints]
         self._velocity = [_range(node, messages.state_of(j), "Velocity") for j in self.joints]
+        self._state_names = [messages.state_of(j) for j in self.joints]
+        self._command_names = [messages.command_of(j) for j in self.joints]
         # Counted for the run's summary: a driver's watchdog going off (from running to zero torque), a
         # command beyond its driver's limit (clamped), a command frame expected but not there in time.
         self.watchdog_trips = self.clamped_commands = self.missing_command_frames = 0
@@ -79,8 +81,8 @@ class DriverSide:
         self.safe_torque_off = safe_torque_off
         if safe_torque_off:
             return np.zeros(len(self.joints))
-        for joint, driver in zip(self.joints, self.drivers):
-            frame = frames.get(self.messages.command_of(joint))
+        for name, driver in zip(self._command_names, self.drivers):
+            frame = frames.get(name)
             if frame is not None:
                 driver.accept(frame[self.messages.setpoint], bool(frame["Enable"]), now_s)
                 self.clamped_commands += driver.limited
@@ -97,9 +99,10 @@ class DriverSide:
 
     def send_state(self, tick: int, now_s: float, positions, velocities) -> int:
         """Encoder frames for the state at `tick`; returns how many were sent."""
-        for joint, driver, q, qd, q_range, qd_range in zip(self.joints, self.drivers, positions, velocities,
-                                                            self._position, self._velocity):
-            self.node.send(self.messages.state_of(joint), {
+        positions, velocities = np.asarray(positions, float).tolist(), np.asarray(velocities, float).tolist()
+        for name, driver, q, qd, q_range, qd_range in zip(self._state_names, self.drivers, positions, velocities,
+                                                           self._position, self._velocity):
+            self.node.send(name, {
                 "Position": _clamp(q, q_range),
                 "Velocity": _clamp(qd, qd_range),
                 "Counter": counter(tick),
@@ -117,6 +120,8 @@ class ControllerSide:
     def __init__(self, node: CanNode, joints: list[str], messages: JointMessages = TORQUE) -> None:
         self.node, self.joints, self.messages = node, list(joints), messages
         self._setpoint = [_range(node, messages.command_of(j), messages.setpoint) for j in self.joints]
+        self._state_names = [messages.state_of(j) for j in self.joints]
+        self._command_names = [messages.command_of(j) for j in self.joints]
         self.positions = np.zeros(len(self.joints))
         self.velocities = np.zeros(len(self.joints))
         self.missing_state_frames = 0
@@ -126,8 +131,8 @@ class ControllerSide:
     def read_state(self, tick: int, expected: int, timeout: float) -> tuple[np.ndarray, np.ndarray]:
         """Joint positions and velocities sampled at `tick`; a joint whose frame is missing keeps its last value."""
         frames = self.node.collect(counter(tick), expected, timeout)
-        for i, joint in enumerate(self.joints):
-            frame = frames.get(self.messages.state_of(joint))
+        for i, name in enumerate(self._state_names):
+            frame = frames.get(name)
             if frame is None:
                 self.missing_state_frames += 1
                 continue
@@ -136,7 +141,8 @@ class ControllerSide:
 
     def send_commands(self, tick: int, setpoints) -> int:
         """Command frames for `tick`; returns how many were sent."""
-        for joint, value, bounds in zip(self.joints, setpoints, self._setpoint):
+        setpoints = np.asarray(setpoints, float).tolist()
+        for joint, name, value, bounds in zip(self.joints, self._command_names, setpoints, self._setpoint):
             if not math.isfinite(value):
                 # A policy's NaN must not reach a motor: command zero instead, and say so.
                 self.non_finite_commands += 1
@@ -144,6 +150,6 @@ class ControllerSide:
                     log.warning("non-finite command %r for %s at tick %d replaced by 0", value, joint, tick)
                 value = 0.0
             self.clamped_setpoints += not bounds[0] <= value <= bounds[1]
-            self.node.send(self.messages.command_of(joint), {self.messages.setpoint: _clamp(value, bounds),
+            self.node.send(name, {self.messages.setpoint: _clamp(value, bounds),
                                                              "Counter": counter(tick), "Enable": 1}, checked=False)
         return len(self.joints)

@@ -81,8 +81,23 @@ def _stuff_table() -> list[int]:
     return table
 
 
+def _tail_table() -> list[int]:
+    # Stuff bits inserted in the CRC's last 7 bits, for each state (as in _stuff_table) and 7-bit value.
+    table = [0] * (8 << 7)
+    for last in (0, 1):
+        for run in range(1, 5):
+            for bits in range(128):
+                stuffed, state = 0, (last, run)
+                for shift in range(6, -1, -1):
+                    inserted, *state = _stuff_step(*state, (bits >> shift) & 1)
+                    stuffed += inserted
+                table[(last * 4 + run - 1) << 7 | bits] = stuffed
+    return table
+
+
 _CRC = _crc_table()
 _STUFF = _stuff_table()
+_TAIL = _tail_table()
 
 
 def _crc15(stream: int, length: int) -> int:
@@ -118,13 +133,9 @@ def frame_bits(arbitration_id: int, data: bytes, extended: bool = False) -> int:
         step = _STUFF[state << 8 | byte]
         stuffed += step >> 3
         state = step & 7
-    # The 15 CRC bits: the first 8 a byte at a time, the last 7 one by one.
+    # The 15 CRC bits: the first 8, then the last 7.
     step = _STUFF[state << 8 | crc >> 7]
-    stuffed, state = stuffed + (step >> 3), step & 7
-    last, run = state >> 2, (state & 3) + 1
-    for shift in range(6, -1, -1):
-        inserted, last, run = _stuff_step(last, run, (crc >> shift) & 1)
-        stuffed += inserted
+    stuffed += (step >> 3) + _TAIL[(step & 7) << 7 | (crc & 0x7F)]
     return length + 8 * len(data) + 15 + stuffed + _UNSTUFFED_TAIL
 
 

@@ -69,6 +69,7 @@ class CoSimEnv(gymnasium.Env):
         self._agent = _Agent(self.tick_listeners)
         self._policy: PolicyParticipant | None = None
         self.last_observation: Observation | None = None
+        self.ticks_run = 0  # control steps run over the env's life, every episode (for throughput figures)
 
     def observation(self, observation: Observation):
         """What the agent sees of the policy's observation."""
@@ -112,6 +113,7 @@ class CoSimEnv(gymnasium.Env):
         reward, steps = 0.0, self.config.steps
         while True:
             self.master.advance(until="policy")
+            self.ticks_run += 1
             reward += self.metrics.reward
             observation = self._prepare()
             if self.master.tick >= steps or self.controller.needs_decision():

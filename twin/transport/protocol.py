@@ -10,7 +10,7 @@ Keys, for a twin with id <id>:
     twin/<id>/world/state                   put: the world participant's outputs (the robot, sensors, people)
     twin/<id>/user/observation              put: the user-behaviour outputs
     twin/<id>/policy/action                 put: the policy's outputs
-    twin/<id>/can/<bus>                     put: raw CAN frames (16-byte SocketCAN layout)
+    twin/<id>/can/<bus>                     put: a copy of every CAN frame, for watchers (16-byte SocketCAN layout)
 
 Messages are UTF-8 JSON objects (Zenoh encoding application/json) with a
 protocol version "v" and a "type"; floats use shortest round-trip notation,

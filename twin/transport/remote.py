@@ -223,7 +223,7 @@ def new_run_id() -> str:
     return uuid.uuid4().hex
 
 
-def _newest(requests: queue.Queue, query: zenoh.Query) -> tuple[zenoh.Query, int]:
+def _newest(requests: queue.SimpleQueue, query: zenoh.Query) -> tuple[zenoh.Query, int]:
     """The newest of the step queries waiting after `query` (a step), and how many stale ones were dropped.
     A query of another kind is put back for after it."""
     dropped, held = 0, []
@@ -252,7 +252,7 @@ def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[Part
     run: the only run whose queries it takes (its host process is told on standard input); None: the run of
     the first init. Queries of any other run are dropped unanswered and counted, never acted on.
     """
-    requests: queue.Queue[zenoh.Query] = queue.Queue()
+    requests: queue.SimpleQueue[zenoh.Query] = queue.SimpleQueue()
     master_left = threading.Event()
 
     def on_master(sample: zenoh.Sample) -> None:
