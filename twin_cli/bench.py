@@ -7,6 +7,8 @@ co-simulation with every participant in the master's process.
 
 from __future__ import annotations
 
+import cProfile
+import pstats
 import time
 
 from twin import scenarios
@@ -17,26 +19,37 @@ BASELINE = "co-simulation in-process"
 DISTRIBUTED = "co-simulation, FMU and policy processes"
 
 
-def _env_rate(scenario: str, steps: int, seed: int) -> tuple[float, int]:
+def _env_rate(scenario: str, steps: int, seed: int, profile: bool = False) -> tuple[float, int]:
     """Control steps per second of the scenario's env on random actions, and how many actions it took (an
-    action of twin/HomeAssistant-v0 lasts many control steps)."""
+    action of twin/HomeAssistant-v0 lasts many control steps). profile: also print where the time went
+    (cProfile, which slows the loop down about twofold; the rate is then not comparable)."""
     env = scenarios.get(scenario).env(steps=steps + 1)
+    profiler = cProfile.Profile() if profile else None
     try:
         env.reset(seed=seed)
         env.action_space.seed(seed)
         decisions, started = 0, time.perf_counter()
+        if profiler:
+            profiler.enable()
         while env.master.tick < steps:
             env.step(env.action_space.sample())
             decisions += 1
-        return env.master.tick / (time.perf_counter() - started), decisions
+        rate = env.master.tick / (time.perf_counter() - started)
     finally:
+        if profiler:
+            profiler.disable()
         env.close()
+    if profiler:
+        print(f"where {steps} steps of {scenarios.get(scenario).env_id} went (cProfile, by own time):")
+        pstats.Stats(profiler).sort_stats("tottime").print_stats(20)
+    return rate, decisions
 
 
-def bench(scenario: str, steps: int, seed: int = 0, train: list[str] | tuple = ()) -> dict[str, float]:
+def bench(scenario: str, steps: int, seed: int = 0, train: list[str] | tuple = (),
+          profile: bool = False) -> dict[str, float]:
     """The rows: the co-simulation in-process (the baseline) and distributed, the env on random actions,
     and for each algorithm in `train` its env steps/s while it learns, with one env and with `twin
-    train`'s default number."""
+    train`'s default number. profile: print a profile of the env row (and report its slowed rate)."""
     learnable = scenarios.get(scenario).task.algorithms
     for algo in train:
         if algo not in learnable:
@@ -46,7 +59,7 @@ def bench(scenario: str, steps: int, seed: int = 0, train: list[str] | tuple = (
         summary = run_scenario(RunOptions(scenario=scenario, steps=steps, seed=seed, fmu_process=fmu_process,
                                           policy_process=policy_process), quiet=True)
         rates[label] = summary["steps_per_second"]
-    env_rate, decisions = _env_rate(scenario, steps, seed)
+    env_rate, decisions = _env_rate(scenario, steps, seed, profile)
     decisions_differ = decisions != steps  # an action lasts many control steps (home)
     rates[f"{scenarios.get(scenario).env_id} (random actions, {decisions} decisions"
           + (f", {env_rate * decisions / steps:.1f} decisions/s)" if decisions_differ else ")")] = env_rate

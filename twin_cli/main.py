@@ -291,7 +291,7 @@ def _cmd_report(args) -> int:
 def _cmd_bench(args) -> int:
     from twin_cli.bench import bench
 
-    bench(args.scenario, args.steps, args.seed, args.train)
+    bench(args.scenario, args.steps, args.seed, args.train, args.profile)
     return 0
 
 
@@ -505,6 +505,8 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("scenario", choices=names)
     bench.add_argument("--steps", type=_positive_int, default=2000, help="steps per measurement (default 2000)")
     bench.add_argument("--seed", type=_non_negative_int, default=0)
+    bench.add_argument("--profile", action="store_true",
+                       help="profile the env row (cProfile, by own time; its rate is then slowed down)")
     bench.add_argument("--train", action="append", choices=["ppo", "sac"], default=[],
                        help="also measure this algorithm learning (repeatable): env steps/s with 1 env and with "
                             "twin train's default")

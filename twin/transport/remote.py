@@ -242,9 +242,14 @@ def _newest(requests: queue.SimpleQueue, query: zenoh.Query) -> tuple[zenoh.Quer
     return query, dropped
 
 
+MASTER_GRACE = 15.0  # s the master's token may stay away before its participants stop (a host outlives no master:
+# it also gets SIGTERM when its parent dies)
+
+
 def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[ParticipantSpec], Participant],
           run: str | None = None) -> None:
-    """Answers the master's queries for participant `name` until it terminates or the master leaves.
+    """Answers the master's queries for participant `name` until it terminates or the master leaves (its
+    liveliness token stays away MASTER_GRACE s).
 
     Queries are handled on this thread one at a time, in arrival order, except that for a participant that
     may skip steps (Participant.skips_stale_steps: a policy, not an FMU, whose time must advance step by
@@ -253,11 +258,15 @@ def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[Part
     the first init. Queries of any other run are dropped unanswered and counted, never acted on.
     """
     requests: queue.SimpleQueue[zenoh.Query] = queue.SimpleQueue()
-    master_left = threading.Event()
+    master_away_since: list[float] = []  # when the master's token went, while it is away
 
     def on_master(sample: zenoh.Sample) -> None:
+        # Its token also goes when this process stalled past Zenoh's lease and its session is being rebuilt:
+        # the master is gone only if it stays away.
         if sample.kind == zenoh.SampleKind.DELETE:
-            master_left.set()
+            master_away_since[:] = [time.monotonic()]
+        else:
+            master_away_since.clear()
 
     queryable = session.declare_queryable(protocol.participant_key(twin_id, name, "*"), requests.put)
     master = session.liveliness().declare_subscriber(protocol.master_alive_key(twin_id), on_master, history=True)
@@ -269,7 +278,7 @@ def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[Part
             try:
                 query = requests.get(timeout=0.2)
             except queue.Empty:
-                if master_left.is_set():
+                if master_away_since and time.monotonic() - master_away_since[0] > MASTER_GRACE:
                     log.warning("the master left; %s stops", name)
                     return
                 continue
