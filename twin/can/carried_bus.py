@@ -12,77 +12,42 @@ the in-process one, so a trajectory is the same wherever its participants run.
 
 from __future__ import annotations
 
-import queue
-import threading
-from typing import Any
+from typing import Any, ClassVar
 
 import can
 
 from twin.can.frames import pack, unpack_all
-
-_buses: dict[str, list["CarriedBus"]] = {}
-_lock = threading.Lock()
+from twin.can.local_bus import LocalBus
 
 
-class CarriedBus(can.BusABC):
-    """channel: the bus's name (its frames are delivered and taken by it)."""
+class CarriedBus(LocalBus):
+    """channel: the bus's name; buses on it in this process hear each other (as `local` buses do, on a
+    channel of their own), and `deliver` and `take` move its frames to and from the step messages."""
+
+    channels: ClassVar[dict[str, list[LocalBus]]] = {}
 
     def __init__(self, channel: Any = "default", receive_own_messages: bool = False, **kwargs: Any) -> None:
-        super().__init__(channel=channel, **kwargs)
+        super().__init__(channel, receive_own_messages, **kwargs)
         self.channel_info = f"twin CAN bus {channel}, carried in step messages"
-        self._channel = str(channel)
-        self.receive_own_messages = receive_own_messages
-        self._queue: queue.SimpleQueue[can.Message] = queue.SimpleQueue()
         self._sent: list[bytes] = []
-        with _lock:
-            _buses.setdefault(self._channel, []).append(self)
 
     def send(self, msg: can.Message, timeout: float | None = None) -> None:
         self._sent.append(pack(msg))
-        for bus in _buses.get(self._channel, ()):  # other nodes on the channel in this process hear it too
-            if bus is not self or self.receive_own_messages:
-                bus._queue.put(msg)
-
-    def recv(self, timeout: float | None = None) -> can.Message | None:
-        if self._filters:
-            return super().recv(timeout)
-        try:
-            if timeout is not None and timeout <= 0:
-                return self._queue.get_nowait()
-            return self._queue.get(timeout=timeout)
-        except queue.Empty:
-            return None
-
-    def _recv_internal(self, timeout: float | None) -> tuple[can.Message | None, bool]:
-        try:
-            if timeout is not None and timeout <= 0:
-                return self._queue.get_nowait(), False
-            return self._queue.get(timeout=timeout), False
-        except queue.Empty:
-            return None, False
-
-    def shutdown(self) -> None:
-        super().shutdown()
-        with _lock:
-            peers = _buses.get(self._channel, [])
-            if self in peers:
-                peers.remove(self)
-            if not peers:
-                _buses.pop(self._channel, None)
+        super().send(msg, timeout)
 
 
 def deliver(channel: str, frames: bytes) -> None:
     """Frames from the other side (packed, see twin.can.frames) to every bus on `channel` in this process."""
     messages = unpack_all(frames)
-    for bus in _buses.get(channel, ()):
+    for bus in CarriedBus.channels.get(channel, ()):
         for message in messages:
             bus._queue.put(message)
 
 
 def take(channel: str) -> bytes:
-    """The frames the buses on `channel` sent since the last take, packed, in the order they were sent."""
+    """The frames the buses on `channel` sent since the last take, packed, bus by bus in the order sent."""
     sent = []
-    for bus in _buses.get(channel, ()):
+    for bus in CarriedBus.channels.get(channel, ()):
         sent.extend(bus._sent)
         bus._sent.clear()
     return b"".join(sent)

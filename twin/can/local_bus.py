@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import queue
 import threading
-from typing import Any
+from typing import Any, ClassVar
 
 import can
 
@@ -22,6 +22,8 @@ class LocalBus(can.BusABC):
     """channel: buses on the same channel in this process hear each other.
     receive_own_messages: also deliver this bus's own frames to itself."""
 
+    channels: ClassVar[dict[str, list["LocalBus"]]] = _channels  # the buses of each channel, of this kind
+
     def __init__(self, channel: Any = "default", receive_own_messages: bool = False, **kwargs: Any) -> None:
         super().__init__(channel=channel, **kwargs)
         self.channel_info = f"twin local CAN bus {channel}"
@@ -29,7 +31,7 @@ class LocalBus(can.BusABC):
         self.receive_own_messages = receive_own_messages
         self._queue: queue.SimpleQueue[can.Message] = queue.SimpleQueue()
         with _lock:
-            self._peers = _channels.setdefault(self._channel, [])
+            self._peers = self.channels.setdefault(self._channel, [])
             self._peers.append(self)
 
     def send(self, msg: can.Message, timeout: float | None = None) -> None:
@@ -37,23 +39,21 @@ class LocalBus(can.BusABC):
             if bus is not self or self.receive_own_messages:
                 bus._queue.put(msg)
 
-    def recv(self, timeout: float | None = None) -> can.Message | None:
-        if self._filters:  # python-can's loop applies them
-            return super().recv(timeout)
-        try:  # without filters, straight from the queue (BusABC.recv's loop was a tenth of a tick's CAN cost)
+    def _next(self, timeout: float | None) -> can.Message | None:
+        try:
             if timeout is not None and timeout <= 0:
                 return self._queue.get_nowait()
             return self._queue.get(timeout=timeout)
         except queue.Empty:
             return None
 
+    def recv(self, timeout: float | None = None) -> can.Message | None:
+        if self._filters:  # python-can's loop applies them
+            return super().recv(timeout)
+        return self._next(timeout)  # straight from the queue (BusABC.recv's loop was a tenth of a tick's CAN cost)
+
     def _recv_internal(self, timeout: float | None) -> tuple[can.Message | None, bool]:
-        try:
-            if timeout is not None and timeout <= 0:
-                return self._queue.get_nowait(), False
-            return self._queue.get(timeout=timeout), False
-        except queue.Empty:
-            return None, False
+        return self._next(timeout), False
 
     def shutdown(self) -> None:
         super().shutdown()
@@ -61,4 +61,4 @@ class LocalBus(can.BusABC):
             if self in self._peers:
                 self._peers.remove(self)
             if not self._peers:
-                _channels.pop(self._channel, None)
+                self.channels.pop(self._channel, None)
