@@ -68,6 +68,14 @@ except Exception:  # no proxy on this platform: messages arrive unformatted
     pass
 
 
+def _castable(cast, value) -> bool:
+    try:
+        cast(value)
+    except (TypeError, ValueError):
+        return False
+    return True
+
+
 def read_fmu(path: str | Path):
     """The FMU's model description, with a one-line TwinError for a missing or broken file."""
     path = Path(path)
@@ -116,6 +124,7 @@ class FmuParticipant(Participant):
         self._clock: Clock | None = None
         self._next_tick = 0  # the tick the FMU's time is at
         self._setters: dict[str, tuple[str, int, Any]] = {}
+        self._set_plans: dict[tuple[str, ...], list] = {}
         self._getters: list = []
         self.caught_up_steps = 0  # missed ticks it was stepped through after a gap (see step)
 
@@ -161,6 +170,7 @@ class FmuParticipant(Participant):
         except Exception as error:
             raise TwinError(f"{self.path.name}: cannot load the FMU binary for {fmpy.platform}: {error}") from None
         self._checked("fmi2Instantiate", lambda: self._slave.instantiate(callbacks=_CALLBACKS))
+        self._set_plans = {}  # they call this instance's functions
         types = {"Real": fmi2Real, "Integer": fmi2Integer, "Boolean": fmi2Boolean}
         self._getters = [(kind, names, getattr(self._slave, f"fmi2Get{kind}"),
                           (fmi2ValueReference * len(vrs))(*vrs), types[kind] * len(vrs))
@@ -204,19 +214,29 @@ class FmuParticipant(Participant):
     # ------------------------------------------------------------- values
 
     def _set(self, values: Values, role: str) -> None:
-        by_type: dict[str, tuple[list[int], list]] = {}
-        for name, value in values.items():
-            kind, vr, cast = self._setters.get(name) or self._setter(name, role)
+        # One fmi2Set call per type, the value references made once for each set of names (a participant's
+        # inputs are the same names every tick; fmpy's own setReal & co. build them per call).
+        names = tuple(values)
+        plan = self._set_plans.get(names) or self._set_plan(names, role)
+        component = self._slave.component
+        for kind, group, cast, setter, vrs, array_type in plan:
             try:
-                cast_value = cast(value)
+                array = array_type(*[cast(values[n]) for n in group])
             except (TypeError, ValueError):
-                raise TwinError(f"{self.path.name}: {role} '{name}' must be {kind}, got {value!r}") from None
-            vrs, vals = by_type.setdefault(kind, ([], []))
-            vrs.append(vr)
-            vals.append(cast_value)
-        setters = {"Real": self._slave.setReal, "Integer": self._slave.setInteger, "Boolean": self._slave.setBoolean}
-        for kind, (vrs, vals) in by_type.items():
-            self._checked(f"fmi2Set{kind}", lambda kind=kind, vrs=vrs, vals=vals: setters[kind](vrs, vals))
+                bad = next(n for n in group if not _castable(cast, values[n]))
+                raise TwinError(f"{self.path.name}: {role} '{bad}' must be {kind}, got {values[bad]!r}") from None
+            self._checked(f"fmi2Set{kind}", functools.partial(setter, component, vrs, len(group), array))
+
+    def _set_plan(self, names: tuple[str, ...], role: str) -> list:
+        groups: dict[str, list[str]] = {}
+        for name in names:
+            groups.setdefault(self._setter(name, role)[0], []).append(name)
+        types = {"Real": fmi2Real, "Integer": fmi2Integer, "Boolean": fmi2Boolean}
+        plan = [(kind, group, _CASTS[kind], getattr(self._slave, f"fmi2Set{kind}"),
+                 (fmi2ValueReference * len(group))(*[self._setters[n][1] for n in group]), types[kind] * len(group))
+                for kind, group in groups.items()]
+        self._set_plans[names] = plan
+        return plan
 
     def _setter(self, name: str, role: str) -> tuple[str, int, Any]:
         """(type, value reference, cast) of a variable that is set, looked up once."""

@@ -28,14 +28,15 @@ class ReachingArm(Robot):
         """World position of the hand's centre."""
         return np.asarray(self.link_state("hand")[0])
 
-    def kinematics(self) -> list[float]:
+    def kinematics(self, hand: np.ndarray | None = None) -> list[float]:
         """The study's 29 arm observations in its order, world axes, relative to the
         shoulder, in m, m/s and rad/s: position of the upper arm and the forearm
         (2 x 3), their rotation quaternions x, y, z, w (2 x 4), velocities (2 x 3),
-        angular velocities (2 x 3), then the hand position (3)."""
+        angular velocities (2 x 3), then the hand position (3). hand: its world position
+        (hand_position()), where the caller has it already."""
         segments = [self.link_state(s) for s in ("upper_arm", "forearm")]
         values: list[float] = []
         for field in range(4):
             for state in segments:
                 values += list(np.asarray(state[0]) - self.shoulder) if field == 0 else list(state[field])
-        return values + list(self.hand_position() - self.shoulder)
+        return values + list((self.hand_position() if hand is None else hand) - self.shoulder)

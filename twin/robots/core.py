@@ -46,6 +46,14 @@ class Robot:
         self.client.setJointMotorControlArray(self.body, self.joint_indices, pybullet.TORQUE_CONTROL,
                                               forces=[float(t) for t in torques])
 
+    def hold_torques(self, torques, substeps: int) -> None:
+        """Applies `torques` over `substeps` physics steps (again before each: PyBullet forgets them)."""
+        forces = [float(t) for t in torques]
+        apply, step = self.client.setJointMotorControlArray, self.client.stepSimulation
+        for _ in range(substeps):
+            apply(self.body, self.joint_indices, pybullet.TORQUE_CONTROL, forces=forces)
+            step()
+
     def link_state(self, link: str):
         """World position and orientation (x, y, z, w) of a link's centre of mass, linear and angular velocity."""
         state = self.client.getLinkState(self.body, self.links[link], computeLinkVelocity=1)

@@ -68,9 +68,7 @@ class ReachingWorld(PhysicsTwin):
     def step(self, tick: int, inputs: Values) -> Values:
         self._place_target(inputs)
         torque = self._receive_commands(tick, inputs)
-        for _ in range(self.config.physics_substeps):
-            self.arm.apply_torques(torque)
-            self.physics.step()
+        self.arm.hold_torques(torque, self.config.physics_substeps)
         frames = self._report_state(tick + 1)
         return self._outputs(touch=self._touching(), frames=frames, torque=torque)
 
@@ -91,9 +89,11 @@ class ReachingWorld(PhysicsTwin):
         return self.drivers.send_state(tick, self._clock.time(tick), q, qd)
 
     def _outputs(self, touch: bool, frames: int, torque) -> Values:
-        hand = world_to_study(self.arm.hand_position())
+        hand = self.arm.hand_position()
+        arm = self.arm.kinematics(hand)
+        hand = world_to_study(hand)
         return {
-            "arm": self.arm.kinematics(),
+            "arm": arm,
             "hand_x": float(hand[0]), "hand_y": float(hand[1]), "hand_z": float(hand[2]),
             "touch": touch,
             "joint_frames": frames,
