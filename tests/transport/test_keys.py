@@ -36,7 +36,8 @@ def test_keys_are_private_and_certificates_public(keys):
 
 def test_a_run_over_tls_is_the_same_run_and_strangers_get_nothing(tmp_path, keys, user_fmu):
     folder, endpoint = keys
-    alone = run_summary(tmp_path, "reaching", "--steps", "200")
+    # Long enough (about 3 s across processes) for the strangers to have tried their sessions while it runs.
+    alone = run_summary(tmp_path, "reaching", "--steps", "1500")
     seen, stop, connected = [], threading.Event(), []
 
     # A guest: a certificate of the deployment's CA and a password in its dictionary, but no access rights.
@@ -78,7 +79,7 @@ def test_a_run_over_tls_is_the_same_run_and_strangers_get_nothing(tmp_path, keys
     thread = threading.Thread(target=strangers, daemon=True)
     thread.start()
     try:
-        over_tls = run_summary(tmp_path, "reaching", "--steps", "200", "--fmu-process", "--policy-process",
+        over_tls = run_summary(tmp_path, "reaching", "--steps", "1500", "--fmu-process", "--policy-process",
                                "--zenoh-config", str(folder / "twin.json5"))
     finally:
         stop.set()
