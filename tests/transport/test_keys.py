@@ -108,14 +108,28 @@ def test_the_client_configuration_admits_a_client_with_access_rights(keys):
     assert received == [b"client"]
 
 
+def _run_beside(tmp_path, folder, peer, *flags) -> dict:
+    """The summary of a 200-step reaching run over the deployment's configuration while `peer(stop)`, a
+    client session's work, runs in a thread until `stop` is set."""
+    stop = threading.Event()
+    thread = threading.Thread(target=peer, args=(stop,), daemon=True)
+    thread.start()
+    try:
+        time.sleep(0.5)
+        return run_summary(tmp_path, "reaching", "--steps", "200", *flags, "--zenoh-config", str(folder / "twin.json5"))
+    finally:
+        stop.set()
+        thread.join(timeout=10)
+
+
 def test_replies_of_another_run_are_counted_and_never_acted_on(tmp_path, keys, user_fmu):
     """A peer with access rights (the deployment's client) answers the user participant's queries in its
     place, as a participant of another run would: the master takes only its own run's replies."""
     folder, endpoint = keys
     alone = run_summary(tmp_path, "reaching", "--steps", "200")
-    stop, answered = threading.Event(), []
+    answered = []
 
-    def impostor():
+    def impostor(stop):
         session = open_session(connect=[endpoint], config_file=folder / "client.json5")
 
         def answer(query):
@@ -129,15 +143,7 @@ def test_replies_of_another_run_are_counted_and_never_acted_on(tmp_path, keys, u
         queryable.undeclare()
         session.close()
 
-    thread = threading.Thread(target=impostor, daemon=True)
-    thread.start()
-    try:
-        time.sleep(0.5)
-        shared = run_summary(tmp_path, "reaching", "--steps", "200", "--fmu-process", "--zenoh-config",
-                             str(folder / "twin.json5"))
-    finally:
-        stop.set()
-        thread.join(timeout=10)
+    shared = _run_beside(tmp_path, folder, impostor, "--fmu-process")
     assert shared["trajectory_sha256"] == alone["trajectory_sha256"]
     assert answered and shared["foreign_messages"]["user"] >= 1
     assert shared["counters"]["user"]["foreign_messages"] == shared["foreign_messages"]["user"]
@@ -148,9 +154,9 @@ def test_a_client_with_access_rights_watches_the_can_frames_but_cannot_inject_an
     twin/<id>/can/<bus> for whoever may subscribe. What is put there by others never reaches the bus."""
     folder, endpoint = keys
     alone = run_summary(tmp_path, "reaching", "--steps", "200")
-    frames, stop = [], threading.Event()
+    frames = []
 
-    def watcher():
+    def watcher(stop):
         session = open_session(connect=[endpoint], config_file=folder / "client.json5")
         subscriber = session.declare_subscriber("twin/0/can/reaching", lambda s: frames.append(s.payload.to_bytes()))
         while not stop.wait(0.01):
@@ -158,14 +164,6 @@ def test_a_client_with_access_rights_watches_the_can_frames_but_cannot_inject_an
         subscriber.undeclare()
         session.close()
 
-    thread = threading.Thread(target=watcher, daemon=True)
-    thread.start()
-    try:
-        time.sleep(0.5)
-        watched = run_summary(tmp_path, "reaching", "--steps", "200", "--policy-process", "--zenoh-config",
-                              str(folder / "twin.json5"))
-    finally:
-        stop.set()
-        thread.join(timeout=10)
+    watched = _run_beside(tmp_path, folder, watcher, "--policy-process")
     assert watched["trajectory_sha256"] == alone["trajectory_sha256"] and watched["can_frames_rejected"] == 0
     assert len(frames) > 100 and {len(frame) for frame in frames} == {16}

@@ -66,38 +66,22 @@ def _stuff_step(last: int, run: int, bit: int) -> tuple[int, int, int]:
     return 0, last, run + 1
 
 
-def _stuff_table() -> list[int]:
-    # For each state (last bit, run of 1-4; index last * 4 + run - 1) and byte, at [state << 8 | byte]: the
-    # stuff bits inserted, times 8, plus the state after it.
-    table = [0] * (8 << 8)
-    for last in (0, 1):
-        for run in range(1, 5):
-            for byte in range(256):
-                stuffed, state = 0, (last, run)
-                for shift in range(7, -1, -1):
-                    inserted, *state = _stuff_step(*state, (byte >> shift) & 1)
-                    stuffed += inserted
-                table[(last * 4 + run - 1) << 8 | byte] = stuffed << 3 | (state[0] * 4 + state[1] - 1)
-    return table
+def _stuffing(state: int, bits: int, width: int) -> tuple[int, int]:
+    """(stuff bits inserted, state after) for `width` more bits (most significant first) from `state`
+    (last bit, run of 1-4, as index last * 4 + run - 1)."""
+    stuffed, last, run = 0, state >> 2, (state & 3) + 1
+    for shift in range(width - 1, -1, -1):
+        inserted, last, run = _stuff_step(last, run, (bits >> shift) & 1)
+        stuffed += inserted
+    return stuffed, last * 4 + run - 1
 
 
-def _tail_table() -> list[int]:
-    # Stuff bits inserted in the CRC's last 7 bits, for each state (as in _stuff_table) and 7-bit value.
-    table = [0] * (8 << 7)
-    for last in (0, 1):
-        for run in range(1, 5):
-            for bits in range(128):
-                stuffed, state = 0, (last, run)
-                for shift in range(6, -1, -1):
-                    inserted, *state = _stuff_step(*state, (bits >> shift) & 1)
-                    stuffed += inserted
-                table[(last * 4 + run - 1) << 7 | bits] = stuffed
-    return table
-
-
+# For each state and byte, at [state << 8 | byte]: the stuff bits inserted, times 8, plus the state after it.
+_STUFF = [stuffed << 3 | after for state in range(8) for stuffed, after in
+          (_stuffing(state, byte, 8) for byte in range(256))]
+# Stuff bits inserted in the CRC's last 7 bits, at [state << 7 | bits].
+_TAIL = [_stuffing(state, bits, 7)[0] for state in range(8) for bits in range(128)]
 _CRC = _crc_table()
-_STUFF = _stuff_table()
-_TAIL = _tail_table()
 
 
 def _crc15(stream: int, length: int) -> int:
@@ -118,11 +102,8 @@ def _header(arbitration_id: int, extended: bool, dlc: int) -> tuple[int, int, in
     else:  # SOF, 11 id bits, RTR, IDE, r0
         head, length = arbitration_id << 3, 15
     head, length = head << 4 | dlc, length + 4
-    stuffed, last, run = 0, 0, 1
-    for shift in range(length - 2, -1, -1):
-        inserted, last, run = _stuff_step(last, run, (head >> shift) & 1)
-        stuffed += inserted
-    return length, _crc15(head, length), last * 4 + run - 1, stuffed
+    stuffed, state = _stuffing(0, head, length - 1)  # from the SOF bit: a run of one 0
+    return length, _crc15(head, length), state, stuffed
 
 
 def frame_bits(arbitration_id: int, data: bytes, extended: bool = False) -> int:
