@@ -8,6 +8,7 @@ and a run must give the same actions wherever its policy runs.
 from __future__ import annotations
 
 import argparse
+import json
 import logging
 import os
 import signal
@@ -224,6 +225,7 @@ def _cmd_train(args) -> int:
             scenario=args.scenario, algo=args.algo, intent=not args.no_intent, steps=args.steps or 100_000,
             seed=args.seed, out=args.out, envs=args.envs or default_envs(args.env_processes),
             processes=args.env_processes, train_freq=args.train_freq, gradient_steps=args.gradient_steps,
+            net=args.net,
             config=args.config, belief=args.belief,
             belief_episodes=args.belief_episodes, safe_kl=args.safe_kl, demo_episodes=args.demo_episodes,
             warm_start=args.warm_start, masking=not args.no_masking, entropy_schedule=not args.constant_entropy,
@@ -280,12 +282,65 @@ def _cmd_keys(args) -> int:
 
 
 def _cmd_report(args) -> int:
-    from policies.agents.report import render, report
+    from policies.experiments.report import render, report
 
-    out = render(Path(args.runs), Path(args.out)) if args.render_only else report(args.plan, Path(args.runs),
-                                                                                   Path(args.out), args.jobs)
+    out = render(Path(args.runs), Path(args.out)) if args.render_only else report(
+        args.plan, Path(args.runs), Path(args.out), args.jobs, args.address)
     print(f"wrote {out} (figures in {out.with_suffix('')}/, numbers in {Path(args.runs) / 'report.json'})")
     return 0
+
+
+def _cmd_experiment_run(args) -> int:
+    from policies.experiments import engine, writeup
+    from policies.experiments import plan as plans
+
+    plan = plans.load(args.plan)
+    if args.dry_run:
+        rates = dict(args.rate) if args.rate else engine.measure_rates(plan)
+        missing = [a for a in plan.algorithms if a not in rates]
+        if missing:
+            raise TwinError(f"--rate gives no steps/s for {', '.join(missing)}")
+        e = engine.estimate(plan, rates)
+        print(f"{plan.name}: {e['runs']} runs ("
+              + ", ".join(f"{a.upper()} {n} x {plan.budget[a]:,} steps" for a, n in e["runs_per_algorithm"].items())
+              + f"), {plan.cpus_per_run:g} CPU each")
+        for algo, hours in e["core_hours"].items():
+            how = "given" if args.rate else "measured here"
+            print(f"  {algo.upper()}: {rates[algo]:.1f} env steps/s per run ({how}) -> {hours:,.1f} core-hours")
+        print(f"  total {e['total_core_hours']:,.1f} core-hours; nothing was run (--dry-run)")
+        return 0
+    out = Path(args.out or f"experiments/{plan.name}")
+    record = engine.run(plan, out, address=args.address, resume=args.resume, progress=True)
+    path = writeup.write(plan, out, record)
+    print(f"{plan.name}: {len(record['runs'])} runs in {out}; wrote {path} (numbers in {out / 'results.json'})")
+    return 0
+
+
+def _cmd_experiment_render(args) -> int:
+    from policies.experiments import engine, writeup
+    from policies.experiments import plan as plans
+
+    out = Path(args.folder)
+    if not (out / engine.EXPERIMENT_FILE).is_file():
+        raise TwinError(f"{out} is not an experiment's folder (no {engine.EXPERIMENT_FILE})")
+    plan = plans.load(args.plan or out / "plan.toml")
+    record = json.loads((out / engine.EXPERIMENT_FILE).read_text())
+    if plan.fingerprint() != record.get("fingerprint"):
+        raise TwinError(f"{args.plan} is not the plan {out} ran (their designs differ)")
+    path = writeup.write(plan, out, record, Path(args.out) if args.out else None)
+    print(f"wrote {path}")
+    return 0
+
+
+def _rate(text: str) -> tuple[str, float]:
+    algo, _, value = text.partition("=")
+    try:
+        rate = float(value)
+    except ValueError:
+        rate = 0.0
+    if algo not in ("ppo", "sac") or not rate > 0:
+        raise argparse.ArgumentTypeError(f"expected ALGO=STEPS_PER_SECOND (e.g. sac=11.5), got {text!r}")
+    return algo, rate
 
 
 def _cmd_bench(args) -> int:
@@ -429,6 +484,9 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--gradient-steps", type=_gradient_steps, default=None,
                        help="SAC: gradient steps per update (default -1: one per env step collected, the study's "
                             "update-to-data ratio of 1)")
+    train.add_argument("--net", type=_positive_int, nargs="+", default=None, metavar="UNITS",
+                       help="hidden layer sizes of the policy and value networks (default: the scenario's; the "
+                            "Reacher study's are --net 512 512 512)")
     train.add_argument("--resume", default=None, metavar="DIR", help="continue the agent in DIR")
     train.add_argument("--config", default=None, help="scenario configuration file")
     train.add_argument("--belief", default=None, help="use this belief model (twin belief fit) instead of fitting one")
@@ -480,16 +538,44 @@ def build_parser() -> argparse.ArgumentParser:
                                                                               "run until interrupted)")
     serve.set_defaults(func=_cmd_policy_serve)
 
-    report = commands.add_parser("report", help="train, evaluate and write up the runs of docs/results.md")
+    report = commands.add_parser("report", help="train, evaluate and write up the runs of docs/results/report.md "
+                                                "(on Ray, as twin experiment)")
     report.add_argument("--plan", choices=["full", "quick"], default="full",
                         help="full: the results' budgets (about an hour on 2 cores); quick: tiny, to check the "
                              "pipeline")
     report.add_argument("--runs", default="runs", help="folder of the runs (kept runs are reused; default runs)")
-    report.add_argument("--out", default="docs/results.md", help="the Markdown to write (figures beside it)")
-    report.add_argument("--jobs", type=_positive_int, default=2, help="runs in parallel (default 2)")
+    report.add_argument("--out", default="docs/results/report.md",
+                        help="the Markdown to write (figures in the folder beside it)")
+    report.add_argument("--jobs", type=_positive_int, default=2, help="CPUs of the local Ray the jobs run on "
+                                                                      "(default 2)")
+    report.add_argument("--address", default=None, help="run the jobs on this Ray cluster (HOST:PORT) instead")
     report.add_argument("--render-only", action="store_true", help="write the Markdown and figures again from "
                                                                    "RUNS/report.json, running nothing")
     report.set_defaults(func=_cmd_report)
+
+    experiment = commands.add_parser("experiment", help="run an experiment plan (configs/experiments/) on Ray")
+    experiment_commands = experiment.add_subparsers(dest="experiment_command", required=True)
+    run_plan = experiment_commands.add_parser("run", help="train every run of a plan, then analyse and write it up")
+    run_plan.add_argument("plan", help="the plan file (TOML)")
+    run_plan.add_argument("--out", default=None, help="folder of the experiment (default experiments/NAME)")
+    run_plan.add_argument("--address", default=None, help="an existing Ray cluster's head (HOST:PORT); default: a "
+                                                          "local Ray on 127.0.0.1")
+    run_plan.add_argument("--resume", action="store_true", help="continue the experiment in --out, keeping its "
+                                                                "finished runs")
+    run_plan.add_argument("--dry-run", action="store_true", help="print the run count and the core-hours at this "
+                                                                 "machine's measured training speed; run nothing")
+    run_plan.add_argument("--rate", type=_rate, action="append", metavar="ALGO=STEPS_PER_S",
+                          help="with --dry-run: a run's steps/s to assume instead of measuring it (repeatable)")
+    run_plan.set_defaults(func=_cmd_experiment_run)
+    render = experiment_commands.add_parser("render", help="write an experiment's analysis and figures again")
+    render.add_argument("folder", help="the experiment's folder")
+    render.add_argument("--plan", default=None, help="the plan's file to describe it with (its design must be the "
+                                                     "one the folder ran; default: FOLDER/plan.toml)")
+    render.add_argument("--out", default=None, metavar="FILE.md",
+                        help="write the Markdown here, results.json and the figures in the folder beside it named "
+                             "after it (docs/results.md: docs/results/); default: the experiment's folder")
+
+    render.set_defaults(func=_cmd_experiment_render)
 
     keys = commands.add_parser("keys", help="a CA, certificates, credentials and Zenoh configurations for TLS with "
                                             "mutual authentication, user/password and access control")

@@ -135,429 +135,430 @@
       <Integer min="0" start="1"/></ScalarVariable>
     <!-- 3 --><ScalarVariable name="control_period" valueReference="2" causality="parameter" variability="fixed" description="Duration of one behaviour step; communication steps must be whole multiples of it">
       <Real unit="s" min="1e-06" start="0.02"/></ScalarVariable>
-    <!-- 4 --><ScalarVariable name="reaching.episode_steps" valueReference="3" causality="parameter" variability="fixed" description="Steps in an episode; the target curriculum switches halfway">
+    <!-- 4 --><ScalarVariable name="reaching.episode_steps" valueReference="3" causality="parameter" variability="fixed" description="Steps in an episode">
       <Integer min="1" start="4000"/></ScalarVariable>
     <!-- 5 --><ScalarVariable name="reaching.max_target_steps" valueReference="4" causality="parameter" variability="fixed" description="A target stays up at most this many steps unless touched">
       <Integer min="1" start="200"/></ScalarVariable>
     <!-- 6 --><ScalarVariable name="reaching.isi_steps" valueReference="5" causality="parameter" variability="fixed" description="Inter-stimulus interval between a target and the next, in steps">
       <Integer min="1" start="50"/></ScalarVariable>
-    <!-- 7 --><ScalarVariable name="reaching.p_right" valueReference="6" causality="parameter" variability="fixed" description="Probability that a target appears at x = +offset in the second half of the episode (the study's frequency condition)">
+    <!-- 7 --><ScalarVariable name="reaching.p_right" valueReference="6" causality="parameter" variability="fixed" description="Probability that a target appears at x = +offset from step skew_from_step on (the study's frequency condition)">
       <Real min="0" max="1" start="0.5"/></ScalarVariable>
-    <!-- 8 --><ScalarVariable name="reaching.target_offset" valueReference="7" causality="parameter" variability="fixed" description="Distance of the targets from the shoulder along x and along z">
+    <!-- 8 --><ScalarVariable name="reaching.skew_from_step" valueReference="7" causality="parameter" variability="fixed" description="Step of the episode from which x follows p_right; before it both axes are drawn 50-50 (episode_steps / 2: the per-episode curriculum; 0: p_right throughout)">
+      <Integer min="0" start="2000"/></ScalarVariable>
+    <!-- 9 --><ScalarVariable name="reaching.target_offset" valueReference="8" causality="parameter" variability="fixed" description="Distance of the targets from the shoulder along x and along z">
       <Real unit="su" min="0" start="9.0"/></ScalarVariable>
-    <!-- 9 --><ScalarVariable name="reaching.target_height" valueReference="8" causality="parameter" variability="fixed" description="Height of the targets above the shoulder">
+    <!-- 10 --><ScalarVariable name="reaching.target_height" valueReference="9" causality="parameter" variability="fixed" description="Height of the targets above the shoulder">
       <Real unit="su" start="9.0"/></ScalarVariable>
-    <!-- 10 --><ScalarVariable name="reaching.touch_reward" valueReference="9" causality="parameter" variability="fixed" description="Reward for touching a target at its onset">
+    <!-- 11 --><ScalarVariable name="reaching.touch_reward" valueReference="10" causality="parameter" variability="fixed" description="Reward for touching a target at its onset">
       <Real start="1.0"/></ScalarVariable>
-    <!-- 11 --><ScalarVariable name="reaching.touch_decay" valueReference="10" causality="parameter" variability="fixed" description="Touch reward lost per step between onset and touch">
+    <!-- 12 --><ScalarVariable name="reaching.touch_decay" valueReference="11" causality="parameter" variability="fixed" description="Touch reward lost per step between onset and touch">
       <Real start="0.001"/></ScalarVariable>
-    <!-- 12 --><ScalarVariable name="reaching.motion_penalty" valueReference="11" causality="parameter" variability="fixed" description="Penalty per study unit the hand moves in a step">
+    <!-- 13 --><ScalarVariable name="reaching.motion_penalty" valueReference="12" causality="parameter" variability="fixed" description="Penalty per study unit the hand moves in a step">
       <Real start="0.0001"/></ScalarVariable>
-    <!-- 13 --><ScalarVariable name="reaching.touch" valueReference="12" causality="input" variability="discrete" description="The robot's hand touches the current target">
+    <!-- 14 --><ScalarVariable name="reaching.touch" valueReference="13" causality="input" variability="discrete" description="The robot's hand touches the current target">
       <Boolean start="false"/></ScalarVariable>
-    <!-- 14 --><ScalarVariable name="reaching.hand_x" valueReference="13" causality="input" variability="continuous" description="Hand position relative to the shoulder, x (right)">
+    <!-- 15 --><ScalarVariable name="reaching.hand_x" valueReference="14" causality="input" variability="continuous" description="Hand position relative to the shoulder, x (right)">
       <Real unit="su" start="0.0"/></ScalarVariable>
-    <!-- 15 --><ScalarVariable name="reaching.hand_y" valueReference="14" causality="input" variability="continuous" description="Hand position relative to the shoulder, y (up)">
+    <!-- 16 --><ScalarVariable name="reaching.hand_y" valueReference="15" causality="input" variability="continuous" description="Hand position relative to the shoulder, y (up)">
       <Real unit="su" start="0.0"/></ScalarVariable>
-    <!-- 16 --><ScalarVariable name="reaching.hand_z" valueReference="15" causality="input" variability="continuous" description="Hand position relative to the shoulder, z (forward)">
+    <!-- 17 --><ScalarVariable name="reaching.hand_z" valueReference="16" causality="input" variability="continuous" description="Hand position relative to the shoulder, z (forward)">
       <Real unit="su" start="0.0"/></ScalarVariable>
-    <!-- 17 --><ScalarVariable name="reaching.target_x" valueReference="16" causality="output" variability="discrete" description="Current target relative to the shoulder, x; 0 when no target is shown">
+    <!-- 18 --><ScalarVariable name="reaching.target_x" valueReference="17" causality="output" variability="discrete" description="Current target relative to the shoulder, x; 0 when no target is shown">
       <Real unit="su"/></ScalarVariable>
-    <!-- 18 --><ScalarVariable name="reaching.target_y" valueReference="17" causality="output" variability="discrete" description="Current target relative to the shoulder, y; 0 when no target is shown">
+    <!-- 19 --><ScalarVariable name="reaching.target_y" valueReference="18" causality="output" variability="discrete" description="Current target relative to the shoulder, y; 0 when no target is shown">
       <Real unit="su"/></ScalarVariable>
-    <!-- 19 --><ScalarVariable name="reaching.target_z" valueReference="18" causality="output" variability="discrete" description="Current target relative to the shoulder, z; 0 when no target is shown">
+    <!-- 20 --><ScalarVariable name="reaching.target_z" valueReference="19" causality="output" variability="discrete" description="Current target relative to the shoulder, z; 0 when no target is shown">
       <Real unit="su"/></ScalarVariable>
-    <!-- 20 --><ScalarVariable name="reaching.target_present" valueReference="19" causality="output" variability="discrete" description="A target is shown">
+    <!-- 21 --><ScalarVariable name="reaching.target_present" valueReference="20" causality="output" variability="discrete" description="A target is shown">
       <Boolean/></ScalarVariable>
-    <!-- 21 --><ScalarVariable name="reaching.steps_since_onset" valueReference="20" causality="output" variability="discrete" description="Steps since the current target appeared">
+    <!-- 22 --><ScalarVariable name="reaching.steps_since_onset" valueReference="21" causality="output" variability="discrete" description="Steps since the current target appeared">
       <Integer/></ScalarVariable>
-    <!-- 22 --><ScalarVariable name="reaching.isi" valueReference="21" causality="output" variability="discrete" description="Within the inter-stimulus interval">
+    <!-- 23 --><ScalarVariable name="reaching.isi" valueReference="22" causality="output" variability="discrete" description="Within the inter-stimulus interval">
       <Boolean/></ScalarVariable>
-    <!-- 23 --><ScalarVariable name="reaching.isi_end" valueReference="22" causality="output" variability="discrete" description="Last step of the inter-stimulus interval, one step before the next target appears">
+    <!-- 24 --><ScalarVariable name="reaching.isi_end" valueReference="23" causality="output" variability="discrete" description="Last step of the inter-stimulus interval, one step before the next target appears">
       <Boolean/></ScalarVariable>
-    <!-- 24 --><ScalarVariable name="reaching.reward_touch" valueReference="23" causality="output" variability="discrete" description="Touch reward of this step: touch_reward - touch_decay * steps since onset on a touch, else 0">
+    <!-- 25 --><ScalarVariable name="reaching.reward_touch" valueReference="24" causality="output" variability="discrete" description="Touch reward of this step: touch_reward - touch_decay * steps since onset on a touch, else 0">
       <Real/></ScalarVariable>
-    <!-- 25 --><ScalarVariable name="reaching.penalty_motion" valueReference="24" causality="output" variability="discrete" description="Motion penalty of this step: motion_penalty * hand displacement in su">
+    <!-- 26 --><ScalarVariable name="reaching.penalty_motion" valueReference="25" causality="output" variability="discrete" description="Motion penalty of this step: motion_penalty * hand displacement in su">
       <Real/></ScalarVariable>
-    <!-- 26 --><ScalarVariable name="reaching.reward" valueReference="25" causality="output" variability="discrete" description="Reward of this step: reward_touch - penalty_motion">
+    <!-- 27 --><ScalarVariable name="reaching.reward" valueReference="26" causality="output" variability="discrete" description="Reward of this step: reward_touch - penalty_motion">
       <Real/></ScalarVariable>
-    <!-- 27 --><ScalarVariable name="reaching.targets_presented" valueReference="26" causality="output" variability="discrete" description="Targets shown so far">
+    <!-- 28 --><ScalarVariable name="reaching.targets_presented" valueReference="27" causality="output" variability="discrete" description="Targets shown so far">
       <Integer/></ScalarVariable>
-    <!-- 28 --><ScalarVariable name="reaching.targets_touched" valueReference="27" causality="output" variability="discrete" description="Targets touched so far">
+    <!-- 29 --><ScalarVariable name="reaching.targets_touched" valueReference="28" causality="output" variability="discrete" description="Targets touched so far">
       <Integer/></ScalarVariable>
-    <!-- 29 --><ScalarVariable name="reaching.curriculum_phase" valueReference="28" causality="output" variability="discrete" description="Curriculum half: 1 draws both axes 50-50, 2 draws x with p_right">
+    <!-- 30 --><ScalarVariable name="reaching.curriculum_phase" valueReference="29" causality="output" variability="discrete" description="Curriculum phase: 1 draws both axes 50-50 (before skew_from_step), 2 draws x with p_right">
       <Integer/></ScalarVariable>
-    <!-- 30 --><ScalarVariable name="reaching.step_count" valueReference="29" causality="output" variability="discrete" description="Behaviour steps taken">
+    <!-- 31 --><ScalarVariable name="reaching.step_count" valueReference="30" causality="output" variability="discrete" description="Behaviour steps taken">
       <Integer/></ScalarVariable>
-    <!-- 31 --><ScalarVariable name="hallway.length" valueReference="30" causality="parameter" variability="fixed" description="Length of the corridor">
+    <!-- 32 --><ScalarVariable name="hallway.length" valueReference="31" causality="parameter" variability="fixed" description="Length of the corridor">
       <Real unit="m" min="4" start="30.0"/></ScalarVariable>
-    <!-- 32 --><ScalarVariable name="hallway.width" valueReference="31" causality="parameter" variability="fixed" description="Width of the corridor">
+    <!-- 33 --><ScalarVariable name="hallway.width" valueReference="32" causality="parameter" variability="fixed" description="Width of the corridor">
       <Real unit="m" min="1" start="2.4"/></ScalarVariable>
-    <!-- 33 --><ScalarVariable name="hallway.pedestrians" valueReference="32" causality="parameter" variability="fixed" description="People in the corridor, the event actor included; 0 draws the count from count_weight_1..5">
+    <!-- 34 --><ScalarVariable name="hallway.pedestrians" valueReference="33" causality="parameter" variability="fixed" description="People in the corridor, the event actor included; 0 draws the count from count_weight_1..5">
       <Integer min="0" max="5" start="0"/></ScalarVariable>
-    <!-- 34 --><ScalarVariable name="hallway.count_weight_1" valueReference="33" causality="parameter" variability="fixed" description="Relative frequency of 1 people (the hallway study's Table 3)">
+    <!-- 35 --><ScalarVariable name="hallway.count_weight_1" valueReference="34" causality="parameter" variability="fixed" description="Relative frequency of 1 people (the hallway study's Table 3)">
       <Real min="0" start="0.860504"/></ScalarVariable>
-    <!-- 35 --><ScalarVariable name="hallway.count_weight_2" valueReference="34" causality="parameter" variability="fixed" description="Relative frequency of 2 people (the hallway study's Table 3)">
+    <!-- 36 --><ScalarVariable name="hallway.count_weight_2" valueReference="35" causality="parameter" variability="fixed" description="Relative frequency of 2 people (the hallway study's Table 3)">
       <Real min="0" start="0.080376"/></ScalarVariable>
-    <!-- 36 --><ScalarVariable name="hallway.count_weight_3" valueReference="35" causality="parameter" variability="fixed" description="Relative frequency of 3 people (the hallway study's Table 3)">
+    <!-- 37 --><ScalarVariable name="hallway.count_weight_3" valueReference="36" causality="parameter" variability="fixed" description="Relative frequency of 3 people (the hallway study's Table 3)">
       <Real min="0" start="0.044385"/></ScalarVariable>
-    <!-- 37 --><ScalarVariable name="hallway.count_weight_4" valueReference="36" causality="parameter" variability="fixed" description="Relative frequency of 4 people (the hallway study's Table 3)">
+    <!-- 38 --><ScalarVariable name="hallway.count_weight_4" valueReference="37" causality="parameter" variability="fixed" description="Relative frequency of 4 people (the hallway study's Table 3)">
       <Real min="0" start="0.013739"/></ScalarVariable>
-    <!-- 38 --><ScalarVariable name="hallway.count_weight_5" valueReference="37" causality="parameter" variability="fixed" description="Relative frequency of 5 people (the hallway study's Table 3)">
+    <!-- 39 --><ScalarVariable name="hallway.count_weight_5" valueReference="38" causality="parameter" variability="fixed" description="Relative frequency of 5 people (the hallway study's Table 3)">
       <Real min="0" start="0.000996"/></ScalarVariable>
-    <!-- 39 --><ScalarVariable name="hallway.speed_mean" valueReference="38" causality="parameter" variability="fixed" description="Mean preferred walking speed (Weidmann)">
+    <!-- 40 --><ScalarVariable name="hallway.speed_mean" valueReference="39" causality="parameter" variability="fixed" description="Mean preferred walking speed (Weidmann)">
       <Real unit="m/s" min="0" start="1.34"/></ScalarVariable>
-    <!-- 40 --><ScalarVariable name="hallway.speed_sd" valueReference="39" causality="parameter" variability="fixed" description="Standard deviation of the preferred walking speed">
+    <!-- 41 --><ScalarVariable name="hallway.speed_sd" valueReference="40" causality="parameter" variability="fixed" description="Standard deviation of the preferred walking speed">
       <Real unit="m/s" min="0" start="0.26"/></ScalarVariable>
-    <!-- 41 --><ScalarVariable name="hallway.speed_min" valueReference="40" causality="parameter" variability="fixed" description="Slowest preferred walking speed">
+    <!-- 42 --><ScalarVariable name="hallway.speed_min" valueReference="41" causality="parameter" variability="fixed" description="Slowest preferred walking speed">
       <Real unit="m/s" min="0" start="0.8"/></ScalarVariable>
-    <!-- 42 --><ScalarVariable name="hallway.speed_max" valueReference="41" causality="parameter" variability="fixed" description="Fastest preferred walking speed">
+    <!-- 43 --><ScalarVariable name="hallway.speed_max" valueReference="42" causality="parameter" variability="fixed" description="Fastest preferred walking speed">
       <Real unit="m/s" min="0" start="1.7"/></ScalarVariable>
-    <!-- 43 --><ScalarVariable name="hallway.body_radius" valueReference="42" causality="parameter" variability="fixed" description="Radius of a person's body">
+    <!-- 44 --><ScalarVariable name="hallway.body_radius" valueReference="43" causality="parameter" variability="fixed" description="Radius of a person's body">
       <Real unit="m" min="0" start="0.25"/></ScalarVariable>
-    <!-- 44 --><ScalarVariable name="hallway.personal_space" valueReference="43" causality="parameter" variability="fixed" description="Reach of the social repulsion between people and from the robot (Hall's personal zone)">
+    <!-- 45 --><ScalarVariable name="hallway.personal_space" valueReference="44" causality="parameter" variability="fixed" description="Reach of the social repulsion between people and from the robot (Hall's personal zone)">
       <Real unit="m" min="0" start="1.2"/></ScalarVariable>
-    <!-- 45 --><ScalarVariable name="hallway.event_start" valueReference="44" causality="parameter" variability="fixed" description="Robot position along the corridor of the first event">
+    <!-- 46 --><ScalarVariable name="hallway.event_start" valueReference="45" causality="parameter" variability="fixed" description="Robot position along the corridor of the first event">
       <Real unit="m" start="4.0"/></ScalarVariable>
-    <!-- 46 --><ScalarVariable name="hallway.event_spacing" valueReference="45" causality="parameter" variability="fixed" description="Distance the robot travels between events">
+    <!-- 47 --><ScalarVariable name="hallway.event_spacing" valueReference="46" causality="parameter" variability="fixed" description="Distance the robot travels between events">
       <Real unit="m" min="0" start="8.0"/></ScalarVariable>
-    <!-- 47 --><ScalarVariable name="hallway.step_aside_probability" valueReference="46" causality="parameter" variability="fixed" description="Probability that a blocking person steps aside when the robot asks for assistance">
+    <!-- 48 --><ScalarVariable name="hallway.step_aside_probability" valueReference="47" causality="parameter" variability="fixed" description="Probability that a blocking person steps aside when the robot asks for assistance">
       <Real min="0" max="1" start="0.7"/></ScalarVariable>
-    <!-- 48 --><ScalarVariable name="hallway.greeting_patience" valueReference="47" causality="parameter" variability="fixed" description="Time a greeting person waits for the robot to answer">
+    <!-- 49 --><ScalarVariable name="hallway.greeting_patience" valueReference="48" causality="parameter" variability="fixed" description="Time a greeting person waits for the robot to answer">
       <Real unit="s" min="0" start="4.0"/></ScalarVariable>
-    <!-- 49 --><ScalarVariable name="hallway.block_patience" valueReference="48" causality="parameter" variability="fixed" description="Time a blocking person stays unless asked to make way">
+    <!-- 50 --><ScalarVariable name="hallway.block_patience" valueReference="49" causality="parameter" variability="fixed" description="Time a blocking person stays unless asked to make way">
       <Real unit="s" min="0" start="30.0"/></ScalarVariable>
-    <!-- 50 --><ScalarVariable name="hallway.guide_speed" valueReference="49" causality="parameter" variability="fixed" description="Walking speed of a person guiding the robot">
+    <!-- 51 --><ScalarVariable name="hallway.guide_speed" valueReference="50" causality="parameter" variability="fixed" description="Walking speed of a person guiding the robot">
       <Real unit="m/s" min="0" start="0.8"/></ScalarVariable>
-    <!-- 51 --><ScalarVariable name="hallway.guide_stop_duration" valueReference="50" causality="parameter" variability="fixed" description="Length of the guide's sudden stop">
+    <!-- 52 --><ScalarVariable name="hallway.guide_stop_duration" valueReference="51" causality="parameter" variability="fixed" description="Length of the guide's sudden stop">
       <Real unit="s" min="0" start="2.0"/></ScalarVariable>
-    <!-- 52 --><ScalarVariable name="hallway.oops_window" valueReference="51" causality="parameter" variability="fixed" description="Time after a sudden stop within which the robot's 'oops' mitigates it">
+    <!-- 53 --><ScalarVariable name="hallway.oops_window" valueReference="52" causality="parameter" variability="fixed" description="Time after a sudden stop within which the robot's 'oops' mitigates it">
       <Real unit="s" min="0" start="3.0"/></ScalarVariable>
-    <!-- 53 --><ScalarVariable name="hallway.robot_x" valueReference="52" causality="input" variability="continuous" description="Robot position along the corridor">
+    <!-- 54 --><ScalarVariable name="hallway.robot_x" valueReference="53" causality="input" variability="continuous" description="Robot position along the corridor">
       <Real unit="m" start="0.0"/></ScalarVariable>
-    <!-- 54 --><ScalarVariable name="hallway.robot_y" valueReference="53" causality="input" variability="continuous" description="Robot position across the corridor">
+    <!-- 55 --><ScalarVariable name="hallway.robot_y" valueReference="54" causality="input" variability="continuous" description="Robot position across the corridor">
       <Real unit="m" start="0.0"/></ScalarVariable>
-    <!-- 55 --><ScalarVariable name="hallway.robot_heading" valueReference="54" causality="input" variability="continuous" description="Robot heading, 0 along +x">
+    <!-- 56 --><ScalarVariable name="hallway.robot_heading" valueReference="55" causality="input" variability="continuous" description="Robot heading, 0 along +x">
       <Real unit="rad" start="0.0"/></ScalarVariable>
-    <!-- 56 --><ScalarVariable name="hallway.robot_speed" valueReference="55" causality="input" variability="continuous" description="Robot forward speed">
+    <!-- 57 --><ScalarVariable name="hallway.robot_speed" valueReference="56" causality="input" variability="continuous" description="Robot forward speed">
       <Real unit="m/s" start="0.0"/></ScalarVariable>
-    <!-- 57 --><ScalarVariable name="hallway.sound" valueReference="56" causality="input" variability="discrete" description="Sound the robot started playing this step">
+    <!-- 58 --><ScalarVariable name="hallway.sound" valueReference="57" causality="input" variability="discrete" description="Sound the robot started playing this step">
       <Enumeration declaredType="Sound" start="0"/></ScalarVariable>
-    <!-- 58 --><ScalarVariable name="hallway.collision" valueReference="57" causality="input" variability="discrete" description="The robot touches a person">
+    <!-- 59 --><ScalarVariable name="hallway.collision" valueReference="58" causality="input" variability="discrete" description="The robot touches a person">
       <Boolean start="false"/></ScalarVariable>
-    <!-- 59 --><ScalarVariable name="hallway.person0.x" valueReference="58" causality="output" variability="discrete" description="Position along the corridor of person 0 (the event actor)">
+    <!-- 60 --><ScalarVariable name="hallway.person0.x" valueReference="59" causality="output" variability="discrete" description="Position along the corridor of person 0 (the event actor)">
       <Real unit="m"/></ScalarVariable>
-    <!-- 60 --><ScalarVariable name="hallway.person0.y" valueReference="59" causality="output" variability="discrete" description="Position across the corridor of person 0">
+    <!-- 61 --><ScalarVariable name="hallway.person0.y" valueReference="60" causality="output" variability="discrete" description="Position across the corridor of person 0">
       <Real unit="m"/></ScalarVariable>
-    <!-- 61 --><ScalarVariable name="hallway.person0.heading" valueReference="60" causality="output" variability="discrete" description="Heading of person 0, 0 along +x">
+    <!-- 62 --><ScalarVariable name="hallway.person0.heading" valueReference="61" causality="output" variability="discrete" description="Heading of person 0, 0 along +x">
       <Real unit="rad"/></ScalarVariable>
-    <!-- 62 --><ScalarVariable name="hallway.person0.speed" valueReference="61" causality="output" variability="discrete" description="Walking speed of person 0">
+    <!-- 63 --><ScalarVariable name="hallway.person0.speed" valueReference="62" causality="output" variability="discrete" description="Walking speed of person 0">
       <Real unit="m/s"/></ScalarVariable>
-    <!-- 63 --><ScalarVariable name="hallway.person0.present" valueReference="62" causality="output" variability="discrete" description="Person 0 is in the corridor">
+    <!-- 64 --><ScalarVariable name="hallway.person0.present" valueReference="63" causality="output" variability="discrete" description="Person 0 is in the corridor">
       <Boolean/></ScalarVariable>
-    <!-- 64 --><ScalarVariable name="hallway.person0.state" valueReference="63" causality="output" variability="discrete" description="What person 0 is doing">
+    <!-- 65 --><ScalarVariable name="hallway.person0.state" valueReference="64" causality="output" variability="discrete" description="What person 0 is doing">
       <Enumeration declaredType="PersonState"/></ScalarVariable>
-    <!-- 65 --><ScalarVariable name="hallway.person0.gesture" valueReference="64" causality="output" variability="discrete" description="Gesture of person 0: 1 while waving, else 0">
+    <!-- 66 --><ScalarVariable name="hallway.person0.gesture" valueReference="65" causality="output" variability="discrete" description="Gesture of person 0: 1 while waving, else 0">
       <Integer/></ScalarVariable>
-    <!-- 66 --><ScalarVariable name="hallway.person0.engagement" valueReference="65" causality="output" variability="discrete" description="How keen person 0 is to interact, 0-1">
+    <!-- 67 --><ScalarVariable name="hallway.person0.engagement" valueReference="66" causality="output" variability="discrete" description="How keen person 0 is to interact, 0-1">
       <Real/></ScalarVariable>
-    <!-- 67 --><ScalarVariable name="hallway.person1.x" valueReference="66" causality="output" variability="discrete" description="Position along the corridor of person 1 (passer-by 1)">
+    <!-- 68 --><ScalarVariable name="hallway.person1.x" valueReference="67" causality="output" variability="discrete" description="Position along the corridor of person 1 (passer-by 1)">
       <Real unit="m"/></ScalarVariable>
-    <!-- 68 --><ScalarVariable name="hallway.person1.y" valueReference="67" causality="output" variability="discrete" description="Position across the corridor of person 1">
+    <!-- 69 --><ScalarVariable name="hallway.person1.y" valueReference="68" causality="output" variability="discrete" description="Position across the corridor of person 1">
       <Real unit="m"/></ScalarVariable>
-    <!-- 69 --><ScalarVariable name="hallway.person1.heading" valueReference="68" causality="output" variability="discrete" description="Heading of person 1, 0 along +x">
+    <!-- 70 --><ScalarVariable name="hallway.person1.heading" valueReference="69" causality="output" variability="discrete" description="Heading of person 1, 0 along +x">
       <Real unit="rad"/></ScalarVariable>
-    <!-- 70 --><ScalarVariable name="hallway.person1.speed" valueReference="69" causality="output" variability="discrete" description="Walking speed of person 1">
+    <!-- 71 --><ScalarVariable name="hallway.person1.speed" valueReference="70" causality="output" variability="discrete" description="Walking speed of person 1">
       <Real unit="m/s"/></ScalarVariable>
-    <!-- 71 --><ScalarVariable name="hallway.person1.present" valueReference="70" causality="output" variability="discrete" description="Person 1 is in the corridor">
+    <!-- 72 --><ScalarVariable name="hallway.person1.present" valueReference="71" causality="output" variability="discrete" description="Person 1 is in the corridor">
       <Boolean/></ScalarVariable>
-    <!-- 72 --><ScalarVariable name="hallway.person1.state" valueReference="71" causality="output" variability="discrete" description="What person 1 is doing">
+    <!-- 73 --><ScalarVariable name="hallway.person1.state" valueReference="72" causality="output" variability="discrete" description="What person 1 is doing">
       <Enumeration declaredType="PersonState"/></ScalarVariable>
-    <!-- 73 --><ScalarVariable name="hallway.person1.gesture" valueReference="72" causality="output" variability="discrete" description="Gesture of person 1: 1 while waving, else 0">
+    <!-- 74 --><ScalarVariable name="hallway.person1.gesture" valueReference="73" causality="output" variability="discrete" description="Gesture of person 1: 1 while waving, else 0">
       <Integer/></ScalarVariable>
-    <!-- 74 --><ScalarVariable name="hallway.person1.engagement" valueReference="73" causality="output" variability="discrete" description="How keen person 1 is to interact, 0-1">
+    <!-- 75 --><ScalarVariable name="hallway.person1.engagement" valueReference="74" causality="output" variability="discrete" description="How keen person 1 is to interact, 0-1">
       <Real/></ScalarVariable>
-    <!-- 75 --><ScalarVariable name="hallway.person2.x" valueReference="74" causality="output" variability="discrete" description="Position along the corridor of person 2 (passer-by 2)">
+    <!-- 76 --><ScalarVariable name="hallway.person2.x" valueReference="75" causality="output" variability="discrete" description="Position along the corridor of person 2 (passer-by 2)">
       <Real unit="m"/></ScalarVariable>
-    <!-- 76 --><ScalarVariable name="hallway.person2.y" valueReference="75" causality="output" variability="discrete" description="Position across the corridor of person 2">
+    <!-- 77 --><ScalarVariable name="hallway.person2.y" valueReference="76" causality="output" variability="discrete" description="Position across the corridor of person 2">
       <Real unit="m"/></ScalarVariable>
-    <!-- 77 --><ScalarVariable name="hallway.person2.heading" valueReference="76" causality="output" variability="discrete" description="Heading of person 2, 0 along +x">
+    <!-- 78 --><ScalarVariable name="hallway.person2.heading" valueReference="77" causality="output" variability="discrete" description="Heading of person 2, 0 along +x">
       <Real unit="rad"/></ScalarVariable>
-    <!-- 78 --><ScalarVariable name="hallway.person2.speed" valueReference="77" causality="output" variability="discrete" description="Walking speed of person 2">
+    <!-- 79 --><ScalarVariable name="hallway.person2.speed" valueReference="78" causality="output" variability="discrete" description="Walking speed of person 2">
       <Real unit="m/s"/></ScalarVariable>
-    <!-- 79 --><ScalarVariable name="hallway.person2.present" valueReference="78" causality="output" variability="discrete" description="Person 2 is in the corridor">
+    <!-- 80 --><ScalarVariable name="hallway.person2.present" valueReference="79" causality="output" variability="discrete" description="Person 2 is in the corridor">
       <Boolean/></ScalarVariable>
-    <!-- 80 --><ScalarVariable name="hallway.person2.state" valueReference="79" causality="output" variability="discrete" description="What person 2 is doing">
+    <!-- 81 --><ScalarVariable name="hallway.person2.state" valueReference="80" causality="output" variability="discrete" description="What person 2 is doing">
       <Enumeration declaredType="PersonState"/></ScalarVariable>
-    <!-- 81 --><ScalarVariable name="hallway.person2.gesture" valueReference="80" causality="output" variability="discrete" description="Gesture of person 2: 1 while waving, else 0">
+    <!-- 82 --><ScalarVariable name="hallway.person2.gesture" valueReference="81" causality="output" variability="discrete" description="Gesture of person 2: 1 while waving, else 0">
       <Integer/></ScalarVariable>
-    <!-- 82 --><ScalarVariable name="hallway.person2.engagement" valueReference="81" causality="output" variability="discrete" description="How keen person 2 is to interact, 0-1">
+    <!-- 83 --><ScalarVariable name="hallway.person2.engagement" valueReference="82" causality="output" variability="discrete" description="How keen person 2 is to interact, 0-1">
       <Real/></ScalarVariable>
-    <!-- 83 --><ScalarVariable name="hallway.person3.x" valueReference="82" causality="output" variability="discrete" description="Position along the corridor of person 3 (passer-by 3)">
+    <!-- 84 --><ScalarVariable name="hallway.person3.x" valueReference="83" causality="output" variability="discrete" description="Position along the corridor of person 3 (passer-by 3)">
       <Real unit="m"/></ScalarVariable>
-    <!-- 84 --><ScalarVariable name="hallway.person3.y" valueReference="83" causality="output" variability="discrete" description="Position across the corridor of person 3">
+    <!-- 85 --><ScalarVariable name="hallway.person3.y" valueReference="84" causality="output" variability="discrete" description="Position across the corridor of person 3">
       <Real unit="m"/></ScalarVariable>
-    <!-- 85 --><ScalarVariable name="hallway.person3.heading" valueReference="84" causality="output" variability="discrete" description="Heading of person 3, 0 along +x">
+    <!-- 86 --><ScalarVariable name="hallway.person3.heading" valueReference="85" causality="output" variability="discrete" description="Heading of person 3, 0 along +x">
       <Real unit="rad"/></ScalarVariable>
-    <!-- 86 --><ScalarVariable name="hallway.person3.speed" valueReference="85" causality="output" variability="discrete" description="Walking speed of person 3">
+    <!-- 87 --><ScalarVariable name="hallway.person3.speed" valueReference="86" causality="output" variability="discrete" description="Walking speed of person 3">
       <Real unit="m/s"/></ScalarVariable>
-    <!-- 87 --><ScalarVariable name="hallway.person3.present" valueReference="86" causality="output" variability="discrete" description="Person 3 is in the corridor">
+    <!-- 88 --><ScalarVariable name="hallway.person3.present" valueReference="87" causality="output" variability="discrete" description="Person 3 is in the corridor">
       <Boolean/></ScalarVariable>
-    <!-- 88 --><ScalarVariable name="hallway.person3.state" valueReference="87" causality="output" variability="discrete" description="What person 3 is doing">
+    <!-- 89 --><ScalarVariable name="hallway.person3.state" valueReference="88" causality="output" variability="discrete" description="What person 3 is doing">
       <Enumeration declaredType="PersonState"/></ScalarVariable>
-    <!-- 89 --><ScalarVariable name="hallway.person3.gesture" valueReference="88" causality="output" variability="discrete" description="Gesture of person 3: 1 while waving, else 0">
+    <!-- 90 --><ScalarVariable name="hallway.person3.gesture" valueReference="89" causality="output" variability="discrete" description="Gesture of person 3: 1 while waving, else 0">
       <Integer/></ScalarVariable>
-    <!-- 90 --><ScalarVariable name="hallway.person3.engagement" valueReference="89" causality="output" variability="discrete" description="How keen person 3 is to interact, 0-1">
+    <!-- 91 --><ScalarVariable name="hallway.person3.engagement" valueReference="90" causality="output" variability="discrete" description="How keen person 3 is to interact, 0-1">
       <Real/></ScalarVariable>
-    <!-- 91 --><ScalarVariable name="hallway.person4.x" valueReference="90" causality="output" variability="discrete" description="Position along the corridor of person 4 (passer-by 4)">
+    <!-- 92 --><ScalarVariable name="hallway.person4.x" valueReference="91" causality="output" variability="discrete" description="Position along the corridor of person 4 (passer-by 4)">
       <Real unit="m"/></ScalarVariable>
-    <!-- 92 --><ScalarVariable name="hallway.person4.y" valueReference="91" causality="output" variability="discrete" description="Position across the corridor of person 4">
+    <!-- 93 --><ScalarVariable name="hallway.person4.y" valueReference="92" causality="output" variability="discrete" description="Position across the corridor of person 4">
       <Real unit="m"/></ScalarVariable>
-    <!-- 93 --><ScalarVariable name="hallway.person4.heading" valueReference="92" causality="output" variability="discrete" description="Heading of person 4, 0 along +x">
+    <!-- 94 --><ScalarVariable name="hallway.person4.heading" valueReference="93" causality="output" variability="discrete" description="Heading of person 4, 0 along +x">
       <Real unit="rad"/></ScalarVariable>
-    <!-- 94 --><ScalarVariable name="hallway.person4.speed" valueReference="93" causality="output" variability="discrete" description="Walking speed of person 4">
+    <!-- 95 --><ScalarVariable name="hallway.person4.speed" valueReference="94" causality="output" variability="discrete" description="Walking speed of person 4">
       <Real unit="m/s"/></ScalarVariable>
-    <!-- 95 --><ScalarVariable name="hallway.person4.present" valueReference="94" causality="output" variability="discrete" description="Person 4 is in the corridor">
+    <!-- 96 --><ScalarVariable name="hallway.person4.present" valueReference="95" causality="output" variability="discrete" description="Person 4 is in the corridor">
       <Boolean/></ScalarVariable>
-    <!-- 96 --><ScalarVariable name="hallway.person4.state" valueReference="95" causality="output" variability="discrete" description="What person 4 is doing">
+    <!-- 97 --><ScalarVariable name="hallway.person4.state" valueReference="96" causality="output" variability="discrete" description="What person 4 is doing">
       <Enumeration declaredType="PersonState"/></ScalarVariable>
-    <!-- 97 --><ScalarVariable name="hallway.person4.gesture" valueReference="96" causality="output" variability="discrete" description="Gesture of person 4: 1 while waving, else 0">
+    <!-- 98 --><ScalarVariable name="hallway.person4.gesture" valueReference="97" causality="output" variability="discrete" description="Gesture of person 4: 1 while waving, else 0">
       <Integer/></ScalarVariable>
-    <!-- 98 --><ScalarVariable name="hallway.person4.engagement" valueReference="97" causality="output" variability="discrete" description="How keen person 4 is to interact, 0-1">
+    <!-- 99 --><ScalarVariable name="hallway.person4.engagement" valueReference="98" causality="output" variability="discrete" description="How keen person 4 is to interact, 0-1">
       <Real/></ScalarVariable>
-    <!-- 99 --><ScalarVariable name="hallway.pedestrian_count" valueReference="98" causality="output" variability="discrete" description="People in this episode, the actor included">
+    <!-- 100 --><ScalarVariable name="hallway.pedestrian_count" valueReference="99" causality="output" variability="discrete" description="People in this episode, the actor included">
       <Integer/></ScalarVariable>
-    <!-- 100 --><ScalarVariable name="hallway.event" valueReference="99" causality="output" variability="discrete" description="The event being played (ground truth)">
+    <!-- 101 --><ScalarVariable name="hallway.event" valueReference="100" causality="output" variability="discrete" description="The event being played (ground truth)">
       <Enumeration declaredType="HallwayEvent"/></ScalarVariable>
-    <!-- 101 --><ScalarVariable name="hallway.event_active" valueReference="100" causality="output" variability="discrete" description="The event still waits for the robot's response">
+    <!-- 102 --><ScalarVariable name="hallway.event_active" valueReference="101" causality="output" variability="discrete" description="The event still waits for the robot's response">
       <Boolean/></ScalarVariable>
-    <!-- 102 --><ScalarVariable name="hallway.sudden_stop" valueReference="101" causality="output" variability="discrete" description="The guide stopped suddenly in this step">
+    <!-- 103 --><ScalarVariable name="hallway.sudden_stop" valueReference="102" causality="output" variability="discrete" description="The guide stopped suddenly in this step">
       <Boolean/></ScalarVariable>
-    <!-- 103 --><ScalarVariable name="hallway.events_presented_block" valueReference="102" causality="output" variability="discrete" description="'block' events begun so far">
+    <!-- 104 --><ScalarVariable name="hallway.events_presented_block" valueReference="103" causality="output" variability="discrete" description="'block' events begun so far">
       <Integer/></ScalarVariable>
-    <!-- 104 --><ScalarVariable name="hallway.events_handled_block" valueReference="103" causality="output" variability="discrete" description="'block' events the robot handled as the study's researcher would">
+    <!-- 105 --><ScalarVariable name="hallway.events_handled_block" valueReference="104" causality="output" variability="discrete" description="'block' events the robot handled as the study's researcher would">
       <Integer/></ScalarVariable>
-    <!-- 105 --><ScalarVariable name="hallway.events_presented_guide" valueReference="104" causality="output" variability="discrete" description="'guide' events begun so far">
+    <!-- 106 --><ScalarVariable name="hallway.events_presented_guide" valueReference="105" causality="output" variability="discrete" description="'guide' events begun so far">
       <Integer/></ScalarVariable>
-    <!-- 106 --><ScalarVariable name="hallway.events_handled_guide" valueReference="105" causality="output" variability="discrete" description="'guide' events the robot handled as the study's researcher would">
+    <!-- 107 --><ScalarVariable name="hallway.events_handled_guide" valueReference="106" causality="output" variability="discrete" description="'guide' events the robot handled as the study's researcher would">
       <Integer/></ScalarVariable>
-    <!-- 107 --><ScalarVariable name="hallway.events_presented_greet" valueReference="106" causality="output" variability="discrete" description="'greet' events begun so far">
+    <!-- 108 --><ScalarVariable name="hallway.events_presented_greet" valueReference="107" causality="output" variability="discrete" description="'greet' events begun so far">
       <Integer/></ScalarVariable>
-    <!-- 108 --><ScalarVariable name="hallway.events_handled_greet" valueReference="107" causality="output" variability="discrete" description="'greet' events the robot handled as the study's researcher would">
+    <!-- 109 --><ScalarVariable name="hallway.events_handled_greet" valueReference="108" causality="output" variability="discrete" description="'greet' events the robot handled as the study's researcher would">
       <Integer/></ScalarVariable>
-    <!-- 109 --><ScalarVariable name="hallway.collisions" valueReference="108" causality="output" variability="discrete" description="Times the robot ran into a person">
+    <!-- 110 --><ScalarVariable name="hallway.collisions" valueReference="109" causality="output" variability="discrete" description="Times the robot ran into a person">
       <Integer/></ScalarVariable>
-    <!-- 110 --><ScalarVariable name="hallway.step_count" valueReference="109" causality="output" variability="discrete" description="Behaviour steps taken">
+    <!-- 111 --><ScalarVariable name="hallway.step_count" valueReference="110" causality="output" variability="discrete" description="Behaviour steps taken">
       <Integer/></ScalarVariable>
-    <!-- 111 --><ScalarVariable name="home.intent_transition_0_0" valueReference="110" causality="parameter" variability="fixed" description="P(intent navigation_instruction next step | intent navigation_instruction now)">
+    <!-- 112 --><ScalarVariable name="home.intent_transition_0_0" valueReference="111" causality="parameter" variability="fixed" description="P(intent navigation_instruction next step | intent navigation_instruction now)">
       <Real min="0" max="1" start="0.999"/></ScalarVariable>
-    <!-- 112 --><ScalarVariable name="home.intent_transition_0_1" valueReference="111" causality="parameter" variability="fixed" description="P(intent information_request next step | intent navigation_instruction now)">
+    <!-- 113 --><ScalarVariable name="home.intent_transition_0_1" valueReference="112" causality="parameter" variability="fixed" description="P(intent information_request next step | intent navigation_instruction now)">
       <Real min="0" max="1" start="0.0005"/></ScalarVariable>
-    <!-- 113 --><ScalarVariable name="home.intent_transition_0_2" valueReference="112" causality="parameter" variability="fixed" description="P(intent action_request next step | intent navigation_instruction now)">
+    <!-- 114 --><ScalarVariable name="home.intent_transition_0_2" valueReference="113" causality="parameter" variability="fixed" description="P(intent action_request next step | intent navigation_instruction now)">
       <Real min="0" max="1" start="0.0005"/></ScalarVariable>
-    <!-- 114 --><ScalarVariable name="home.intent_transition_1_0" valueReference="113" causality="parameter" variability="fixed" description="P(intent navigation_instruction next step | intent information_request now)">
+    <!-- 115 --><ScalarVariable name="home.intent_transition_1_0" valueReference="114" causality="parameter" variability="fixed" description="P(intent navigation_instruction next step | intent information_request now)">
       <Real min="0" max="1" start="0.0005"/></ScalarVariable>
-    <!-- 115 --><ScalarVariable name="home.intent_transition_1_1" valueReference="114" causality="parameter" variability="fixed" description="P(intent information_request next step | intent information_request now)">
+    <!-- 116 --><ScalarVariable name="home.intent_transition_1_1" valueReference="115" causality="parameter" variability="fixed" description="P(intent information_request next step | intent information_request now)">
       <Real min="0" max="1" start="0.999"/></ScalarVariable>
-    <!-- 116 --><ScalarVariable name="home.intent_transition_1_2" valueReference="115" causality="parameter" variability="fixed" description="P(intent action_request next step | intent information_request now)">
+    <!-- 117 --><ScalarVariable name="home.intent_transition_1_2" valueReference="116" causality="parameter" variability="fixed" description="P(intent action_request next step | intent information_request now)">
       <Real min="0" max="1" start="0.0005"/></ScalarVariable>
-    <!-- 117 --><ScalarVariable name="home.intent_transition_2_0" valueReference="116" causality="parameter" variability="fixed" description="P(intent navigation_instruction next step | intent action_request now)">
+    <!-- 118 --><ScalarVariable name="home.intent_transition_2_0" valueReference="117" causality="parameter" variability="fixed" description="P(intent navigation_instruction next step | intent action_request now)">
       <Real min="0" max="1" start="0.0005"/></ScalarVariable>
-    <!-- 118 --><ScalarVariable name="home.intent_transition_2_1" valueReference="117" causality="parameter" variability="fixed" description="P(intent information_request next step | intent action_request now)">
+    <!-- 119 --><ScalarVariable name="home.intent_transition_2_1" valueReference="118" causality="parameter" variability="fixed" description="P(intent information_request next step | intent action_request now)">
       <Real min="0" max="1" start="0.0005"/></ScalarVariable>
-    <!-- 119 --><ScalarVariable name="home.intent_transition_2_2" valueReference="118" causality="parameter" variability="fixed" description="P(intent action_request next step | intent action_request now)">
+    <!-- 120 --><ScalarVariable name="home.intent_transition_2_2" valueReference="119" causality="parameter" variability="fixed" description="P(intent action_request next step | intent action_request now)">
       <Real min="0" max="1" start="0.999"/></ScalarVariable>
-    <!-- 120 --><ScalarVariable name="home.category_transition_0_0" valueReference="119" causality="parameter" variability="fixed" description="P(category request_help next step | category request_help now)">
+    <!-- 121 --><ScalarVariable name="home.category_transition_0_0" valueReference="120" causality="parameter" variability="fixed" description="P(category request_help next step | category request_help now)">
       <Real min="0" max="1" start="0.9988"/></ScalarVariable>
-    <!-- 121 --><ScalarVariable name="home.category_transition_0_1" valueReference="120" causality="parameter" variability="fixed" description="P(category idle next step | category request_help now)">
+    <!-- 122 --><ScalarVariable name="home.category_transition_0_1" valueReference="121" causality="parameter" variability="fixed" description="P(category idle next step | category request_help now)">
       <Real min="0" max="1" start="0.0006"/></ScalarVariable>
-    <!-- 122 --><ScalarVariable name="home.category_transition_0_2" valueReference="121" causality="parameter" variability="fixed" description="P(category urgent next step | category request_help now)">
+    <!-- 123 --><ScalarVariable name="home.category_transition_0_2" valueReference="122" causality="parameter" variability="fixed" description="P(category urgent next step | category request_help now)">
       <Real min="0" max="1" start="0.0003"/></ScalarVariable>
-    <!-- 123 --><ScalarVariable name="home.category_transition_0_3" valueReference="122" causality="parameter" variability="fixed" description="P(category chatting next step | category request_help now)">
+    <!-- 124 --><ScalarVariable name="home.category_transition_0_3" valueReference="123" causality="parameter" variability="fixed" description="P(category chatting next step | category request_help now)">
       <Real min="0" max="1" start="0.0002"/></ScalarVariable>
-    <!-- 124 --><ScalarVariable name="home.category_transition_0_4" valueReference="123" causality="parameter" variability="fixed" description="P(category busy next step | category request_help now)">
+    <!-- 125 --><ScalarVariable name="home.category_transition_0_4" valueReference="124" causality="parameter" variability="fixed" description="P(category busy next step | category request_help now)">
       <Real min="0" max="1" start="0.0001"/></ScalarVariable>
-    <!-- 125 --><ScalarVariable name="home.category_transition_1_0" valueReference="124" causality="parameter" variability="fixed" description="P(category request_help next step | category idle now)">
+    <!-- 126 --><ScalarVariable name="home.category_transition_1_0" valueReference="125" causality="parameter" variability="fixed" description="P(category request_help next step | category idle now)">
       <Real min="0" max="1" start="0.006"/></ScalarVariable>
-    <!-- 126 --><ScalarVariable name="home.category_transition_1_1" valueReference="125" causality="parameter" variability="fixed" description="P(category idle next step | category idle now)">
+    <!-- 127 --><ScalarVariable name="home.category_transition_1_1" valueReference="126" causality="parameter" variability="fixed" description="P(category idle next step | category idle now)">
       <Real min="0" max="1" start="0.99"/></ScalarVariable>
-    <!-- 127 --><ScalarVariable name="home.category_transition_1_2" valueReference="126" causality="parameter" variability="fixed" description="P(category urgent next step | category idle now)">
+    <!-- 128 --><ScalarVariable name="home.category_transition_1_2" valueReference="127" causality="parameter" variability="fixed" description="P(category urgent next step | category idle now)">
       <Real min="0" max="1" start="0.0015"/></ScalarVariable>
-    <!-- 128 --><ScalarVariable name="home.category_transition_1_3" valueReference="127" causality="parameter" variability="fixed" description="P(category chatting next step | category idle now)">
+    <!-- 129 --><ScalarVariable name="home.category_transition_1_3" valueReference="128" causality="parameter" variability="fixed" description="P(category chatting next step | category idle now)">
       <Real min="0" max="1" start="0.0015"/></ScalarVariable>
-    <!-- 129 --><ScalarVariable name="home.category_transition_1_4" valueReference="128" causality="parameter" variability="fixed" description="P(category busy next step | category idle now)">
+    <!-- 130 --><ScalarVariable name="home.category_transition_1_4" valueReference="129" causality="parameter" variability="fixed" description="P(category busy next step | category idle now)">
       <Real min="0" max="1" start="0.001"/></ScalarVariable>
-    <!-- 130 --><ScalarVariable name="home.category_transition_2_0" valueReference="129" causality="parameter" variability="fixed" description="P(category request_help next step | category urgent now)">
+    <!-- 131 --><ScalarVariable name="home.category_transition_2_0" valueReference="130" causality="parameter" variability="fixed" description="P(category request_help next step | category urgent now)">
       <Real min="0" max="1" start="0.0006"/></ScalarVariable>
-    <!-- 131 --><ScalarVariable name="home.category_transition_2_1" valueReference="130" causality="parameter" variability="fixed" description="P(category idle next step | category urgent now)">
+    <!-- 132 --><ScalarVariable name="home.category_transition_2_1" valueReference="131" causality="parameter" variability="fixed" description="P(category idle next step | category urgent now)">
       <Real min="0" max="1" start="0.0002"/></ScalarVariable>
-    <!-- 132 --><ScalarVariable name="home.category_transition_2_2" valueReference="131" causality="parameter" variability="fixed" description="P(category urgent next step | category urgent now)">
+    <!-- 133 --><ScalarVariable name="home.category_transition_2_2" valueReference="132" causality="parameter" variability="fixed" description="P(category urgent next step | category urgent now)">
       <Real min="0" max="1" start="0.999"/></ScalarVariable>
-    <!-- 133 --><ScalarVariable name="home.category_transition_2_3" valueReference="132" causality="parameter" variability="fixed" description="P(category chatting next step | category urgent now)">
+    <!-- 134 --><ScalarVariable name="home.category_transition_2_3" valueReference="133" causality="parameter" variability="fixed" description="P(category chatting next step | category urgent now)">
       <Real min="0" max="1" start="0.0001"/></ScalarVariable>
-    <!-- 134 --><ScalarVariable name="home.category_transition_2_4" valueReference="133" causality="parameter" variability="fixed" description="P(category busy next step | category urgent now)">
+    <!-- 135 --><ScalarVariable name="home.category_transition_2_4" valueReference="134" causality="parameter" variability="fixed" description="P(category busy next step | category urgent now)">
       <Real min="0" max="1" start="0.0001"/></ScalarVariable>
-    <!-- 135 --><ScalarVariable name="home.category_transition_3_0" valueReference="134" causality="parameter" variability="fixed" description="P(category request_help next step | category chatting now)">
+    <!-- 136 --><ScalarVariable name="home.category_transition_3_0" valueReference="135" causality="parameter" variability="fixed" description="P(category request_help next step | category chatting now)">
       <Real min="0" max="1" start="0.003"/></ScalarVariable>
-    <!-- 136 --><ScalarVariable name="home.category_transition_3_1" valueReference="135" causality="parameter" variability="fixed" description="P(category idle next step | category chatting now)">
+    <!-- 137 --><ScalarVariable name="home.category_transition_3_1" valueReference="136" causality="parameter" variability="fixed" description="P(category idle next step | category chatting now)">
       <Real min="0" max="1" start="0.003"/></ScalarVariable>
-    <!-- 137 --><ScalarVariable name="home.category_transition_3_2" valueReference="136" causality="parameter" variability="fixed" description="P(category urgent next step | category chatting now)">
+    <!-- 138 --><ScalarVariable name="home.category_transition_3_2" valueReference="137" causality="parameter" variability="fixed" description="P(category urgent next step | category chatting now)">
       <Real min="0" max="1" start="0.0005"/></ScalarVariable>
-    <!-- 138 --><ScalarVariable name="home.category_transition_3_3" valueReference="137" causality="parameter" variability="fixed" description="P(category chatting next step | category chatting now)">
+    <!-- 139 --><ScalarVariable name="home.category_transition_3_3" valueReference="138" causality="parameter" variability="fixed" description="P(category chatting next step | category chatting now)">
       <Real min="0" max="1" start="0.992"/></ScalarVariable>
-    <!-- 139 --><ScalarVariable name="home.category_transition_3_4" valueReference="138" causality="parameter" variability="fixed" description="P(category busy next step | category chatting now)">
+    <!-- 140 --><ScalarVariable name="home.category_transition_3_4" valueReference="139" causality="parameter" variability="fixed" description="P(category busy next step | category chatting now)">
       <Real min="0" max="1" start="0.0015"/></ScalarVariable>
-    <!-- 140 --><ScalarVariable name="home.category_transition_4_0" valueReference="139" causality="parameter" variability="fixed" description="P(category request_help next step | category busy now)">
+    <!-- 141 --><ScalarVariable name="home.category_transition_4_0" valueReference="140" causality="parameter" variability="fixed" description="P(category request_help next step | category busy now)">
       <Real min="0" max="1" start="0.003"/></ScalarVariable>
-    <!-- 141 --><ScalarVariable name="home.category_transition_4_1" valueReference="140" causality="parameter" variability="fixed" description="P(category idle next step | category busy now)">
+    <!-- 142 --><ScalarVariable name="home.category_transition_4_1" valueReference="141" causality="parameter" variability="fixed" description="P(category idle next step | category busy now)">
       <Real min="0" max="1" start="0.003"/></ScalarVariable>
-    <!-- 142 --><ScalarVariable name="home.category_transition_4_2" valueReference="141" causality="parameter" variability="fixed" description="P(category urgent next step | category busy now)">
+    <!-- 143 --><ScalarVariable name="home.category_transition_4_2" valueReference="142" causality="parameter" variability="fixed" description="P(category urgent next step | category busy now)">
       <Real min="0" max="1" start="0.0005"/></ScalarVariable>
-    <!-- 143 --><ScalarVariable name="home.category_transition_4_3" valueReference="142" causality="parameter" variability="fixed" description="P(category chatting next step | category busy now)">
+    <!-- 144 --><ScalarVariable name="home.category_transition_4_3" valueReference="143" causality="parameter" variability="fixed" description="P(category chatting next step | category busy now)">
       <Real min="0" max="1" start="0.0015"/></ScalarVariable>
-    <!-- 144 --><ScalarVariable name="home.category_transition_4_4" valueReference="143" causality="parameter" variability="fixed" description="P(category busy next step | category busy now)">
+    <!-- 145 --><ScalarVariable name="home.category_transition_4_4" valueReference="144" causality="parameter" variability="fixed" description="P(category busy next step | category busy now)">
       <Real min="0" max="1" start="0.992"/></ScalarVariable>
-    <!-- 145 --><ScalarVariable name="home.sparsity" valueReference="144" causality="parameter" variability="fixed" description="How sparse the feedback is">
+    <!-- 146 --><ScalarVariable name="home.sparsity" valueReference="145" causality="parameter" variability="fixed" description="How sparse the feedback is">
       <Enumeration declaredType="Sparsity" start="1"/></ScalarVariable>
-    <!-- 146 --><ScalarVariable name="home.drop_light" valueReference="145" causality="parameter" variability="fixed" description="P(the feedback of a step is lost) at light sparsity">
+    <!-- 147 --><ScalarVariable name="home.drop_light" valueReference="146" causality="parameter" variability="fixed" description="P(the feedback of a step is lost) at light sparsity">
       <Real min="0" max="1" start="0.25"/></ScalarVariable>
-    <!-- 147 --><ScalarVariable name="home.drop_moderate" valueReference="146" causality="parameter" variability="fixed" description="P(the feedback of a step is lost) at moderate sparsity">
+    <!-- 148 --><ScalarVariable name="home.drop_moderate" valueReference="147" causality="parameter" variability="fixed" description="P(the feedback of a step is lost) at moderate sparsity">
       <Real min="0" max="1" start="0.6"/></ScalarVariable>
-    <!-- 148 --><ScalarVariable name="home.drop_heavy" valueReference="147" causality="parameter" variability="fixed" description="P(the feedback of a step is lost) at heavy sparsity">
+    <!-- 149 --><ScalarVariable name="home.drop_heavy" valueReference="148" causality="parameter" variability="fixed" description="P(the feedback of a step is lost) at heavy sparsity">
       <Real min="0" max="1" start="0.85"/></ScalarVariable>
-    <!-- 149 --><ScalarVariable name="home.user_room" valueReference="148" causality="parameter" variability="fixed" description="Room the person stays in (0 living room ... 4 study)">
+    <!-- 150 --><ScalarVariable name="home.user_room" valueReference="149" causality="parameter" variability="fixed" description="Room the person stays in (0 living room ... 4 study)">
       <Integer min="0" max="4" start="0"/></ScalarVariable>
-    <!-- 150 --><ScalarVariable name="home.object_room_0" valueReference="149" causality="parameter" variability="fixed" description="Room where the cup is kept">
+    <!-- 151 --><ScalarVariable name="home.object_room_0" valueReference="150" causality="parameter" variability="fixed" description="Room where the cup is kept">
       <Integer min="0" max="4" start="1"/></ScalarVariable>
-    <!-- 151 --><ScalarVariable name="home.object_room_1" valueReference="150" causality="parameter" variability="fixed" description="Room where the book is kept">
+    <!-- 152 --><ScalarVariable name="home.object_room_1" valueReference="151" causality="parameter" variability="fixed" description="Room where the book is kept">
       <Integer min="0" max="4" start="4"/></ScalarVariable>
-    <!-- 152 --><ScalarVariable name="home.object_room_2" valueReference="151" causality="parameter" variability="fixed" description="Room where the remote is kept">
+    <!-- 153 --><ScalarVariable name="home.object_room_2" valueReference="152" causality="parameter" variability="fixed" description="Room where the remote is kept">
       <Integer min="0" max="4" start="0"/></ScalarVariable>
-    <!-- 153 --><ScalarVariable name="home.object_room_3" valueReference="152" causality="parameter" variability="fixed" description="Room where the medicine is kept">
+    <!-- 154 --><ScalarVariable name="home.object_room_3" valueReference="153" causality="parameter" variability="fixed" description="Room where the medicine is kept">
       <Integer min="0" max="4" start="3"/></ScalarVariable>
-    <!-- 154 --><ScalarVariable name="home.speech_noise" valueReference="153" causality="parameter" variability="fixed" description="Scale of the noise on the speech observations (1 is the default level)">
+    <!-- 155 --><ScalarVariable name="home.speech_noise" valueReference="154" causality="parameter" variability="fixed" description="Scale of the noise on the speech observations (1 is the default level)">
       <Real min="0" start="1.0"/></ScalarVariable>
-    <!-- 155 --><ScalarVariable name="home.speech_dropout" valueReference="154" causality="parameter" variability="fixed" description="P(the speech modality is lost in a step although available)">
+    <!-- 156 --><ScalarVariable name="home.speech_dropout" valueReference="155" causality="parameter" variability="fixed" description="P(the speech modality is lost in a step although available)">
       <Real min="0" max="1" start="0.1"/></ScalarVariable>
-    <!-- 156 --><ScalarVariable name="home.face_noise" valueReference="155" causality="parameter" variability="fixed" description="Scale of the noise on the face observations (1 is the default level)">
+    <!-- 157 --><ScalarVariable name="home.face_noise" valueReference="156" causality="parameter" variability="fixed" description="Scale of the noise on the face observations (1 is the default level)">
       <Real min="0" start="1.0"/></ScalarVariable>
-    <!-- 157 --><ScalarVariable name="home.face_dropout" valueReference="156" causality="parameter" variability="fixed" description="P(the face modality is lost in a step although available)">
+    <!-- 158 --><ScalarVariable name="home.face_dropout" valueReference="157" causality="parameter" variability="fixed" description="P(the face modality is lost in a step although available)">
       <Real min="0" max="1" start="0.1"/></ScalarVariable>
-    <!-- 158 --><ScalarVariable name="home.semantic_noise" valueReference="157" causality="parameter" variability="fixed" description="Scale of the noise on the semantic observations (1 is the default level)">
+    <!-- 159 --><ScalarVariable name="home.semantic_noise" valueReference="158" causality="parameter" variability="fixed" description="Scale of the noise on the semantic observations (1 is the default level)">
       <Real min="0" start="0.3"/></ScalarVariable>
-    <!-- 159 --><ScalarVariable name="home.semantic_dropout" valueReference="158" causality="parameter" variability="fixed" description="P(the semantic modality is lost in a step although available)">
+    <!-- 160 --><ScalarVariable name="home.semantic_dropout" valueReference="159" causality="parameter" variability="fixed" description="P(the semantic modality is lost in a step although available)">
       <Real min="0" max="1" start="0.1"/></ScalarVariable>
-    <!-- 160 --><ScalarVariable name="home.speak_interval" valueReference="159" causality="parameter" variability="fixed" description="Time before a pending request is said again">
+    <!-- 161 --><ScalarVariable name="home.speak_interval" valueReference="160" causality="parameter" variability="fixed" description="Time before a pending request is said again">
       <Real unit="s" min="0" start="5.0"/></ScalarVariable>
-    <!-- 161 --><ScalarVariable name="home.urgent_speak_interval" valueReference="160" causality="parameter" variability="fixed" description="Time before an urgent request is said again">
+    <!-- 162 --><ScalarVariable name="home.urgent_speak_interval" valueReference="161" causality="parameter" variability="fixed" description="Time before an urgent request is said again">
       <Real unit="s" min="0" start="3.0"/></ScalarVariable>
-    <!-- 162 --><ScalarVariable name="home.idle_threshold" valueReference="161" causality="parameter" variability="fixed" description="Robot inactivity on a pending request before the person counts as left idle">
+    <!-- 163 --><ScalarVariable name="home.idle_threshold" valueReference="162" causality="parameter" variability="fixed" description="Robot inactivity on a pending request before the person counts as left idle">
       <Real unit="s" min="0" start="3.0"/></ScalarVariable>
-    <!-- 163 --><ScalarVariable name="home.robot_room" valueReference="162" causality="input" variability="discrete" description="Room the robot is in (0-4)">
+    <!-- 164 --><ScalarVariable name="home.robot_room" valueReference="163" causality="input" variability="discrete" description="Room the robot is in (0-4)">
       <Integer start="0"/></ScalarVariable>
-    <!-- 164 --><ScalarVariable name="home.robot_near_user" valueReference="163" causality="input" variability="discrete" description="The robot is within speaking distance">
+    <!-- 165 --><ScalarVariable name="home.robot_near_user" valueReference="164" causality="input" variability="discrete" description="The robot is within speaking distance">
       <Boolean start="false"/></ScalarVariable>
-    <!-- 165 --><ScalarVariable name="home.robot_holding" valueReference="164" causality="input" variability="discrete" description="Object the robot holds, -1 for none">
+    <!-- 166 --><ScalarVariable name="home.robot_holding" valueReference="165" causality="input" variability="discrete" description="Object the robot holds, -1 for none">
       <Integer start="-1"/></ScalarVariable>
-    <!-- 166 --><ScalarVariable name="home.placed_object" valueReference="165" causality="input" variability="discrete" description="Object the robot put down this step, -1 for none">
+    <!-- 167 --><ScalarVariable name="home.placed_object" valueReference="166" causality="input" variability="discrete" description="Object the robot put down this step, -1 for none">
       <Integer start="-1"/></ScalarVariable>
-    <!-- 167 --><ScalarVariable name="home.collision" valueReference="166" causality="input" variability="discrete" description="The robot bumped into something this step">
+    <!-- 168 --><ScalarVariable name="home.collision" valueReference="167" causality="input" variability="discrete" description="The robot bumped into something this step">
       <Boolean start="false"/></ScalarVariable>
-    <!-- 168 --><ScalarVariable name="home.action_kind" valueReference="167" causality="input" variability="discrete" description="The robot's current action">
+    <!-- 169 --><ScalarVariable name="home.action_kind" valueReference="168" causality="input" variability="discrete" description="The robot's current action">
       <Enumeration declaredType="ActionKind" start="0"/></ScalarVariable>
-    <!-- 169 --><ScalarVariable name="home.action_arg" valueReference="168" causality="input" variability="discrete" description="Room, topic or object of the current action">
+    <!-- 170 --><ScalarVariable name="home.action_arg" valueReference="169" causality="input" variability="discrete" description="Room, topic or object of the current action">
       <Integer start="-1"/></ScalarVariable>
-    <!-- 170 --><ScalarVariable name="home.action_done" valueReference="169" causality="input" variability="discrete" description="The current action finished this step">
+    <!-- 171 --><ScalarVariable name="home.action_done" valueReference="170" causality="input" variability="discrete" description="The current action finished this step">
       <Boolean start="false"/></ScalarVariable>
-    <!-- 171 --><ScalarVariable name="home.speech_missing" valueReference="170" causality="output" variability="discrete" description="No speech observed this step">
+    <!-- 172 --><ScalarVariable name="home.speech_missing" valueReference="171" causality="output" variability="discrete" description="No speech observed this step">
       <Boolean/></ScalarVariable>
-    <!-- 172 --><ScalarVariable name="home.pitch" valueReference="171" causality="output" variability="discrete" description="Fundamental frequency of the speech">
+    <!-- 173 --><ScalarVariable name="home.pitch" valueReference="172" causality="output" variability="discrete" description="Fundamental frequency of the speech">
       <Real unit="Hz"/></ScalarVariable>
-    <!-- 173 --><ScalarVariable name="home.energy" valueReference="172" causality="output" variability="discrete" description="Speech energy">
+    <!-- 174 --><ScalarVariable name="home.energy" valueReference="173" causality="output" variability="discrete" description="Speech energy">
       <Real unit="dB"/></ScalarVariable>
-    <!-- 174 --><ScalarVariable name="home.speaking_rate" valueReference="173" causality="output" variability="discrete" description="Speaking rate">
+    <!-- 175 --><ScalarVariable name="home.speaking_rate" valueReference="174" causality="output" variability="discrete" description="Speaking rate">
       <Real unit="1/s"/></ScalarVariable>
-    <!-- 175 --><ScalarVariable name="home.speech_emotion" valueReference="174" causality="output" variability="discrete" description="Speech-emotion classifier's confidence in a positive emotion">
+    <!-- 176 --><ScalarVariable name="home.speech_emotion" valueReference="175" causality="output" variability="discrete" description="Speech-emotion classifier's confidence in a positive emotion">
       <Real/></ScalarVariable>
-    <!-- 176 --><ScalarVariable name="home.face_missing" valueReference="175" causality="output" variability="discrete" description="No face observed this step">
+    <!-- 177 --><ScalarVariable name="home.face_missing" valueReference="176" causality="output" variability="discrete" description="No face observed this step">
       <Boolean/></ScalarVariable>
-    <!-- 177 --><ScalarVariable name="home.au1" valueReference="176" causality="output" variability="discrete" description="Facial action unit 1 intensity, 0-5">
+    <!-- 178 --><ScalarVariable name="home.au1" valueReference="177" causality="output" variability="discrete" description="Facial action unit 1 intensity, 0-5">
       <Real/></ScalarVariable>
-    <!-- 178 --><ScalarVariable name="home.au2" valueReference="177" causality="output" variability="discrete" description="Facial action unit 2 intensity, 0-5">
+    <!-- 179 --><ScalarVariable name="home.au2" valueReference="178" causality="output" variability="discrete" description="Facial action unit 2 intensity, 0-5">
       <Real/></ScalarVariable>
-    <!-- 179 --><ScalarVariable name="home.au4" valueReference="178" causality="output" variability="discrete" description="Facial action unit 4 intensity, 0-5">
+    <!-- 180 --><ScalarVariable name="home.au4" valueReference="179" causality="output" variability="discrete" description="Facial action unit 4 intensity, 0-5">
       <Real/></ScalarVariable>
-    <!-- 180 --><ScalarVariable name="home.au6" valueReference="179" causality="output" variability="discrete" description="Facial action unit 6 intensity, 0-5">
+    <!-- 181 --><ScalarVariable name="home.au6" valueReference="180" causality="output" variability="discrete" description="Facial action unit 6 intensity, 0-5">
       <Real/></ScalarVariable>
-    <!-- 181 --><ScalarVariable name="home.au12" valueReference="180" causality="output" variability="discrete" description="Facial action unit 12 intensity, 0-5">
+    <!-- 182 --><ScalarVariable name="home.au12" valueReference="181" causality="output" variability="discrete" description="Facial action unit 12 intensity, 0-5">
       <Real/></ScalarVariable>
-    <!-- 182 --><ScalarVariable name="home.au15" valueReference="181" causality="output" variability="discrete" description="Facial action unit 15 intensity, 0-5">
+    <!-- 183 --><ScalarVariable name="home.au15" valueReference="182" causality="output" variability="discrete" description="Facial action unit 15 intensity, 0-5">
       <Real/></ScalarVariable>
-    <!-- 183 --><ScalarVariable name="home.au25" valueReference="182" causality="output" variability="discrete" description="Facial action unit 25 intensity, 0-5">
+    <!-- 184 --><ScalarVariable name="home.au25" valueReference="183" causality="output" variability="discrete" description="Facial action unit 25 intensity, 0-5">
       <Real/></ScalarVariable>
-    <!-- 184 --><ScalarVariable name="home.semantic_missing" valueReference="183" causality="output" variability="discrete" description="No semantic input this step">
+    <!-- 185 --><ScalarVariable name="home.semantic_missing" valueReference="184" causality="output" variability="discrete" description="No semantic input this step">
       <Boolean/></ScalarVariable>
-    <!-- 185 --><ScalarVariable name="home.embedding_0" valueReference="184" causality="output" variability="discrete" description="Semantic-input embedding, component 0: intent axes 0-2, target slots 3-7, social axis 8">
+    <!-- 186 --><ScalarVariable name="home.embedding_0" valueReference="185" causality="output" variability="discrete" description="Semantic-input embedding, component 0: intent axes 0-2, target slots 3-7, social axis 8">
       <Real/></ScalarVariable>
-    <!-- 186 --><ScalarVariable name="home.embedding_1" valueReference="185" causality="output" variability="discrete" description="Semantic-input embedding, component 1: intent axes 0-2, target slots 3-7, social axis 8">
+    <!-- 187 --><ScalarVariable name="home.embedding_1" valueReference="186" causality="output" variability="discrete" description="Semantic-input embedding, component 1: intent axes 0-2, target slots 3-7, social axis 8">
       <Real/></ScalarVariable>
-    <!-- 187 --><ScalarVariable name="home.embedding_2" valueReference="186" causality="output" variability="discrete" description="Semantic-input embedding, component 2: intent axes 0-2, target slots 3-7, social axis 8">
+    <!-- 188 --><ScalarVariable name="home.embedding_2" valueReference="187" causality="output" variability="discrete" description="Semantic-input embedding, component 2: intent axes 0-2, target slots 3-7, social axis 8">
       <Real/></ScalarVariable>
-    <!-- 188 --><ScalarVariable name="home.embedding_3" valueReference="187" causality="output" variability="discrete" description="Semantic-input embedding, component 3: intent axes 0-2, target slots 3-7, social axis 8">
+    <!-- 189 --><ScalarVariable name="home.embedding_3" valueReference="188" causality="output" variability="discrete" description="Semantic-input embedding, component 3: intent axes 0-2, target slots 3-7, social axis 8">
       <Real/></ScalarVariable>
-    <!-- 189 --><ScalarVariable name="home.embedding_4" valueReference="188" causality="output" variability="discrete" description="Semantic-input embedding, component 4: intent axes 0-2, target slots 3-7, social axis 8">
+    <!-- 190 --><ScalarVariable name="home.embedding_4" valueReference="189" causality="output" variability="discrete" description="Semantic-input embedding, component 4: intent axes 0-2, target slots 3-7, social axis 8">
       <Real/></ScalarVariable>
-    <!-- 190 --><ScalarVariable name="home.embedding_5" valueReference="189" causality="output" variability="discrete" description="Semantic-input embedding, component 5: intent axes 0-2, target slots 3-7, social axis 8">
+    <!-- 191 --><ScalarVariable name="home.embedding_5" valueReference="190" causality="output" variability="discrete" description="Semantic-input embedding, component 5: intent axes 0-2, target slots 3-7, social axis 8">
       <Real/></ScalarVariable>
-    <!-- 191 --><ScalarVariable name="home.embedding_6" valueReference="190" causality="output" variability="discrete" description="Semantic-input embedding, component 6: intent axes 0-2, target slots 3-7, social axis 8">
+    <!-- 192 --><ScalarVariable name="home.embedding_6" valueReference="191" causality="output" variability="discrete" description="Semantic-input embedding, component 6: intent axes 0-2, target slots 3-7, social axis 8">
       <Real/></ScalarVariable>
-    <!-- 192 --><ScalarVariable name="home.embedding_7" valueReference="191" causality="output" variability="discrete" description="Semantic-input embedding, component 7: intent axes 0-2, target slots 3-7, social axis 8">
+    <!-- 193 --><ScalarVariable name="home.embedding_7" valueReference="192" causality="output" variability="discrete" description="Semantic-input embedding, component 7: intent axes 0-2, target slots 3-7, social axis 8">
       <Real/></ScalarVariable>
-    <!-- 193 --><ScalarVariable name="home.embedding_8" valueReference="192" causality="output" variability="discrete" description="Semantic-input embedding, component 8: intent axes 0-2, target slots 3-7, social axis 8">
+    <!-- 194 --><ScalarVariable name="home.embedding_8" valueReference="193" causality="output" variability="discrete" description="Semantic-input embedding, component 8: intent axes 0-2, target slots 3-7, social axis 8">
       <Real/></ScalarVariable>
-    <!-- 194 --><ScalarVariable name="home.semantic_sentiment" valueReference="193" causality="output" variability="discrete" description="P(the utterance is positive)">
+    <!-- 195 --><ScalarVariable name="home.semantic_sentiment" valueReference="194" causality="output" variability="discrete" description="P(the utterance is positive)">
       <Real/></ScalarVariable>
-    <!-- 195 --><ScalarVariable name="home.feedback_present" valueReference="194" causality="output" variability="discrete" description="This step's feedback reached the robot">
+    <!-- 196 --><ScalarVariable name="home.feedback_present" valueReference="195" causality="output" variability="discrete" description="This step's feedback reached the robot">
       <Boolean/></ScalarVariable>
-    <!-- 196 --><ScalarVariable name="home.feedback_success" valueReference="195" causality="output" variability="discrete" description="Feedback: a task succeeded">
+    <!-- 197 --><ScalarVariable name="home.feedback_success" valueReference="196" causality="output" variability="discrete" description="Feedback: a task succeeded">
       <Boolean/></ScalarVariable>
-    <!-- 197 --><ScalarVariable name="home.feedback_load_change" valueReference="196" causality="output" variability="discrete" description="Feedback: change of the person's load">
+    <!-- 198 --><ScalarVariable name="home.feedback_load_change" valueReference="197" causality="output" variability="discrete" description="Feedback: change of the person's load">
       <Real/></ScalarVariable>
-    <!-- 198 --><ScalarVariable name="home.feedback_idle" valueReference="197" causality="output" variability="discrete" description="Feedback: the person waits on an idle robot">
+    <!-- 199 --><ScalarVariable name="home.feedback_idle" valueReference="198" causality="output" variability="discrete" description="Feedback: the person waits on an idle robot">
       <Boolean/></ScalarVariable>
-    <!-- 199 --><ScalarVariable name="home.intent" valueReference="198" causality="output" variability="discrete" description="The person's intent (ground truth, never observed)">
+    <!-- 200 --><ScalarVariable name="home.intent" valueReference="199" causality="output" variability="discrete" description="The person's intent (ground truth, never observed)">
       <Enumeration declaredType="Intent"/></ScalarVariable>
-    <!-- 200 --><ScalarVariable name="home.category" valueReference="199" causality="output" variability="discrete" description="The person's behaviour category (ground truth)">
+    <!-- 201 --><ScalarVariable name="home.category" valueReference="200" causality="output" variability="discrete" description="The person's behaviour category (ground truth)">
       <Enumeration declaredType="Category"/></ScalarVariable>
-    <!-- 201 --><ScalarVariable name="home.request_active" valueReference="200" causality="output" variability="discrete" description="A request is pending (ground truth)">
+    <!-- 202 --><ScalarVariable name="home.request_active" valueReference="201" causality="output" variability="discrete" description="A request is pending (ground truth)">
       <Boolean/></ScalarVariable>
-    <!-- 202 --><ScalarVariable name="home.request_target" valueReference="201" causality="output" variability="discrete" description="Room, topic or object of the request (ground truth)">
+    <!-- 203 --><ScalarVariable name="home.request_target" valueReference="202" causality="output" variability="discrete" description="Room, topic or object of the request (ground truth)">
       <Integer/></ScalarVariable>
-    <!-- 203 --><ScalarVariable name="home.valence" valueReference="202" causality="output" variability="discrete" description="The person's emotional valence, -1..1 (ground truth)">
+    <!-- 204 --><ScalarVariable name="home.valence" valueReference="203" causality="output" variability="discrete" description="The person's emotional valence, -1..1 (ground truth)">
       <Real/></ScalarVariable>
-    <!-- 204 --><ScalarVariable name="home.load" valueReference="203" causality="output" variability="discrete" description="The person's load (ground truth)">
+    <!-- 205 --><ScalarVariable name="home.load" valueReference="204" causality="output" variability="discrete" description="The person's load (ground truth)">
       <Real/></ScalarVariable>
-    <!-- 205 --><ScalarVariable name="home.tasks_requested_navigation" valueReference="204" causality="output" variability="discrete" description="navigation requests so far">
+    <!-- 206 --><ScalarVariable name="home.tasks_requested_navigation" valueReference="205" causality="output" variability="discrete" description="navigation requests so far">
       <Integer/></ScalarVariable>
-    <!-- 206 --><ScalarVariable name="home.tasks_completed_navigation" valueReference="205" causality="output" variability="discrete" description="navigation requests completed">
+    <!-- 207 --><ScalarVariable name="home.tasks_completed_navigation" valueReference="206" causality="output" variability="discrete" description="navigation requests completed">
       <Integer/></ScalarVariable>
-    <!-- 207 --><ScalarVariable name="home.tasks_requested_question" valueReference="206" causality="output" variability="discrete" description="question requests so far">
+    <!-- 208 --><ScalarVariable name="home.tasks_requested_question" valueReference="207" causality="output" variability="discrete" description="question requests so far">
       <Integer/></ScalarVariable>
-    <!-- 208 --><ScalarVariable name="home.tasks_completed_question" valueReference="207" causality="output" variability="discrete" description="question requests completed">
+    <!-- 209 --><ScalarVariable name="home.tasks_completed_question" valueReference="208" causality="output" variability="discrete" description="question requests completed">
       <Integer/></ScalarVariable>
-    <!-- 209 --><ScalarVariable name="home.tasks_requested_delivery" valueReference="208" causality="output" variability="discrete" description="delivery requests so far">
+    <!-- 210 --><ScalarVariable name="home.tasks_requested_delivery" valueReference="209" causality="output" variability="discrete" description="delivery requests so far">
       <Integer/></ScalarVariable>
-    <!-- 210 --><ScalarVariable name="home.tasks_completed_delivery" valueReference="209" causality="output" variability="discrete" description="delivery requests completed">
+    <!-- 211 --><ScalarVariable name="home.tasks_completed_delivery" valueReference="210" causality="output" variability="discrete" description="delivery requests completed">
       <Integer/></ScalarVariable>
-    <!-- 211 --><ScalarVariable name="home.intent_changes" valueReference="210" causality="output" variability="discrete" description="Times the intent changed">
+    <!-- 212 --><ScalarVariable name="home.intent_changes" valueReference="211" causality="output" variability="discrete" description="Times the intent changed">
       <Integer/></ScalarVariable>
-    <!-- 212 --><ScalarVariable name="home.step_count" valueReference="211" causality="output" variability="discrete" description="Behaviour steps taken">
+    <!-- 213 --><ScalarVariable name="home.step_count" valueReference="212" causality="output" variability="discrete" description="Behaviour steps taken">
       <Integer/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
     <Outputs>
-      <Unknown index="17"/>
       <Unknown index="18"/>
       <Unknown index="19"/>
       <Unknown index="20"/>
@@ -571,7 +572,7 @@
       <Unknown index="28"/>
       <Unknown index="29"/>
       <Unknown index="30"/>
-      <Unknown index="59"/>
+      <Unknown index="31"/>
       <Unknown index="60"/>
       <Unknown index="61"/>
       <Unknown index="62"/>
@@ -623,7 +624,7 @@
       <Unknown index="108"/>
       <Unknown index="109"/>
       <Unknown index="110"/>
-      <Unknown index="171"/>
+      <Unknown index="111"/>
       <Unknown index="172"/>
       <Unknown index="173"/>
       <Unknown index="174"/>
@@ -665,9 +666,9 @@
       <Unknown index="210"/>
       <Unknown index="211"/>
       <Unknown index="212"/>
+      <Unknown index="213"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="17"/>
       <Unknown index="18"/>
       <Unknown index="19"/>
       <Unknown index="20"/>
@@ -681,7 +682,7 @@
       <Unknown index="28"/>
       <Unknown index="29"/>
       <Unknown index="30"/>
-      <Unknown index="59"/>
+      <Unknown index="31"/>
       <Unknown index="60"/>
       <Unknown index="61"/>
       <Unknown index="62"/>
@@ -733,7 +734,7 @@
       <Unknown index="108"/>
       <Unknown index="109"/>
       <Unknown index="110"/>
-      <Unknown index="171"/>
+      <Unknown index="111"/>
       <Unknown index="172"/>
       <Unknown index="173"/>
       <Unknown index="174"/>
@@ -775,6 +776,7 @@
       <Unknown index="210"/>
       <Unknown index="211"/>
       <Unknown index="212"/>
+      <Unknown index="213"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

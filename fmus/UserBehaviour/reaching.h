@@ -12,10 +12,11 @@
 #include "rng.h"
 
 typedef struct {
-    int episode_steps;     /* steps in an episode; the curriculum switches halfway */
+    int episode_steps;     /* steps in an episode */
     int max_target_steps;  /* a target stays up at most this many steps */
     int isi_steps;         /* inter-stimulus interval, in steps */
-    double p_right;        /* P(x = +offset) in the second half of the episode */
+    double p_right;        /* P(x = +offset) from step skew_from_step on */
+    int skew_from_step;    /* the step the x skew starts: episode_steps / 2 for the per-episode curriculum */
     double target_offset;  /* |x| and |z| of the four target positions, su */
     double target_height;  /* y of the four target positions, su */
     double touch_reward;   /* reward for a touch at onset */

@@ -92,14 +92,17 @@ def variables() -> list[Var]:
     r = "reaching."
     v += [
         P(r + "episode_steps", "Integer", "reaching.p.episode_steps", 4000,
-          "Steps in an episode; the target curriculum switches halfway", minimum=1),
+          "Steps in an episode", minimum=1),
         P(r + "max_target_steps", "Integer", "reaching.p.max_target_steps", 200,
           "A target stays up at most this many steps unless touched", minimum=1),
         P(r + "isi_steps", "Integer", "reaching.p.isi_steps", 50,
           "Inter-stimulus interval between a target and the next, in steps", minimum=1),
         P(r + "p_right", "Real", "reaching.p.p_right", 0.5,
-          "Probability that a target appears at x = +offset in the second half of the episode (the study's frequency condition)",
+          "Probability that a target appears at x = +offset from step skew_from_step on (the study's frequency condition)",
           minimum=0, maximum=1),
+        P(r + "skew_from_step", "Integer", "reaching.p.skew_from_step", 2000,
+          "Step of the episode from which x follows p_right; before it both axes are drawn 50-50 "
+          "(episode_steps / 2: the per-episode curriculum; 0: p_right throughout)", minimum=0),
         P(r + "target_offset", "Real", "reaching.p.target_offset", 9.0,
           "Distance of the targets from the shoulder along x and along z", "su", 0),
         P(r + "target_height", "Real", "reaching.p.target_height", 9.0, "Height of the targets above the shoulder", "su"),
@@ -129,7 +132,7 @@ def variables() -> list[Var]:
         O(r + "targets_presented", "Integer", "reaching.out.targets_presented", "Targets shown so far"),
         O(r + "targets_touched", "Integer", "reaching.out.targets_touched", "Targets touched so far"),
         O(r + "curriculum_phase", "Integer", "reaching.out.curriculum_phase",
-          "Curriculum half: 1 draws both axes 50-50, 2 draws x with p_right"),
+          "Curriculum phase: 1 draws both axes 50-50 (before skew_from_step), 2 draws x with p_right"),
         O(r + "step_count", "Integer", "reaching.out.step_count", "Behaviour steps taken"),
     ]
     v += hallway_variables() + home_variables()

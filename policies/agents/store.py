@@ -7,6 +7,8 @@
     safe_policy.pt    π_safe of the KL penalty (with --safe-kl)
     checkpoints/      model_<steps>_steps.zip, every --checkpoint-every steps
     monitor/          per-episode returns and lengths (Stable-Baselines3 Monitor CSV)
+    measures.csv      the scenario's moments of interest through training (reaching: the hand at each ISI end)
+    progress.json     steps done and the recent mean return, rewritten every few seconds while it trains
     eval/             periodic evaluations (evaluations.npz)
     tb/               TensorBoard logs
     learning_curve.png
@@ -51,6 +53,8 @@ class AgentInfo:
     entropy_schedule: bool = False
     consistency_discount: float | None = None
     hyperparameters: dict[str, Any] = field(default_factory=dict)
+    # Config changes in force for the first part of training: {"until": fraction, "overrides": {field: value}}
+    curriculum: dict[str, Any] | None = None
     state_version: int = STATE_VERSION  # agents saved before the field existed had version 1
 
     def save(self, folder: Path) -> None:

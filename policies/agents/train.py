@@ -61,7 +61,11 @@ class TrainOptions:
     entropy_schedule: bool = True  # PPO: eq. (17)
     consistency_discount: float | None = 0.9  # PPO with a belief: γ_min; None: constant γ
     eval_every: int = 0  # steps between evaluations (0: ten in the run)
-    eval_episodes: int = 2
+    eval_episodes: int = 2  # episodes per evaluation (0: no evaluations)
+    net: list[int] | None = None  # hidden layer sizes of the policy and value networks (None: the task's)
+    # Config changes for the first part of training, {"until": fraction of the steps, "overrides": {field:
+    # value}}: the Reacher study's 50-50 first half. Applied from an episode's start, as ML-Agents does.
+    curriculum: dict[str, Any] | None = None
     checkpoint_every: int = 0  # steps between checkpoints (0: five in the run)
     progress: bool = True
 
@@ -92,6 +96,91 @@ class ProgressBar(BaseCallback):
         self.bar.close()
 
 
+class Curriculum(BaseCallback):
+    """Keeps the environments on `overrides` until `until` of the run's `total` steps, then puts them back
+    on the run's own configuration (each env from its next episode on)."""
+
+    def __init__(self, curriculum: dict[str, Any], config, total: int) -> None:
+        super().__init__()
+        self.until = int(curriculum["until"] * total)
+        self.before = curriculum["overrides"]
+        self.after = {name: getattr(config, name) for name in self.before}
+        self.phase: str | None = None
+
+    def _set(self) -> None:
+        phase = "before" if self.num_timesteps < self.until else "after"
+        if phase != self.phase:
+            self.training_env.env_method("reconfigure", **(self.before if phase == "before" else self.after))
+            self.phase = phase
+
+    def _on_training_start(self) -> None:
+        self._set()
+
+    def _on_step(self) -> bool:
+        self._set()
+        return True
+
+
+class MeasureLog(BaseCallback):
+    """Appends every `measure` the environments report (see CoSimEnv.info) to a CSV, with the training step
+    it came at: the study's measures through training (reaching: the hand at each ISI end)."""
+
+    def __init__(self, path: Path) -> None:
+        super().__init__()
+        self.path, self.columns, self._file = path, None, None
+
+    def _on_step(self) -> bool:
+        for env, info in enumerate(self.locals["infos"]):
+            measure = info.get("measure")
+            if measure is None:
+                continue
+            if self._file is None:
+                self.columns = list(measure)
+                fresh = not self.path.exists()
+                self._file = self.path.open("a")
+                if fresh:
+                    self._file.write(",".join(["step", "env", *self.columns]) + "\n")
+            self._file.write(",".join([str(self.num_timesteps), str(env)] +
+                                      [repr(float(measure[c])) for c in self.columns]) + "\n")
+        return True
+
+    def _on_training_end(self) -> None:
+        if self._file is not None:
+            self._file.close()
+            self._file = None
+
+
+class ProgressFile(BaseCallback):
+    """Rewrites progress.json (steps, target, mean return of the last episodes) every few seconds, for an
+    experiment's progress display to read from wherever the run is."""
+
+    def __init__(self, path: Path, total: int, every_s: float = 2.0) -> None:
+        super().__init__()
+        self.path, self.total, self.every_s, self._last = path, total, every_s, 0.0
+
+    def _write(self) -> None:
+        episodes = self.model.ep_info_buffer
+        mean = float(np.mean([e["r"] for e in episodes])) if episodes else None
+        self.path.write_text(json.dumps({"steps": int(self.num_timesteps), "target": self.total,
+                                         "mean_return": mean}))
+        self._last = time.monotonic()
+
+    def _on_step(self) -> bool:
+        if time.monotonic() - self._last > self.every_s:
+            self._write()
+        return True
+
+    def _on_training_end(self) -> None:
+        self._write()
+
+
+def _config_at(config, curriculum: dict[str, Any] | None, done: int, total: int):
+    """The configuration the environments start a run (or its continuation at `done` steps) on."""
+    if curriculum and done < int(curriculum["until"] * total):
+        return configuration.replace(config, **curriculum["overrides"])
+    return config
+
+
 def _env_factory(options: TrainOptions, config, belief: Path | None, rank: int, monitor: Path | None):
     def make():
         env = agent_env(options.scenario, config, belief, options.safe_kl, options.masking)
@@ -112,6 +201,8 @@ def hyperparameters(options: TrainOptions, task, steps: int) -> dict[str, Any]:
     """The studies' defaults, with the rollout no longer than the run (so a short run still learns)."""
     params = json.loads(json.dumps(task.defaults[options.algo]))
     params["policy_kwargs"] = {**params.get("policy_kwargs", {})}
+    if options.net is not None:
+        params["policy_kwargs"]["net_arch"] = list(options.net)
     if options.algo == "ppo":
         per_env = max(32, min(params["n_steps"] // options.envs, steps // options.envs))
         params["n_steps"] = per_env
@@ -181,8 +272,9 @@ def train(options: TrainOptions) -> Path:
                      kl_weight=options.safe_kl, warm_start=options.warm_start, masking=options.masking,
                      entropy_schedule=options.algo == "ppo" and options.entropy_schedule,
                      consistency_discount=options.consistency_discount if options.algo == "ppo" and options.intent
-                     else None, hyperparameters=params)
-    env = vector_env(options, config, belief, out / "monitor", options.envs)
+                     else None, hyperparameters=params, curriculum=options.curriculum)
+    env = vector_env(options, _config_at(config, options.curriculum, 0, options.steps), belief, out / "monitor",
+                     options.envs)
     try:
         model = _model(options, task, env, params, info, safe, out / "tb")
         if options.warm_start:
@@ -208,8 +300,8 @@ def _model(options: TrainOptions, task, env, params: dict[str, Any], info: Agent
     return algorithm("sac")(env=env, **kwargs)
 
 
-def training_rate(scenario: str, algo: str, steps: int, envs: int, seed: int = 0,
-                  processes: bool = False) -> tuple[float, float]:
+def training_rate(scenario: str, algo: str, steps: int, envs: int, seed: int = 0, processes: bool = False,
+                  net: list[int] | None = None) -> tuple[float, float]:
     """(Agent steps, control steps) per second of `algo` learning `scenario` in `envs` environments, the
     learner in the loop (rollouts and updates; no evaluation, checkpoints or logs): what `twin bench
     --train` reports. An agent step is a decision; in home one lasts many control steps. The agent is the
@@ -219,7 +311,8 @@ def training_rate(scenario: str, algo: str, steps: int, envs: int, seed: int = 0
     cls = scenarios.get(scenario)
     config = cls.configure(None, seed=seed)
     task = cls.make_task(config)
-    options = TrainOptions(scenario, algo, steps=steps, seed=seed, envs=envs, processes=processes, progress=False)
+    options = TrainOptions(scenario, algo, steps=steps, seed=seed, envs=envs, processes=processes, progress=False,
+                           net=net)
     _check_algorithm(options, task)
     with tempfile.TemporaryDirectory(prefix="twin-bench-") as folder:
         belief = Path(folder) / BELIEF_FILE
@@ -240,8 +333,9 @@ def training_rate(scenario: str, algo: str, steps: int, envs: int, seed: int = 0
             env.close()
 
 
-def resume(folder: Path, steps: int | None = None, progress: bool = True) -> Path:
-    """Continues the agent in `folder` up to `steps` in all (default: the steps it was started for)."""
+def resume(folder: Path, steps: int | None = None, progress: bool = True, eval_episodes: int = 2) -> Path:
+    """Continues the agent in `folder` up to `steps` in all (default: the steps it was started for), with
+    its curriculum; eval_episodes: per periodic evaluation (0: none)."""
     folder = Path(folder)
     if not is_agent(folder):
         raise TwinError(f"{folder} is not a trained agent (no agent.json)")
@@ -251,9 +345,11 @@ def resume(folder: Path, steps: int | None = None, progress: bool = True) -> Pat
         raise TwinError(f"{folder} has trained {info.steps} steps already; ask for more with --steps")
     config = scenarios.get(info.scenario).configure(folder / "config.toml")
     options = TrainOptions(info.scenario, info.algo, info.intent, target, info.seed, str(folder), info.envs,
-                           safe_kl=info.kl_weight, masking=info.masking, progress=progress)
+                           safe_kl=info.kl_weight, masking=info.masking, progress=progress,
+                           eval_episodes=eval_episodes, curriculum=info.curriculum)
     belief = belief_file(folder, info)
-    env = vector_env(options, config, belief, folder / "monitor" / f"resume{info.steps}", info.envs)
+    env = vector_env(options, _config_at(config, info.curriculum, info.steps, target), belief,
+                     folder / "monitor" / f"resume{info.steps}", info.envs)
     try:
         model = load_model(folder, info, env)
         model.tensorboard_log = str(folder / "tb")
@@ -268,20 +364,25 @@ def _learn(model, info: AgentInfo, options: TrainOptions, config, belief, out: P
            resumed: bool = False) -> None:
     every = max(1, options.eval_every or info.target_steps // 10)
     checkpoints = max(1, options.checkpoint_every or info.target_steps // 5)
-    (out / "eval").mkdir(exist_ok=True)
-    eval_env = vector_env(TrainOptions(**{**asdict(options), "seed": options.seed + 99}), config, belief, None, 1)
-    callbacks = [
-        EvalCallback(eval_env, n_eval_episodes=options.eval_episodes, eval_freq=max(1, every // info.envs),
-                     log_path=str(out / "eval"), deterministic=True, verbose=0),
-        CheckpointCallback(max(1, checkpoints // info.envs), str(out / "checkpoints"), name_prefix="model"),
-    ]
+    callbacks = [CheckpointCallback(max(1, checkpoints // info.envs), str(out / "checkpoints"), name_prefix="model"),
+                 MeasureLog(out / "measures.csv"), ProgressFile(out / "progress.json", info.target_steps)]
+    if info.curriculum:
+        callbacks.append(Curriculum(info.curriculum, config, info.target_steps))
+    eval_env = None
+    if options.eval_episodes:
+        (out / "eval").mkdir(exist_ok=True)
+        eval_env = vector_env(TrainOptions(**{**asdict(options), "seed": options.seed + 99}), config, belief, None, 1)
+        callbacks.append(EvalCallback(eval_env, n_eval_episodes=options.eval_episodes,
+                                      eval_freq=max(1, every // info.envs), log_path=str(out / "eval"),
+                                      deterministic=True, verbose=0))
     if options.progress:
         callbacks.append(ProgressBar(info.target_steps, model.num_timesteps))
     started = time.perf_counter()
     try:
         model.learn(steps, callback=callbacks, reset_num_timesteps=not resumed, tb_log_name="run")
     finally:
-        eval_env.close()
+        if eval_env is not None:
+            eval_env.close()
         info.wall_time_s += time.perf_counter() - started
         info.steps = int(model.num_timesteps)
         model.save(out / "model.zip")

@@ -16,6 +16,7 @@ from typing import Any, Callable, ClassVar
 import gymnasium
 import numpy as np
 
+from twin import config as configuration
 from twin import registry, scenarios
 from twin.can.bus import bus_spec
 from twin.clock import Clock
@@ -76,7 +77,13 @@ class CoSimEnv(gymnasium.Env):
         return observation.vector.astype(np.float32)
 
     def info(self) -> dict[str, Any]:
+        """The step's info. A scenario adds `measure` (a dict of numbers) on the ticks its study measures
+        something through training (reaching: the hand at each ISI end); `twin train` logs those."""
         return {"tick": self.master.tick}
+
+    def reconfigure(self, **changes) -> None:
+        """Changes configuration fields (checked like a file's) from the next episode on: a curriculum."""
+        self.config = configuration.replace(self.config, **changes)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)

@@ -44,7 +44,10 @@ class ReachingConfig:
                                   maximum=10.0)
     physics_substeps: int = setting(10, "run", "physics steps per control step (10 gives 500 Hz)", minimum=1,
                                   maximum=1000)
-    p_right: float = setting(0.5, "targets", "P(target at x = +9) in the second half of the episode", 0.0, 1.0)
+    p_right: float = setting(0.5, "targets", "P(target at x = +9) once the skew starts (see skew)", 0.0, 1.0)
+    skew: str = setting("second_half", "targets", "when targets follow p_right: 'second_half' of each episode "
+                        "(both axes 50-50 before) or the 'whole' episode (the study's curriculum over training "
+                        "halves, as `twin experiment` plans run it)", choices=("second_half", "whole"))
     max_target_steps: int = setting(200, "targets", "a target stays up at most this many steps", minimum=1,
                                   maximum=1_000_000)
     isi_steps: int = setting(50, "targets", "inter-stimulus interval, steps", minimum=1, maximum=1_000_000)
@@ -62,6 +65,7 @@ class ReachingConfig:
             "control_period": self.control_step,
             "reaching.episode_steps": self.steps,
             "reaching.p_right": self.p_right,
+            "reaching.skew_from_step": self.steps // 2 if self.skew == "second_half" else 0,
             "reaching.max_target_steps": self.max_target_steps,
             "reaching.isi_steps": self.isi_steps,
         }

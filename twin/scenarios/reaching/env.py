@@ -29,7 +29,12 @@ class ReachingEnv(CoSimEnv):
         self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (observation.SIZE,), np.float32)
 
     def info(self) -> dict:
-        user = self.master.outputs["user"]
-        return {"tick": self.master.tick, "targets_presented": user["reaching.targets_presented"],
+        user, world = self.master.outputs["user"], self.master.outputs["world"]
+        info = {"tick": self.master.tick, "targets_presented": user["reaching.targets_presented"],
                 "targets_touched": user["reaching.targets_touched"], "isi_end": user["reaching.isi_end"],
-                "curriculum_phase": user["reaching.curriculum_phase"], "hand_x": self.master.outputs["world"]["hand_x"]}
+                "curriculum_phase": user["reaching.curriculum_phase"], "hand_x": world["hand_x"]}
+        if user["reaching.isi_end"]:  # the study's centering measure, with the P(x = +9) in force
+            p_x = self.config.p_right if user["reaching.curriculum_phase"] == 2 else 0.5
+            info["measure"] = {"hand_x": world["hand_x"], "hand_y": world["hand_y"], "hand_z": world["hand_z"],
+                               "p_x": p_x}
+        return info

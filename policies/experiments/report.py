@@ -1,6 +1,9 @@
-"""`twin report`: the runs behind docs/results.md — trained, evaluated and written up, from one command.
+"""`twin report`: the runs behind docs/results/report.md — trained, evaluated and written up, from one command.
 
-    twin report [--plan full|quick] [--runs DIR] [--out docs/results.md] [--jobs 2]
+    twin report [--plan full|quick] [--runs DIR] [--out docs/results/report.md] [--jobs 2] [--address HOST:PORT]
+
+Its jobs run as Ray tasks through the experiment engine (policies.experiments.engine), as `twin experiment
+run` does: locally on 127.0.0.1 with --jobs CPUs, or on a cluster with --address.
 
 1. trains the plan's agents (a run already trained to its steps in DIR is kept, a shorter one is resumed);
 2. evaluates them in the co-simulation, with the scripted and random policies beside them on the same seeds:
@@ -16,17 +19,15 @@ The quick plan runs the same pipeline with tiny budgets, to check it end to end;
 from __future__ import annotations
 
 import json
-import multiprocessing
 import os
-import signal
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
-from tqdm import tqdm
 
 from policies.agents.store import BELIEF_FILE, AgentInfo, is_agent
+from policies.experiments.engine import map_calls, ray_session
 from twin.scenarios.user_behaviour import SPARSITY, TASKS
 
 P_RIGHT = (0.0, 0.5, 1.0)
@@ -63,7 +64,7 @@ def _runs(reaching_ppo: int, reaching_sac: int, hallway: int, home: int) -> tupl
     return tuple(runs)
 
 
-# Sized for about an hour on two cores (each run's steps/s is in docs/results.md).
+# Sized for about an hour on two cores (each run's steps/s is in docs/results/report.md).
 PLANS = {"full": Plan(_runs(300_000, 40_000, 20_000, 10_000), episodes=3, belief_episodes=8),
          "quick": Plan(_runs(600, 400, 200, 128), episodes=1, belief_episodes=1)}
 
@@ -95,70 +96,24 @@ def _category_belief(out: Path, episodes: int) -> dict[str, Any]:
     return {key: value for key, value in belief.metrics.items() if key != "loss"} | {"names": list(belief.names)}
 
 
-def _worker_start() -> None:
-    # Ctrl-C reaches every process of the terminal's group; the main process alone decides, so that each
-    # worker is stopped exactly once and its run saves itself undisturbed (train's `finally`).
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, _stop_worker)
+def report(plan_name: str = "full", runs_dir: Path = Path("runs"), out: Path = Path("docs/results/report.md"),
+           jobs: int = 2, address: str | None = None) -> Path:
+    """jobs: CPUs of the local Ray the jobs run on (one each), or the cluster at `address`: the experiment
+    engine's (policies.experiments.engine), the one way the twin runs experiments."""
+    with ray_session(address, jobs):
+        return _report(PLANS[plan_name], plan_name, Path(runs_dir), Path(out), progress=jobs == 1)
 
 
-_busy = False  # whether this worker runs a call
-
-
-def _stop_worker(signum, frame) -> None:
-    if not _busy:
-        os._exit(1)  # idle: as SIGTERM's default
-    signal.signal(signal.SIGTERM, signal.SIG_IGN)
-    raise KeyboardInterrupt
-
-
-def _call(call: tuple[str, Callable, tuple]) -> tuple[str, Any]:
-    global _busy
-    key, function, args = call
-    _busy = True
-    try:
-        return key, function(*args)
-    except KeyboardInterrupt:
-        os._exit(1)  # stopped by _stop_worker, after the call saved what it did: nothing more to say
-    finally:
-        _busy = False
-
-
-def _parallel(jobs: int, calls: list[tuple[str, Callable, tuple]], desc: str) -> dict[str, Any]:
-    """Runs (key, function, args) calls, `jobs` at a time in worker processes; returns key -> result.
-    On Ctrl-C (or SIGTERM, or a call's error) the queued calls are dropped and the running ones stopped,
-    saving what they did."""
-    results: dict[str, Any] = {}
-    if jobs == 1:
-        for key, function, args in tqdm(calls, desc=desc, unit="job"):
-            results[key] = function(*args)
-        return results
-    pool = multiprocessing.get_context("spawn").Pool(jobs, initializer=_worker_start)
-    try:
-        for key, value in tqdm(pool.imap_unordered(_call, calls), total=len(calls), desc=desc, unit="job"):
-            results[key] = value
-        pool.close()
-    except BaseException:
-        pool.terminate()  # SIGTERM to each worker: _stop_worker
-        raise
-    finally:
-        pool.join()
-    return results
-
-
-def report(plan_name: str = "full", runs_dir: Path = Path("runs"), out: Path = Path("docs/results.md"),
-           jobs: int = 2) -> Path:
-    plan = PLANS[plan_name]
-    runs_dir, out = Path(runs_dir), Path(out)
+def _report(plan: Plan, plan_name: str, runs_dir: Path, out: Path, progress: bool) -> Path:
+    runs_dir, out = runs_dir.absolute(), out.absolute()
     runs_dir.mkdir(parents=True, exist_ok=True)
-    figures = out.with_suffix("")  # docs/results/ beside docs/results.md
+    figures = out.with_suffix("")  # docs/results/report/ beside docs/results/report.md
     figures.mkdir(parents=True, exist_ok=True)
     folders = {run.name: runs_dir / run.name for run in plan.runs}
 
     # Longest first, so the workers finish together.
     order = sorted(plan.runs, key=lambda r: -r.steps / STEPS_PER_SECOND[r.algo, r.scenario])
-    _parallel(jobs, [(r.name, _train, (r, folders[r.name], plan.belief_episodes, jobs == 1)) for r in order],
-              "training")
+    map_calls([(r.name, _train, (r, folders[r.name], plan.belief_episodes, progress)) for r in order], "training")
 
     calls: list[tuple[str, Callable, tuple]] = [
         ("category", _category_belief, (figures / "home-category-confusion.png", plan.belief_episodes))]
@@ -176,7 +131,7 @@ def report(plan_name: str = "full", runs_dir: Path = Path("runs"), out: Path = P
                                                                      {"sparsity": level})))
             else:
                 calls.append((f"hallway|{who}|", _evaluate, (folders[run.name], plan.episodes, policy, {})))
-    evaluated = _parallel(jobs, calls, "evaluating")
+    evaluated = map_calls(calls, "evaluating")
 
     results: dict[str, Any] = {"plan": plan_name, "episodes": plan.episodes, "cpus": os.cpu_count(),
                                "runs": {}, "category_belief": evaluated.pop("category")}
@@ -198,7 +153,7 @@ def report(plan_name: str = "full", runs_dir: Path = Path("runs"), out: Path = P
     return out
 
 
-def render(runs_dir: Path = Path("runs"), out: Path = Path("docs/results.md")) -> Path:
+def render(runs_dir: Path = Path("runs"), out: Path = Path("docs/results/report.md")) -> Path:
     """Writes the Markdown and figures again from DIR/report.json and the runs, without running anything."""
     runs_dir, out = Path(runs_dir), Path(out)
     results = json.loads((runs_dir / "report.json").read_text())

@@ -1,0 +1,294 @@
+"""`twin experiment run PLAN`: every run of a plan as a Ray task with its CPU share, on a local Ray (on
+127.0.0.1, no dashboard) or an existing cluster (--address); then the plan's analysis.
+
+The output folder:
+
+    plan.toml          the plan as given
+    experiment.json    the plan's fingerprint, its wall time over every invocation and, per finished run,
+                       the node it ran on, its steps and wall time
+    runs/NAME/         each run's agent folder (policies.agents.store), measures.csv and progress.json in it
+    results.json       the analysis' numbers;  results.md and *.png  its write-up
+
+Runs write their folders themselves, so on a cluster --out must be a folder every node sees at the same
+path (a shared file system), as Ray Tune's storage path is. A stopped experiment (Ctrl-C, a lost node)
+continues with --resume: finished runs are kept, a run stopped half-way continues from its last save.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import socket
+import sys
+import time
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any, Callable
+
+from tqdm import tqdm
+
+from policies.agents.store import AgentInfo, is_agent
+from policies.experiments.plan import Plan, Run
+from twin import config as configuration
+from twin import scenarios
+from twin.errors import TwinError
+
+EXPERIMENT_FILE = "experiment.json"
+STOP_GRACE_S = 120  # how long a stopped run may take to save itself
+
+
+class ExperimentError(TwinError):
+    """An experiment that cannot start or continue; the message says why in one line."""
+
+
+def _train_run(run: Run, scenario: str, envs: int, cpus: float, curriculum: dict | None,
+               folder: str) -> dict[str, Any]:
+    """One run, in a Ray worker: trains (or continues) the agent in `folder` to the run's steps."""
+    import ray
+    import torch
+
+    from policies.agents.train import TrainOptions, resume, train
+
+    torch.set_num_threads(max(1, int(cpus)))
+    folder_path = Path(folder)
+    started = time.perf_counter()
+    eval_episodes = run.train.get("eval_episodes", 0)
+    if is_agent(folder_path):
+        if AgentInfo.load(folder_path).steps < run.steps:
+            resume(folder_path, run.steps, progress=False, eval_episodes=eval_episodes)
+    else:
+        if folder_path.exists():  # stopped before its first save: nothing to continue from
+            shutil.rmtree(folder_path)
+        cls = scenarios.get(scenario)
+        config = configuration.replace(cls.config_class(), **run.config)
+        config_file = folder_path.parent / f".{run.name}.config.toml"
+        config_file.write_text(configuration.dump(config, cls.name, cls.title))
+        options = {"eval_episodes": 0, **run.train}
+        train(TrainOptions(scenario, run.algo, steps=run.steps, seed=run.seed, out=folder, envs=envs,
+                           config=str(config_file), curriculum=curriculum, progress=False, **options))
+        config_file.unlink()
+    info = AgentInfo.load(folder_path)
+    return {"node": ray.get_runtime_context().get_node_id(), "host": socket.gethostname(), "steps": info.steps,
+            "wall_time_s": info.wall_time_s, "task_time_s": time.perf_counter() - started}
+
+
+def prepare(plan: Plan, out: Path, resume: bool) -> dict[str, Any]:
+    """The output folder's record, after checking the folder holds this plan's runs or nothing."""
+    record_path = out / EXPERIMENT_FILE
+    if record_path.is_file():
+        try:
+            record = json.loads(record_path.read_text())
+        except ValueError:
+            raise ExperimentError(f"{record_path} is broken; pick another --out") from None
+        if record.get("fingerprint") != plan.fingerprint():
+            raise ExperimentError(f"{out} holds the runs of another plan ({record.get('plan', '?')}); pick another "
+                                  f"--out (nothing was changed there)")
+        if not resume:
+            raise ExperimentError(f"{out} holds this plan's runs already; continue them with --resume, or pick "
+                                  f"another --out")
+        return record
+    if out.exists() and (not out.is_dir() or any(out.iterdir())):
+        raise ExperimentError(f"{out} is not an experiment's folder and not empty; pick another --out")
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "runs").mkdir()
+    (out / "plan.toml").write_text(plan.source)
+    record = {"plan": plan.name, "fingerprint": plan.fingerprint(), "runs": {}}
+    record_path.write_text(json.dumps(record, indent=2) + "\n")
+    return record
+
+
+def _save(out: Path, record: dict[str, Any]) -> None:
+    path = out / EXPERIMENT_FILE
+    path.with_suffix(".tmp").write_text(json.dumps(record, indent=2) + "\n")
+    path.with_suffix(".tmp").replace(path)
+
+
+def _check_address(address: str) -> None:
+    """One line, instead of Ray retrying for minutes, when nothing answers at ADDRESS (host:port)."""
+    if address == "auto" or "://" in address:
+        return
+    host, _, port = address.rpartition(":")
+    if not host or not port.isdigit():
+        raise ExperimentError(f"--address {address}: not HOST:PORT (the head node's GCS address, e.g. "
+                              f"127.0.0.1:6379)")
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=3).close()
+    except OSError as error:
+        raise ExperimentError(f"--address {address}: no Ray cluster answers there ({error.strerror or error})") \
+            from None
+
+
+LOOPBACK = ("127.0.0.1", "localhost", "::1", "[::1]")
+
+
+def keep_ray_on_loopback() -> None:
+    """Ray resolves 127.0.0.1 to the machine's outward address and binds its servers on every interface
+    unless it is told it is not in a cluster: this keeps a local Ray (and a driver joining a cluster on
+    this machine) on 127.0.0.1 only. Ray reads the variable when it is imported: its child processes (the
+    Ray servers and workers) inherit it, and this process's copy is set as well."""
+    os.environ["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"
+    if "ray" in sys.modules:
+        from ray._private import ray_constants
+
+        ray_constants.ENABLE_RAY_CLUSTER = False
+
+
+def start_ray(address: str | None, cpus: int | None = None):
+    """Connects to the cluster at `address`, or starts a local Ray on 127.0.0.1 with no dashboard."""
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")  # no reports home from a twin
+    if not address or address.rpartition(":")[0] in LOOPBACK:
+        keep_ray_on_loopback()
+    import ray
+
+    kwargs = dict(include_dashboard=False, configure_logging=False, log_to_driver=False)
+    if address:
+        _check_address(address)
+        try:
+            return ray.init(address=address, **kwargs)
+        except (ConnectionError, RuntimeError) as error:
+            raise ExperimentError(f"--address {address}: {str(error).splitlines()[0]}") from None
+    return ray.init(address="local", num_cpus=cpus or os.cpu_count(), _node_ip_address="127.0.0.1", **kwargs)
+
+
+@contextmanager
+def ray_session(address: str | None = None, cpus: int | None = None):
+    """Ray for the duration of a `with`: the cluster at `address`, or a local one on 127.0.0.1."""
+    import ray
+
+    start_ray(address, cpus)
+    try:
+        yield
+    finally:
+        ray.shutdown()
+
+
+def _cancel(running: list, grace_s: float = STOP_GRACE_S) -> None:
+    """Cancels Ray tasks: a queued one never starts, a running one gets KeyboardInterrupt and saves what it
+    did (train's `finally`) within `grace_s`."""
+    import ray
+
+    for ref in running:
+        ray.cancel(ref)
+    if running:
+        ray.wait(list(running), num_returns=len(running), timeout=grace_s)
+
+
+def map_calls(calls: list[tuple[str, Callable, tuple]], desc: str, cpus_per_call: float = 1,
+              progress: bool = True) -> dict[str, Any]:
+    """Runs (key, function, args) calls as Ray tasks in the current ray_session, as many at a time as its
+    CPUs allow; returns key -> result. On Ctrl-C (or a call's error) the queued calls are dropped and the
+    running ones stopped, each saving what it did."""
+    import ray
+
+    task = ray.remote(lambda function, args: function(*args)).options(num_cpus=cpus_per_call, max_retries=0)
+    keys = {task.remote(function, args): key for key, function, args in calls}
+    results: dict[str, Any] = {}
+    pending = list(keys)
+    with tqdm(total=len(calls), desc=desc, unit="job", disable=not progress, file=sys.stderr) as bar:
+        try:
+            while pending:
+                finished, pending = ray.wait(pending, num_returns=1, timeout=2.0)
+                for ref in finished:
+                    try:
+                        results[keys[ref]] = ray.get(ref)
+                    except ray.exceptions.RayTaskError as error:
+                        raise ExperimentError(f"{desc} {keys[ref]} failed: {str(error.cause).splitlines()[0]}") \
+                            from None
+                    bar.update()
+        except BaseException:
+            _cancel(pending)
+            raise
+    return results
+
+
+def _progress(folder: Path) -> dict[str, Any]:
+    try:
+        return json.loads((folder / "progress.json").read_text())
+    except (OSError, ValueError):
+        return {}
+
+
+def run(plan: Plan, out: Path, address: str | None = None, resume: bool = False, progress: bool = True,
+        cpus: int | None = None) -> dict[str, Any]:
+    """Runs every run of the plan not finished in `out` yet; returns the folder's record. On Ctrl-C the
+    running runs save themselves before KeyboardInterrupt goes on."""
+    out = Path(out).absolute()
+    record = prepare(plan, out, resume)
+    runs = plan.runs()
+    todo = [r for r in runs if r.name not in record["runs"]]
+    # Longest first (SAC's steps cost more), so the last runs to finish are short ones.
+    todo.sort(key=lambda r: -r.steps * (8 if r.algo == "sac" else 1))
+    if not todo:
+        return record
+    import ray
+
+    started = time.monotonic()
+    with ray_session(address, cpus):
+        slots = max(1, int(ray.cluster_resources().get("CPU", 1) // plan.cpus_per_run))
+        task = ray.remote(_train_run).options(num_cpus=plan.cpus_per_run, max_retries=0)
+        running: dict[Any, Run] = {}
+        total = sum(r.steps for r in runs)
+        done_steps = sum(record["runs"][r.name]["steps"] for r in runs if r.name in record["runs"])
+        bar = tqdm(total=total, initial=done_steps, unit="step", desc=plan.name, disable=not progress,
+                   dynamic_ncols=True, mininterval=2, file=sys.stderr)
+        queue = list(todo)
+        try:
+            while queue or running:
+                while queue and len(running) < slots:
+                    r = queue.pop(0)
+                    running[task.remote(r, plan.scenario, plan.envs, plan.cpus_per_run, plan.curriculum,
+                                        str(out / "runs" / r.name))] = r
+                finished, _ = ray.wait(list(running), num_returns=1, timeout=2.0)
+                for ref in finished:
+                    r = running.pop(ref)
+                    try:
+                        result = ray.get(ref)
+                    except ray.exceptions.RayTaskError as error:
+                        raise ExperimentError(f"run {r.name} failed: {str(error.cause).splitlines()[0]}") from None
+                    record["runs"][r.name] = result
+                    _save(out, {**record, "wall_time_s": record.get("wall_time_s", 0.0) + time.monotonic() - started})
+                    if progress:
+                        tqdm.write(f"{r.name}: {result['steps']} steps in {result['wall_time_s'] / 60:.1f} min",
+                                   file=sys.stderr)
+                live = {r.name: _progress(out / "runs" / r.name) for r in running.values()}
+                done_steps = sum(v["steps"] for v in record["runs"].values())
+                bar.n = min(total, done_steps + sum(p.get("steps", 0) for p in live.values()))
+                bar.set_description(f"{plan.name}: {len(record['runs'])} done, {len(running)} running, "
+                                    f"{len(queue)} queued", refresh=False)
+                bar.set_postfix_str("; ".join(
+                    f"{name} {p.get('steps', 0)}/{p.get('target', '?')}"
+                    + (f" return {p['mean_return']:.2f}" if p.get("mean_return") is not None else "")
+                    for name, p in live.items()), refresh=False)
+                bar.refresh()
+        except BaseException:
+            _cancel(list(running))  # KeyboardInterrupt inside each run: it saves its agent and measures
+            raise
+        finally:
+            bar.close()
+            record["wall_time_s"] = record.get("wall_time_s", 0.0) + time.monotonic() - started
+            _save(out, record)
+    return record
+
+
+def estimate(plan: Plan, rates: dict[str, float]) -> dict[str, Any]:
+    """Run count and core-hours of the plan at `rates` (env steps per second of one run, per algorithm)."""
+    runs = plan.runs()
+    by_algo = {a: [r for r in runs if r.algo == a] for a in plan.algorithms}
+    hours = {a: sum(r.steps for r in rs) / rates[a] / 3600 * plan.cpus_per_run for a, rs in by_algo.items()}
+    return {"runs": len(runs), "runs_per_algorithm": {a: len(rs) for a, rs in by_algo.items()},
+            "steps_per_second": rates, "core_hours": hours, "total_core_hours": sum(hours.values())}
+
+
+def measure_rates(plan: Plan) -> dict[str, float]:
+    """Env steps per second of one run of each algorithm on this machine, with the plan's networks and
+    environments, learner in the loop (policies.agents.train.training_rate), on the run's CPU share."""
+    import torch
+
+    from policies.agents.train import training_rate
+
+    torch.set_num_threads(max(1, int(plan.cpus_per_run)))
+    steps = {"ppo": 4096, "sac": 600}
+    return {algo: training_rate(plan.scenario, algo, steps.get(algo, 2048), plan.envs,
+                                net=plan.train.get("net"))[0] for algo in plan.algorithms}
+

@@ -1,0 +1,357 @@
+"""Experiment plans: a TOML file naming a scenario, algorithms, swept conditions, seeds, budgets, the
+evaluation and the analysis; validated with errors that name the field, expanded into runs.
+
+    [experiment]
+    name = "reaching-centering"
+    scenario = "reaching"
+    algorithms = ["ppo", "sac"]
+    seeds = 20                 # seeds 0..19, or a list of seeds
+    envs = 1                   # environments per run (one process)
+    cpus_per_run = 1           # the CPU share the scheduler gives each run
+
+    [budget]                   # training steps, per algorithm
+    ppo = 4_000_000
+    sac = 2_000_000
+
+    [config]                   # scenario configuration fields for every run (twin config show SCENARIO)
+    skew = "whole"
+
+    [train]                    # twin train options for every run (TRAIN_OPTIONS)
+    net = [512, 512, 512]
+    [train.sac]                # ... and for one algorithm's runs
+    gradient_steps = 1
+
+    [curriculum]               # configuration in force for the first part of training
+    until = 0.5
+    p_right = 0.5
+
+    [conditions]               # swept: every combination of these lists is a condition
+    p_right = [0.0, 0.5, 1.0]  # a configuration field or a train option
+
+    [evaluation]
+    final_fraction = 0.1       # the measures of the last tenth of training are a run's final ones
+
+    [analysis]
+    kind = "centering"         # what to work out and plot (ANALYSES)
+
+A run is one (algorithm, condition, seed); its name, e.g. `sac-p_right=0.3-seed4`, is its folder.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import hashlib
+import itertools
+import json
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+from twin import config as configuration
+from twin import scenarios
+from twin.errors import TwinError
+
+ANALYSES = ("centering", "learning")  # centering: seed 002's; learning: returns over training only
+
+
+class PlanError(TwinError):
+    """A plan that cannot be run; the message names the field."""
+
+
+def _bool(value, where):
+    if not isinstance(value, bool):
+        raise PlanError(f"{where} must be true or false, got {value!r}")
+    return value
+
+
+def _whole(low: int, high: int = 2**31 - 1, allow: tuple = ()) -> Callable:
+    def check(value, where):
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise PlanError(f"{where} must be a whole number, got {value!r}")
+        if value in allow:
+            return value
+        if not low <= value <= high:
+            raise PlanError(f"{where} must be within {low}..{high}, got {value}")
+        return value
+    return check
+
+
+def _fraction(low_open: bool = False) -> Callable:
+    def check(value, where):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise PlanError(f"{where} must be a number, got {value!r}")
+        if not (0 < value <= 1 if low_open else 0 <= value <= 1):
+            raise PlanError(f"{where} must be within {'(0' if low_open else '[0'}, 1], got {value}")
+        return float(value)
+    return check
+
+
+def _positive_or_off(value, where):
+    """A positive number, or false for none (TOML has no null)."""
+    if value is False:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or value <= 0:
+        raise PlanError(f"{where} must be a positive number or false, got {value!r}")
+    return float(value)
+
+
+def _discount(value, where):
+    if value is False:
+        return None
+    return _fraction()(value, where)
+
+
+def _net(value, where):
+    if not isinstance(value, list) or not value:
+        raise PlanError(f"{where} must be a list of layer sizes, e.g. [512, 512, 512], got {value!r}")
+    return [_whole(1, 4096)(size, f"{where}[{i}]") for i, size in enumerate(value)]
+
+
+# The `twin train` options a plan may set or sweep, with their checks (policies.agents.train.TrainOptions).
+TRAIN_OPTIONS: dict[str, Callable] = {
+    "intent": _bool, "warm_start": _bool, "masking": _bool, "entropy_schedule": _bool,
+    "consistency_discount": _discount, "safe_kl": _positive_or_off, "net": _net,
+    "train_freq": _whole(1), "gradient_steps": _whole(1, allow=(-1,)),
+    "belief_episodes": _whole(1, 1000), "demo_episodes": _whole(1, 1000), "eval_episodes": _whole(0, 1000),
+}
+
+
+@dataclass(frozen=True)
+class Run:
+    """One training run of a plan: an algorithm, a condition (field -> value) and a seed."""
+
+    name: str
+    algo: str
+    seed: int
+    steps: int
+    condition: tuple[tuple[str, Any], ...]
+    config: dict[str, Any]  # configuration fields in force (the plan's and the condition's)
+    train: dict[str, Any]  # train options (the plan's and the condition's)
+
+    @property
+    def label(self) -> str:
+        """The run's condition and algorithm without its seed: the group it is averaged in."""
+        return self.name.rsplit("-seed", 1)[0]
+
+
+@dataclass(frozen=True)
+class Plan:
+    name: str
+    scenario: str
+    description: str
+    deviations: tuple[str, ...]  # how the plan differs from its study's design, for the write-up
+    algorithms: tuple[str, ...]
+    seeds: tuple[int, ...]
+    budget: dict[str, int]
+    envs: int
+    cpus_per_run: float
+    config: dict[str, Any]
+    train: dict[str, Any]
+    curriculum: dict[str, Any] | None  # {"until": fraction, "overrides": {field: value}}
+    conditions: dict[str, list]
+    final_fraction: float
+    analysis: str
+    source: str = ""
+
+    def runs(self) -> list[Run]:
+        """Every (algorithm, condition, seed), in the order they are scheduled."""
+        names = list(self.conditions)
+        combos = list(itertools.product(*(self.conditions[n] for n in names))) or [()]
+        config_fields = {f.name for f in configuration.fields(scenarios.get(self.scenario).config_class)}
+        runs = []
+        for algo in self.algorithms:
+            for combo in combos:
+                condition = tuple(zip(names, combo))
+                config = {**self.config, **{k: v for k, v in condition if k in config_fields}}
+                shared = {k: v for k, v in self.train.items() if k not in self.algorithms}
+                train = {**shared, **self.train.get(algo, {}), **{k: v for k, v in condition if k not in config_fields}}
+                label = "-".join([algo] + [f"{k}={_show(v)}" for k, v in condition])
+                for seed in self.seeds:
+                    runs.append(Run(f"{label}-seed{seed}", algo, seed, self.budget[algo], condition, config, train))
+        return runs
+
+    def fingerprint(self) -> str:
+        """What makes two plans the same experiment: everything but the name, the description, the
+        deviations and the comments (a folder of runs belongs to one fingerprint)."""
+        data = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
+                if f.name not in ("name", "description", "deviations", "source")}
+        return hashlib.sha256(json.dumps(data, sort_keys=True, default=list).encode()).hexdigest()
+
+
+def _show(value) -> str:
+    if isinstance(value, list):
+        return "x".join(map(str, value))
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    return str(value)
+
+
+SECTIONS = {"experiment", "budget", "config", "train", "curriculum", "conditions", "evaluation", "analysis"}
+EXPERIMENT_FIELDS = {"name", "scenario", "description", "deviations", "algorithms", "seeds", "envs", "cpus_per_run"}
+
+
+def _unknown(where: str, key: str, known) -> PlanError:
+    close = difflib.get_close_matches(key, list(known), n=1)
+    hint = f" (did you mean '{close[0]}'?)" if close else f" (known: {', '.join(sorted(known))})"
+    return PlanError(f"{where}: unknown field '{key}'{hint}")
+
+
+def _table(data: dict, section: str, source: str) -> dict:
+    value = data.get(section, {})
+    if not isinstance(value, dict):
+        raise PlanError(f"{source}: [{section}] must be a table")
+    return value
+
+
+def load(path: str | Path) -> Plan:
+    """Reads and validates a plan file."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+        data = tomllib.loads(text)
+    except FileNotFoundError:
+        raise PlanError(f"plan file not found: {path}") from None
+    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as error:
+        raise PlanError(f"{path} cannot be read as a plan: {error.__class__.__name__}") from None
+    except tomllib.TOMLDecodeError as error:
+        raise PlanError(f"{path}: not valid TOML: {error}") from None
+    return from_mapping(data, str(path), text)
+
+
+def from_mapping(data: dict[str, Any], source: str = "plan", text: str = "") -> Plan:
+    for section in data:
+        if section not in SECTIONS:
+            close = difflib.get_close_matches(section, SECTIONS, n=1)
+            hint = f" (did you mean [{close[0]}]?)" if close else f" (sections: {', '.join(sorted(SECTIONS))})"
+            raise PlanError(f"{source}: unknown section [{section}]{hint}")
+    experiment = _table(data, "experiment", source)
+    for key in experiment:
+        if key not in EXPERIMENT_FIELDS:
+            raise _unknown(f"{source}: [experiment]", key, EXPERIMENT_FIELDS)
+    where = f"{source}: field 'experiment."
+    name = experiment.get("name")
+    if not isinstance(name, str) or not name or "/" in name:
+        raise PlanError(f"{where}name' must be a non-empty name without '/', got {name!r}")
+    scenario = experiment.get("scenario")
+    if scenario not in scenarios.names():
+        raise PlanError(f"{where}scenario' must be one of {', '.join(scenarios.names())}, got {scenario!r}")
+    cls = scenarios.get(scenario)
+    task = cls.make_task()
+    algorithms = experiment.get("algorithms")
+    if not isinstance(algorithms, list) or not algorithms:
+        raise PlanError(f"{where}algorithms' must be a non-empty list, e.g. {list(task.algorithms)}")
+    for algo in algorithms:
+        if algo not in task.algorithms:
+            raise PlanError(f"{where}algorithms' holds {algo!r}; the {scenario} scenario trains "
+                            f"{' or '.join(task.algorithms)}")
+    if len(set(algorithms)) != len(algorithms):
+        raise PlanError(f"{where}algorithms' names an algorithm twice")
+    seeds = experiment.get("seeds", 1)
+    if isinstance(seeds, int) and not isinstance(seeds, bool):
+        seeds = list(range(_whole(1, 100_000)(seeds, f"{where}seeds'")))
+    if not isinstance(seeds, list) or not seeds:
+        raise PlanError(f"{where}seeds' must be a count or a non-empty list of seeds, got {seeds!r}")
+    seeds = [_whole(0, 2**31 - 1000)(s, f"{where}seeds'[{i}]") for i, s in enumerate(seeds)]
+    if len(set(seeds)) != len(seeds):
+        raise PlanError(f"{where}seeds' names a seed twice")
+    deviations = experiment.get("deviations", [])
+    if not isinstance(deviations, list) or not all(isinstance(d, str) for d in deviations):
+        raise PlanError(f"{where}deviations' must be a list of sentences, got {deviations!r}")
+    envs = _whole(1, 256)(experiment.get("envs", 1), f"{where}envs'")
+    cpus = experiment.get("cpus_per_run", 1)
+    if isinstance(cpus, bool) or not isinstance(cpus, (int, float)) or not 0 < cpus <= 1024:
+        raise PlanError(f"{where}cpus_per_run' must be a positive number of CPUs, got {cpus!r}")
+
+    budget = _table(data, "budget", source)
+    for key in budget:
+        if key not in algorithms:
+            raise PlanError(f"{source}: field 'budget.{key}' is not one of the plan's algorithms "
+                            f"({', '.join(algorithms)})")
+    for algo in algorithms:
+        if algo not in budget:
+            raise PlanError(f"{source}: [budget] has no steps for {algo} (add {algo} = STEPS)")
+        _whole(1, 10**10)(budget[algo], f"{source}: field 'budget.{algo}'")
+
+    config_class = cls.config_class
+    config_fields = {f.name for f in configuration.fields(config_class)}
+
+    def config_value(key, value, where):
+        if key not in config_fields:
+            raise _unknown(where, key, config_fields)
+        if key == "seed":
+            raise PlanError(f"{where}: field 'seed' is the run's: list the seeds in [experiment] seeds")
+        try:
+            return getattr(configuration.replace(config_class(), **{key: value}), key)
+        except configuration.ConfigError as error:
+            raise PlanError(f"{where}: {error}") from None
+
+    fixed_config = {k: config_value(k, v, f"{source}: [config]")
+                    for k, v in _table(data, "config", source).items()}
+    fixed_train: dict[str, Any] = {}
+    for key, value in _table(data, "train", source).items():
+        if key in algorithms and isinstance(value, dict):  # [train.sac]: options of one algorithm's runs
+            for option, option_value in value.items():
+                if option not in TRAIN_OPTIONS:
+                    raise _unknown(f"{source}: [train.{key}]", option, TRAIN_OPTIONS)
+                fixed_train.setdefault(key, {})[option] = TRAIN_OPTIONS[option](
+                    option_value, f"{source}: field 'train.{key}.{option}'")
+            continue
+        if key not in TRAIN_OPTIONS:
+            raise _unknown(f"{source}: [train]", key, TRAIN_OPTIONS)
+        fixed_train[key] = TRAIN_OPTIONS[key](value, f"{source}: field 'train.{key}'")
+    for algo in algorithms:
+        for option in ("train_freq", "gradient_steps"):
+            if algo != "sac" and option in {**fixed_train, **fixed_train.get(algo, {})}:
+                raise PlanError(f"{source}: field 'train.{option}' is a SAC setting; put it under [train.sac]")
+
+    curriculum = None
+    table = _table(data, "curriculum", source)
+    if table:
+        until = _fraction(low_open=True)(table.get("until", 0.5), f"{source}: field 'curriculum.until'")
+        overrides = {k: config_value(k, v, f"{source}: [curriculum]") for k, v in table.items() if k != "until"}
+        if not overrides:
+            raise PlanError(f"{source}: [curriculum] changes no configuration field")
+        curriculum = {"until": until, "overrides": overrides}
+
+    conditions: dict[str, list] = {}
+    for key, values in _table(data, "conditions", source).items():
+        where = f"{source}: field 'conditions.{key}'"
+        if not isinstance(values, list):
+            raise PlanError(f"{where} must be a list of values to sweep, got {values!r}")
+        if not values:
+            raise PlanError(f"{where} is an empty sweep: give it at least one value")
+        if key in config_fields:
+            checked = [config_value(key, v, f"{where}[{i}]") for i, v in enumerate(values)]
+        elif key in TRAIN_OPTIONS:
+            checked = [TRAIN_OPTIONS[key](v, f"{where}[{i}]") for i, v in enumerate(values)]
+        else:
+            raise _unknown(f"{source}: [conditions]", key, config_fields | set(TRAIN_OPTIONS))
+        if len({json.dumps(v) for v in checked}) != len(checked):
+            raise PlanError(f"{where} holds a value twice")
+        conditions[key] = checked
+
+    for option in ("train_freq", "gradient_steps"):
+        if option in conditions and set(algorithms) != {"sac"}:
+            raise PlanError(f"{source}: field 'conditions.{option}' is a SAC setting; this plan also trains "
+                            f"{', '.join(a for a in algorithms if a != 'sac')}")
+    evaluation = _table(data, "evaluation", source)
+    for key in evaluation:
+        if key != "final_fraction":
+            raise _unknown(f"{source}: [evaluation]", key, ["final_fraction"])
+    final = _fraction(low_open=True)(evaluation.get("final_fraction", 0.1), f"{source}: field "
+                                                                              f"'evaluation.final_fraction'")
+    analysis = _table(data, "analysis", source)
+    for key in analysis:
+        if key != "kind":
+            raise _unknown(f"{source}: [analysis]", key, ["kind"])
+    kind = analysis.get("kind", "learning")
+    if kind not in ANALYSES:
+        raise PlanError(f"{source}: field 'analysis.kind' must be one of {', '.join(ANALYSES)}, got {kind!r}")
+    if kind == "centering" and scenario != "reaching":
+        raise PlanError(f"{source}: the centering analysis is the reaching study's; this plan is {scenario}")
+    return Plan(name, scenario, str(experiment.get("description", "")), tuple(deviations), tuple(algorithms),
+                tuple(seeds),
+                {a: int(budget[a]) for a in algorithms}, envs, float(cpus), fixed_config, fixed_train, curriculum,
+                conditions, final, kind, text)

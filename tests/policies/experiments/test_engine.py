@@ -1,0 +1,187 @@
+"""`twin experiment run`: the CI-sized plan end to end on a local Ray, resume after Ctrl-C, a two-node
+cluster on loopback, and the folders and addresses it refuses."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from tests.helpers import REPO, run_twin
+
+CI_PLAN = REPO / "configs" / "experiments" / "reaching-centering-ci.toml"
+
+
+def _plan(tmp_path, **replace) -> str:
+    text = CI_PLAN.read_text()
+    for old, new in replace.items():
+        assert old in text
+        text = text.replace(old, new)
+    path = tmp_path / "plan.toml"
+    path.write_text(text)
+    return str(path)
+
+
+@pytest.mark.slow
+def test_the_ci_plan_runs_end_to_end_and_is_analysed(tmp_path):
+    out = tmp_path / "exp"
+    result = run_twin("experiment", "run", str(CI_PLAN), "--out", str(out), timeout=600, check=True)
+    record = json.loads((out / "experiment.json").read_text())
+    assert len(record["runs"]) == 8  # 2 algorithms x 2 conditions x 2 seeds
+    results = json.loads((out / "results.json").read_text())
+    for run in results["runs"].values():
+        assert run["steps"] >= {"ppo": 600, "sac": 300}[run["algo"]]
+        assert run["isi_ends"] > 0 and run["final_x"] is not None  # the hand logged at every ISI end
+    for series in ("ppo", "sac"):
+        entry = results["series"][series]
+        assert entry["regression"]["n"] == 4 and entry["anova"]["df"] == [1, 2]
+        assert set(entry["final_x_by_p"]) == {"0.0", "1.0"}
+    assert {row["sac"] for row in results["comparisons"]} == {"sac"}
+    text = (out / "results.md").read_text()
+    assert "slope per %" in text and "0.121" in text  # ours beside the study's
+    for figure in ("returns", "final-x", "over-training"):
+        assert (out / f"{figure}.png").stat().st_size > 10_000
+    # the curriculum: the first half of every run drew x 50-50, the second at the run's p
+    rows = (out / "runs" / "ppo-p_right=1.0-seed0" / "measures.csv").read_text().splitlines()
+    header, rows = rows[0].split(","), [dict(zip(rows[0].split(","), r.split(","))) for r in rows[1:]]
+    assert header == ["step", "env", "hand_x", "hand_y", "hand_z", "p_x"]
+    assert {float(r["p_x"]) for r in rows if int(r["step"]) <= 300} == {0.5}
+    assert {float(r["p_x"]) for r in rows if int(r["step"]) > 450} == {1.0}
+    assert "runs in" in result.stdout
+    again = run_twin("experiment", "run", str(CI_PLAN), "--out", str(out))
+    assert again.returncode == 1 and "holds this plan's runs already; continue them with --resume" in again.stderr
+
+
+@pytest.mark.slow
+def test_ctrl_c_keeps_what_is_done_and_resume_finishes_without_redoing_it(tmp_path):
+    plan = _plan(tmp_path, **{"ppo = 600": "ppo = 6000", "sac = 300": "sac = 200"})
+    out = tmp_path / "exp"
+    process = subprocess.Popen([sys.executable, "-m", "twin_cli", "experiment", "run", plan, "--out", str(out)],
+                               cwd=REPO, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True)
+
+    def state():
+        record = json.loads((out / "experiment.json").read_text()) if (out / "experiment.json").exists() else {}
+        busy = [p.parent for p in (out / "runs").glob("*/progress.json")
+                if p.parent.name not in record.get("runs", {}) and json.loads(p.read_text() or "{}").get("steps", 0)
+                > 1000] if (out / "runs").exists() else []
+        return record.get("runs", {}), busy
+
+    deadline = time.monotonic() + 400
+    while time.monotonic() < deadline and not all(state()):  # a run finished and another well under way
+        time.sleep(0.5)
+    assert all(state()), "no run finished with another under way"
+    os.killpg(process.pid, signal.SIGINT)  # Ctrl-C: the whole terminal group
+    _, stderr = process.communicate(timeout=180)
+    assert process.returncode == 130, stderr
+    assert "interrupted" in stderr and "Traceback" not in stderr
+    finished = dict(json.loads((out / "experiment.json").read_text())["runs"])
+    stopped = [f for f in (out / "runs").iterdir() if f.is_dir() and f.name not in finished and
+               (f / "agent.json").exists()]
+    assert finished and stopped and len(finished) + len(stopped) < 8
+    steps = {f.name: json.loads((f / "agent.json").read_text())["steps"] for f in stopped}
+    assert max(steps.values()) > 1000 and min(steps.values()) < 6000  # saved on the way out, where they were
+    assert all((f / "model.zip").is_file() for f in stopped)
+    run_twin("experiment", "run", plan, "--out", str(out), "--resume", timeout=900, check=True)
+    record = json.loads((out / "experiment.json").read_text())
+    assert len(record["runs"]) == 8
+    for name, result in finished.items():
+        assert record["runs"][name] == result  # not run again
+    for folder in stopped:  # continued from where it stopped, to its budget
+        assert json.loads((folder / "agent.json").read_text())["steps"] >= 6000
+        if steps[folder.name] < 6000:
+            assert len(list((folder / "monitor").rglob("*.monitor.csv"))) == 2  # the first leg's and the resumed
+
+
+@pytest.mark.slow
+def test_runs_are_scheduled_across_the_nodes_of_a_two_node_cluster(tmp_path, monkeypatch):
+    from ray.cluster_utils import Cluster
+
+    monkeypatch.setenv("RAY_USAGE_STATS_ENABLED", "0")
+    monkeypatch.setenv("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")  # both nodes on 127.0.0.1 only (engine.py)
+    cluster = Cluster(initialize_head=True, head_node_args={"num_cpus": 1, "node_ip_address": "127.0.0.1",
+                                                            "include_dashboard": False})
+    try:
+        cluster.add_node(num_cpus=1, node_ip_address="127.0.0.1")
+        cluster.wait_for_nodes()
+        plan = _plan(tmp_path, **{'algorithms = ["ppo", "sac"]': 'algorithms = ["ppo"]', "seeds = 2": "seeds = 1",
+                                  "sac = 300\n": ""})
+        out = tmp_path / "exp"
+        run_twin("experiment", "run", plan, "--out", str(out), "--address", cluster.address, timeout=600,
+                 check=True)
+        record = json.loads((out / "experiment.json").read_text())
+        assert len(record["runs"]) == 2
+        assert len({run["node"] for run in record["runs"].values()}) == 2  # one run on each node
+        assert json.loads((out / "results.json").read_text())["nodes"] == 2
+    finally:
+        cluster.shutdown()
+
+
+def test_an_unreachable_address_is_one_line(tmp_path):
+    result = run_twin("experiment", "run", str(CI_PLAN), "--out", str(tmp_path / "exp"), "--address",
+                      "127.0.0.1:1")
+    assert result.returncode == 1
+    assert result.stderr.strip() == ("twin: error: --address 127.0.0.1:1: no Ray cluster answers there "
+                                     "(Connection refused)")
+
+
+def test_a_folder_of_another_plan_is_refused_and_left_alone(tmp_path):
+    out = tmp_path / "exp"
+    out.mkdir()
+    (out / "experiment.json").write_text(json.dumps({"plan": "other", "fingerprint": "0" * 64, "runs": {}}))
+    before = (out / "experiment.json").read_text()
+    for extra in ((), ("--resume",)):
+        result = run_twin("experiment", "run", str(CI_PLAN), "--out", str(out), *extra)
+        assert result.returncode == 1
+        assert f"{out} holds the runs of another plan (other); pick another --out" in result.stderr
+    assert (out / "experiment.json").read_text() == before and sorted(os.listdir(out)) == ["experiment.json"]
+    (tmp_path / "notes").mkdir()
+    (tmp_path / "notes" / "a.txt").write_text("mine")
+    result = run_twin("experiment", "run", str(CI_PLAN), "--out", str(tmp_path / "notes"))
+    assert result.returncode == 1 and "is not an experiment's folder and not empty" in result.stderr
+
+
+def test_the_paper_plan_dry_run_prints_runs_and_core_hours():
+    result = run_twin("experiment", "run", str(REPO / "configs/experiments/reaching-centering.toml"), "--dry-run",
+                      "--rate", "ppo=400", "--rate", "sac=10", check=True)
+    assert "880 runs (PPO 440 x 4,000,000 steps, SAC 440 x 2,000,000 steps)" in result.stdout
+    # 440 x 4e6 / 400 / 3600 = 1222.2; 440 x 2e6 / 10 / 3600 = 24444.4
+    assert "1,222.2 core-hours" in result.stdout and "24,444.4 core-hours" in result.stdout
+
+
+STOPPABLE = """
+import sys, time
+from pathlib import Path
+from policies.experiments.engine import map_calls, ray_session
+
+def job(folder, name):
+    (folder / f"{name}.started").touch()
+    try:
+        for _ in range(600):  # Python at work, as a training run is: Ray's cancel interrupts it between steps
+            time.sleep(0.1)
+    finally:
+        (folder / f"{name}.saved").touch()
+
+if __name__ == "__main__":
+    folder = Path(sys.argv[1])
+    with ray_session(cpus=2):
+        map_calls([(n, job, (folder, n)) for n in "abcd"], "jobs")
+"""
+
+
+def test_ctrl_c_stops_the_running_jobs_once_and_drops_the_queued_ones(tmp_path):
+    script = tmp_path / "stoppable.py"
+    script.write_text(STOPPABLE)
+    process = subprocess.Popen([sys.executable, str(script), str(tmp_path)], cwd=REPO, start_new_session=True,
+                               stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while len(list(tmp_path.glob("*.started"))) < 2 and time.monotonic() < deadline:
+        time.sleep(0.1)
+    os.killpg(process.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole process group
+    _, stderr = process.communicate(timeout=40)  # well before the jobs' own minute is up
+    assert process.returncode != 0 and "KeyboardInterrupt" in stderr
+    started = sorted(p.stem for p in tmp_path.glob("*.started"))
+    assert len(started) == 2 and sorted(p.stem for p in tmp_path.glob("*.saved")) == started

@@ -1,0 +1,73 @@
+"""Plans: the shipped ones load and expand as their studies designed; a bad plan gets one line naming the
+field and exit 1, with nothing written."""
+
+import pytest
+
+from policies.experiments import plan as plans
+from tests.helpers import REPO, run_twin
+
+PLANS = REPO / "configs" / "experiments"
+
+
+def test_the_paper_plan_is_the_study_design():
+    plan = plans.load(PLANS / "reaching-centering.toml")
+    runs = plan.runs()
+    p_values = sorted({dict(r.condition)["p_right"] for r in runs})
+    assert p_values == pytest.approx([i / 10 for i in range(11)])  # Table 1's 11 conditions
+    assert plan.seeds == tuple(range(20)) and plan.budget == {"ppo": 4_000_000, "sac": 2_000_000}
+    assert len(runs) == 2 * 11 * 2 * 20  # algorithms x conditions x intent x seeds
+    assert plan.curriculum == {"until": 0.5, "overrides": {"p_right": 0.5}}
+    first = runs[0]
+    assert first.config["skew"] == "whole" and first.train["net"] == [512, 512, 512]
+    assert first.train["entropy_schedule"] is False and first.train["consistency_discount"] is None
+    assert first.train["warm_start"] is False
+    assert len({r.name for r in runs}) == len(runs)
+
+
+def test_every_shipped_plan_loads():
+    for path in sorted(PLANS.glob("*.toml")):
+        assert plans.load(path).runs()
+
+
+def test_the_fingerprint_ignores_names_and_comments_but_not_the_design(tmp_path):
+    text = (PLANS / "reaching-centering-ci.toml").read_text()
+    a = plans.from_mapping(plans.tomllib.loads(text))
+    renamed = plans.from_mapping(plans.tomllib.loads(text.replace('name = "reaching-centering-ci"', 'name = "x"')))
+    longer = plans.from_mapping(plans.tomllib.loads(text.replace("ppo = 600", "ppo = 700")))
+    assert a.fingerprint() == renamed.fingerprint() != longer.fingerprint()
+
+
+BASE = """
+[experiment]
+name = "bad"
+scenario = "reaching"
+algorithms = ["ppo"]
+[budget]
+ppo = 100
+"""
+
+
+@pytest.mark.parametrize("extra, message", [
+    ("[conditions]\np_rihgt = [0.1]", "unknown field 'p_rihgt' (did you mean 'p_right'?)"),
+    ("[conditions]\np_right = []", "field 'conditions.p_right' is an empty sweep"),
+    ("[conditions]\np_right = [0.2, 1.5]", "field 'targets.p_right' must be at most 1, got 1.5"),
+    ("[train]\nnet = [512, 0]", "field 'train.net'[1] must be within 1..4096, got 0"),
+    ("[budgets]\nppo = 1", "unknown section [budgets] (did you mean [budget]?)"),
+    ("[conditions]\nseed = [1, 2]", "field 'seed' is the run's"),
+    ("[evaluation]\nfinal_fraction = 0", "field 'evaluation.final_fraction' must be within (0, 1]"),
+])
+def test_a_bad_plan_is_one_line_naming_the_field(tmp_path, extra, message):
+    path = tmp_path / "bad.toml"
+    path.write_text(BASE + extra + "\n")
+    out = tmp_path / "out"
+    result = run_twin("experiment", "run", str(path), "--out", str(out))
+    assert result.returncode == 1, result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1 and message in result.stderr, result.stderr
+    assert "Traceback" not in result.stderr and not out.exists()
+
+
+def test_an_algorithm_the_scenario_cannot_train_is_refused(tmp_path):
+    path = tmp_path / "home.toml"
+    path.write_text(BASE.replace('"reaching"', '"home"').replace('["ppo"]', '["sac"]').replace("ppo = 100", "sac = 1"))
+    result = run_twin("experiment", "run", str(path), "--dry-run")
+    assert result.returncode == 1 and "the home scenario trains ppo" in result.stderr
