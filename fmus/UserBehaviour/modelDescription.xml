@@ -143,8 +143,8 @@
       <Integer min="1" start="50"/></ScalarVariable>
     <!-- 7 --><ScalarVariable name="reaching.p_right" valueReference="6" causality="parameter" variability="fixed" description="Probability that a target appears at x = +offset from step skew_from_step on (the study's frequency condition)">
       <Real min="0" max="1" start="0.5"/></ScalarVariable>
-    <!-- 8 --><ScalarVariable name="reaching.skew_from_step" valueReference="7" causality="parameter" variability="fixed" description="Step of the episode from which x follows p_right; before it both axes are drawn 50-50 (episode_steps / 2: the per-episode curriculum; 0: p_right throughout)">
-      <Integer min="0" start="2000"/></ScalarVariable>
+    <!-- 8 --><ScalarVariable name="reaching.skew_from_step" valueReference="7" causality="parameter" variability="fixed" description="Step of the episode from which x follows p_right; before it both axes are drawn 50-50 (-1: halfway, episode_steps / 2, the per-episode curriculum; 0: p_right throughout)">
+      <Integer min="-1" start="-1"/></ScalarVariable>
     <!-- 9 --><ScalarVariable name="reaching.target_offset" valueReference="8" causality="parameter" variability="fixed" description="Distance of the targets from the shoulder along x and along z">
       <Real unit="su" min="0" start="9.0"/></ScalarVariable>
     <!-- 10 --><ScalarVariable name="reaching.target_height" valueReference="9" causality="parameter" variability="fixed" description="Height of the targets above the shoulder">

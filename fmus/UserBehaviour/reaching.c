@@ -16,7 +16,8 @@ int reaching_initialize(Reaching *r, char *message, int message_size) {
     CHECK(p->max_target_steps > 0, "max_target_steps must be positive, got %d", p->max_target_steps);
     CHECK(p->isi_steps > 0, "isi_steps must be positive, got %d", p->isi_steps);
     CHECK(p->p_right >= 0.0 && p->p_right <= 1.0, "p_right must be within [0, 1], got %g", p->p_right);
-    CHECK(p->skew_from_step >= 0, "skew_from_step must be at least 0, got %d", p->skew_from_step);
+    CHECK(p->skew_from_step >= -1, "skew_from_step must be at least -1, got %d", p->skew_from_step);
+    r->skew_from = p->skew_from_step < 0 ? p->episode_steps / 2 : p->skew_from_step;
     CHECK(p->target_offset > 0.0, "target_offset must be positive, got %g", p->target_offset);
     memset(&r->out, 0, sizeof r->out);
     /* An episode opens with an inter-stimulus interval, so the first
@@ -24,7 +25,7 @@ int reaching_initialize(Reaching *r, char *message, int message_size) {
     r->isi_left = p->isi_steps;
     r->out.isi = 1;
     r->out.isi_end = r->isi_left == 1;
-    r->out.curriculum_phase = p->skew_from_step > 0 ? 1 : 2;
+    r->out.curriculum_phase = r->skew_from > 0 ? 1 : 2;
     memcpy(r->previous_hand, r->in.hand, sizeof r->previous_hand);
     return 1;
 }
@@ -61,7 +62,7 @@ void reaching_step(Reaching *r, Rng *rng, int fresh_inputs) {
         o->penalty_motion = r->p.motion_penalty * sqrt(dx * dx + dy * dy + dz * dz);
         memcpy(r->previous_hand, r->in.hand, sizeof r->previous_hand);
     }
-    o->curriculum_phase = o->step_count < r->p.skew_from_step ? 1 : 2;
+    o->curriculum_phase = o->step_count < r->skew_from ? 1 : 2;
     if (o->target_present) {
         o->steps_since_onset++;
         if (r->in.touch && fresh_inputs) {

@@ -16,7 +16,7 @@ typedef struct {
     int max_target_steps;  /* a target stays up at most this many steps */
     int isi_steps;         /* inter-stimulus interval, in steps */
     double p_right;        /* P(x = +offset) from step skew_from_step on */
-    int skew_from_step;    /* the step the x skew starts: episode_steps / 2 for the per-episode curriculum */
+    int skew_from_step;    /* the step the x skew starts; -1: episode_steps / 2, the per-episode curriculum */
     double target_offset;  /* |x| and |z| of the four target positions, su */
     double target_height;  /* y of the four target positions, su */
     double touch_reward;   /* reward for a touch at onset */
@@ -49,6 +49,7 @@ typedef struct {
     ReachingInputs in;
     ReachingOutputs out;
     int isi_left;
+    int skew_from; /* the step the x skew starts, skew_from_step resolved */
     double previous_hand[3];
 } Reaching;
 

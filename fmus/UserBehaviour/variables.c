@@ -229,7 +229,7 @@ void set_start_values(ModelData *m) {
     m->reaching.p.max_target_steps = 200;
     m->reaching.p.isi_steps = 50;
     m->reaching.p.p_right = 0.5;
-    m->reaching.p.skew_from_step = 2000;
+    m->reaching.p.skew_from_step = -1;
     m->reaching.p.target_offset = 9.0;
     m->reaching.p.target_height = 9.0;
     m->reaching.p.touch_reward = 1.0;

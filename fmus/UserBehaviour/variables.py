@@ -100,9 +100,9 @@ def variables() -> list[Var]:
         P(r + "p_right", "Real", "reaching.p.p_right", 0.5,
           "Probability that a target appears at x = +offset from step skew_from_step on (the study's frequency condition)",
           minimum=0, maximum=1),
-        P(r + "skew_from_step", "Integer", "reaching.p.skew_from_step", 2000,
+        P(r + "skew_from_step", "Integer", "reaching.p.skew_from_step", -1,
           "Step of the episode from which x follows p_right; before it both axes are drawn 50-50 "
-          "(episode_steps / 2: the per-episode curriculum; 0: p_right throughout)", minimum=0),
+          "(-1: halfway, episode_steps / 2, the per-episode curriculum; 0: p_right throughout)", minimum=-1),
         P(r + "target_offset", "Real", "reaching.p.target_offset", 9.0,
           "Distance of the targets from the shoulder along x and along z", "su", 0),
         P(r + "target_height", "Real", "reaching.p.target_height", 9.0, "Height of the targets above the shoulder", "su"),

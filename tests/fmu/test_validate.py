@@ -25,7 +25,7 @@ def test_valid_fmu_exits_zero(user_fmu):
 @pytest.mark.parametrize("old, new, named", [
     ('name="seed" valueReference="1" causality="parameter" variability="fixed"',
      'name="seed" valueReference="1" causality="parameter" variability="continuous"', '"seed"'),
-    ('<Unknown index="17"/>', "", "ModelStructure/Outputs"),
+    ('<Unknown index="18"/>', "", "ModelStructure/Outputs"),
 ])
 def test_problems_are_listed_and_counted(user_fmu, tmp_path, old, new, named):
     broken = tmp_path / "broken.fmu"

@@ -13,16 +13,23 @@ from tests.helpers import REPO, run_summary, run_twin
 FIXTURES = REPO / "tests" / "fixtures" / "agents"
 
 
+# The reaching arm's trajectory is not the same bit for bit on every CPU: recorded on the machine the agent
+# was saved on (Intel, AVX-512) and on an AMD EPYC without AVX-512, where it differs from the first tick
+# its floating point does (home's does not). A change to what the agent does changes both.
+REACHING = {"5564d4761b91355a5a7fd43f9822437c2a7df40898b8c187231a7edeb67b76d6",
+            "e9a9b4d41d51b9336e946bfabd8cb41b735cff063918c8ab1963b7134ec7726d"}
+HOME = {"615f530cd43df320e989cffd44fdea5849148f22f924381a08d427fd5a571e04"}
+
+
 @pytest.mark.parametrize("agent, scenario, steps, placement, sha256", [
-    ("reaching-ppo", "reaching", 600, (), "5564d4761b91355a5a7fd43f9822437c2a7df40898b8c187231a7edeb67b76d6"),
-    ("home-ppo", "home", 1500, (), "615f530cd43df320e989cffd44fdea5849148f22f924381a08d427fd5a571e04"),
-    ("home-ppo", "home", 1500, ("--policy-process",),
-     "615f530cd43df320e989cffd44fdea5849148f22f924381a08d427fd5a571e04"),
+    ("reaching-ppo", "reaching", 600, (), REACHING),
+    ("home-ppo", "home", 1500, (), HOME),
+    ("home-ppo", "home", 1500, ("--policy-process",), HOME),
 ])
 def test_a_saved_agent_acts_as_it_did_when_it_was_saved(tmp_path, agent, scenario, steps, placement, sha256):
     summary = run_summary(tmp_path, scenario, "--policy", str(FIXTURES / agent), "--steps", str(steps),
                           "--seed", "7", *placement)
-    assert summary["trajectory_sha256"] == sha256
+    assert summary["trajectory_sha256"] in sha256
     assert summary["policy_decisions"] > 0
 
 

@@ -65,7 +65,7 @@ class ReachingConfig:
             "control_period": self.control_step,
             "reaching.episode_steps": self.steps,
             "reaching.p_right": self.p_right,
-            "reaching.skew_from_step": self.steps // 2 if self.skew == "second_half" else 0,
+            "reaching.skew_from_step": -1 if self.skew == "second_half" else 0,  # -1: halfway
             "reaching.max_target_steps": self.max_target_steps,
             "reaching.isi_steps": self.isi_steps,
         }
