@@ -236,11 +236,14 @@ def _ci(cell: dict[str, Any] | None, digits: int = 2) -> str:
     return f"{cell['mean']:.{digits}f} [{cell['ci'][0]:.{digits}f}, {cell['ci'][1]:.{digits}f}]"
 
 
-def _verdict(fit: dict[str, Any] | None) -> str:
+def _verdict(fit: dict[str, Any] | None, study_slope: float | None) -> str:
     if fit is None:
         return "no regression (fewer than 3 runs or one p)"
     low, high = fit["slope_ci"]
     if low > 0:
+        if study_slope and high < 0.5 * study_slope:
+            return (f"positive, its 95 % CI excludes 0, but at most {high / study_slope:.0%} of the study's slope: "
+                    f"the direction of the effect is reproduced at this budget, not its size")
         return "positive, its 95 % CI excludes 0: centering towards the likely side is reproduced at this budget"
     if high < 0:
         return "negative, its 95 % CI excludes 0: the opposite of the study's effect"
@@ -285,8 +288,9 @@ def markdown(plan: Plan, results: dict[str, Any], at: Path, figures: dict[str, P
             slope = (f"{fit['slope']:.3f} [{fit['slope_ci'][0]:.3f}, {fit['slope_ci'][1]:.3f}]" if fit else "n/a")
             significance = f"{fit['p']:.2g}" if fit else "n/a"
             between = f"{test['f']:.2f} ({test['df'][0]}, {test['df'][1]}) {test['p']:.2g}" if test else "n/a"
+            verdict = _verdict(fit, study.get("slope"))
             lines.append(f"| {s} | {slope} | {_f(fit and fit['r2'])} | {_f(fit and fit['f'])} | {significance} | "
-                         f"{between} | {_f(study.get('slope'), 3)}, {_f(study.get('r2'))} | {_verdict(fit)} |")
+                         f"{between} | {_f(study.get('slope'), 3)}, {_f(study.get('r2'))} | {verdict} |")
         lines += ["", "| series | p | final hand x (mean, 95 % CI) | optimum |", "|---|---:|---|---:|"]
         for s, entry in results["series"].items():
             for p, cell in entry["final_x_by_p"].items():
