@@ -108,15 +108,16 @@ def test_the_client_configuration_admits_a_client_with_access_rights(keys):
     assert received == [b"client"]
 
 
-def _run_beside(tmp_path, folder, peer, *flags) -> dict:
-    """The summary of a 200-step reaching run over the deployment's configuration while `peer(stop)`, a
-    client session's work, runs in a thread until `stop` is set."""
+def _run_beside(tmp_path, folder, peer, *flags, steps: int = 200) -> dict:
+    """The summary of a reaching run over the deployment's configuration while `peer(stop)`, a client
+    session's work, runs in a thread until `stop` is set."""
     stop = threading.Event()
     thread = threading.Thread(target=peer, args=(stop,), daemon=True)
     thread.start()
     try:
         time.sleep(0.5)
-        return run_summary(tmp_path, "reaching", "--steps", "200", *flags, "--zenoh-config", str(folder / "twin.json5"))
+        return run_summary(tmp_path, "reaching", "--steps", str(steps), *flags, "--zenoh-config",
+                           str(folder / "twin.json5"))
     finally:
         stop.set()
         thread.join(timeout=10)
@@ -126,7 +127,8 @@ def test_replies_of_another_run_are_counted_and_never_acted_on(tmp_path, keys, u
     """A peer with access rights (the deployment's client) answers the user participant's queries in its
     place, as a participant of another run would: the master takes only its own run's replies."""
     folder, endpoint = keys
-    alone = run_summary(tmp_path, "reaching", "--steps", "200")
+    # Long enough for the impostor's session to be up while it runs: 200 steps ended before it was, here
+    alone = run_summary(tmp_path, "reaching", "--steps", "1500")
     answered = []
 
     def impostor(stop):
@@ -143,7 +145,7 @@ def test_replies_of_another_run_are_counted_and_never_acted_on(tmp_path, keys, u
         queryable.undeclare()
         session.close()
 
-    shared = _run_beside(tmp_path, folder, impostor, "--fmu-process")
+    shared = _run_beside(tmp_path, folder, impostor, "--fmu-process", steps=1500)
     assert shared["trajectory_sha256"] == alone["trajectory_sha256"]
     assert answered and shared["foreign_messages"]["user"] >= 1
     assert shared["counters"]["user"]["foreign_messages"] == shared["foreign_messages"]["user"]

@@ -20,7 +20,8 @@ def test_maximum_likelihood_fit_learns_the_posterior_and_scales_it_by_the_prior(
     assert accuracy > 0.9
     np.testing.assert_allclose(net.prior.numpy(), [0.6, 0.3, 0.1], atol=0.02)
     probe = x[0]
-    np.testing.assert_allclose(net.likelihood(probe), net.posterior(probe) / net.prior.numpy(), rtol=1e-6)
+    # float32 network outputs: a few ulps apart depending on the CPU's kernels (1.3e-6 seen on an AMD EPYC)
+    np.testing.assert_allclose(net.likelihood(probe), net.posterior(probe) / net.prior.numpy(), rtol=1e-5)
 
 
 def test_home_evidence_handles_missing_and_broken_modalities():

@@ -57,7 +57,7 @@ def test_the_ci_plan_runs_end_to_end_and_is_analysed(tmp_path):
 
 @pytest.mark.slow
 def test_ctrl_c_keeps_what_is_done_and_resume_finishes_without_redoing_it(tmp_path):
-    plan = _plan(tmp_path, **{"ppo = 600": "ppo = 6000", "sac = 300": "sac = 200"})
+    plan = _plan(tmp_path, **{"ppo = 600": "ppo = 12000", "sac = 300": "sac = 200"})
     out = tmp_path / "exp"
     process = subprocess.Popen([sys.executable, "-m", "twin_cli", "experiment", "run", plan, "--out", str(out)],
                                cwd=REPO, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -83,7 +83,7 @@ def test_ctrl_c_keeps_what_is_done_and_resume_finishes_without_redoing_it(tmp_pa
                (f / "agent.json").exists()]
     assert finished and stopped and len(finished) + len(stopped) < 8
     steps = {f.name: json.loads((f / "agent.json").read_text())["steps"] for f in stopped}
-    assert max(steps.values()) > 1000 and min(steps.values()) < 6000  # saved on the way out, where they were
+    assert max(steps.values()) > 1000 and min(steps.values()) < 12000  # saved on the way out, where they were
     assert all((f / "model.zip").is_file() for f in stopped)
     run_twin("experiment", "run", plan, "--out", str(out), "--resume", timeout=900, check=True)
     record = json.loads((out / "experiment.json").read_text())
@@ -91,8 +91,8 @@ def test_ctrl_c_keeps_what_is_done_and_resume_finishes_without_redoing_it(tmp_pa
     for name, result in finished.items():
         assert record["runs"][name] == result  # not run again
     for folder in stopped:  # continued from where it stopped, to its budget
-        assert json.loads((folder / "agent.json").read_text())["steps"] >= 6000
-        if steps[folder.name] < 6000:
+        assert json.loads((folder / "agent.json").read_text())["steps"] >= 12000
+        if steps[folder.name] < 12000:
             assert len(list((folder / "monitor").rglob("*.monitor.csv"))) == 2  # the first leg's and the resumed
 
 
@@ -160,7 +160,7 @@ from policies.experiments.engine import map_calls, ray_session
 def job(folder, name):
     (folder / f"{name}.started").touch()
     try:
-        for _ in range(600):  # Python at work, as a training run is: Ray's cancel interrupts it between steps
+        for _ in range(1800):  # Python at work, as a training run is: Ray's cancel interrupts it between steps
             time.sleep(0.1)
     finally:
         (folder / f"{name}.saved").touch()
@@ -181,7 +181,7 @@ def test_ctrl_c_stops_the_running_jobs_once_and_drops_the_queued_ones(tmp_path):
     while len(list(tmp_path.glob("*.started"))) < 2 and time.monotonic() < deadline:
         time.sleep(0.1)
     os.killpg(process.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole process group
-    _, stderr = process.communicate(timeout=40)  # well before the jobs' own minute is up
+    _, stderr = process.communicate(timeout=120)  # well before the jobs' own three minutes are up
     assert process.returncode != 0 and "KeyboardInterrupt" in stderr
     started = sorted(p.stem for p in tmp_path.glob("*.started"))
     assert len(started) == 2 and sorted(p.stem for p in tmp_path.glob("*.saved")) == started
