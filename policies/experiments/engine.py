@@ -65,9 +65,11 @@ def _train_run(run: Run, scenario: str, envs: int, cpus: float, curriculum: dict
         config_file = folder_path.parent / f".{run.name}.config.toml"
         config_file.write_text(configuration.dump(config, cls.name, cls.title))
         options = {"eval_episodes": 0, **run.train}
-        train(TrainOptions(scenario, run.algo, steps=run.steps, seed=run.seed, out=folder, envs=envs,
-                           config=str(config_file), curriculum=curriculum, progress=False, **options))
-        config_file.unlink()
+        try:
+            train(TrainOptions(scenario, run.algo, steps=run.steps, seed=run.seed, out=folder, envs=envs,
+                               config=str(config_file), curriculum=curriculum, progress=False, **options))
+        finally:  # the run's folder holds its own config.toml; this copy was only train's input
+            config_file.unlink(missing_ok=True)
     info = AgentInfo.load(folder_path)
     return {"node": ray.get_runtime_context().get_node_id(), "host": socket.gethostname(), "steps": info.steps,
             "wall_time_s": info.wall_time_s, "task_time_s": time.perf_counter() - started}
