@@ -29,7 +29,16 @@ from policies.agents.common.features import IntentFeatures
 from policies.agents.common.safety import fit_safe_policy
 from policies.agents.common.view import agent_env
 from policies.agents.common.warm_start import warm_start
-from policies.agents.store import BELIEF_FILE, AgentInfo, algorithm, belief_file, is_agent, load_model, save_safe_policy
+from policies.agents.store import (
+    BELIEF_FILE,
+    STOP_FILE,
+    AgentInfo,
+    algorithm,
+    belief_file,
+    is_agent,
+    load_model,
+    save_safe_policy,
+)
 from policies.belief.fit import fit_belief
 from policies.belief.model import IntentBelief
 from twin import config as configuration
@@ -172,6 +181,26 @@ class ProgressFile(BaseCallback):
 
     def _on_training_end(self) -> None:
         self._write()
+
+
+class StopFile(BaseCallback):
+    """Ends learning at the next step once `path` exists; the run then saves itself as at its end. An
+    experiment's driver stops its runs this way, wherever they run (a signal cannot cross nodes and Ray's
+    cancel can be lost in a race); the file is removed as the stop is taken."""
+
+    def __init__(self, path: Path, every_s: float = 0.5) -> None:
+        super().__init__()
+        self.path, self.every_s, self._next = path, every_s, 0.0
+
+    def _on_step(self) -> bool:
+        now = time.monotonic()
+        if now < self._next:
+            return True
+        self._next = now + self.every_s
+        if not self.path.exists():
+            return True
+        self.path.unlink(missing_ok=True)
+        return False
 
 
 def _config_at(config, curriculum: dict[str, Any] | None, done: int, total: int):
@@ -365,7 +394,8 @@ def _learn(model, info: AgentInfo, options: TrainOptions, config, belief, out: P
     every = max(1, options.eval_every or info.target_steps // 10)
     checkpoints = max(1, options.checkpoint_every or info.target_steps // 5)
     callbacks = [CheckpointCallback(max(1, checkpoints // info.envs), str(out / "checkpoints"), name_prefix="model"),
-                 MeasureLog(out / "measures.csv"), ProgressFile(out / "progress.json", info.target_steps)]
+                 MeasureLog(out / "measures.csv"), ProgressFile(out / "progress.json", info.target_steps),
+                 StopFile(out / STOP_FILE)]
     if info.curriculum:
         callbacks.append(Curriculum(info.curriculum, config, info.target_steps))
     eval_env = None

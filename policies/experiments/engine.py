@@ -28,7 +28,7 @@ from typing import Any, Callable
 
 from tqdm import tqdm
 
-from policies.agents.store import AgentInfo, is_agent
+from policies.agents.store import STOP_FILE, AgentInfo, is_agent
 from policies.experiments.plan import Plan, Run
 from twin import config as configuration
 from twin import scenarios
@@ -36,6 +36,7 @@ from twin.errors import TwinError
 
 EXPERIMENT_FILE = "experiment.json"
 STOP_GRACE_S = 120  # how long a stopped run may take to save itself
+CANCEL_AGAIN_S = 30  # how long a stop may take to be seen before it is sent again, another way
 
 
 class ExperimentError(TwinError):
@@ -52,6 +53,7 @@ def _train_run(run: Run, scenario: str, envs: int, cpus: float, curriculum: dict
 
     torch.set_num_threads(max(1, int(cpus)))
     folder_path = Path(folder)
+    (folder_path / STOP_FILE).unlink(missing_ok=True)  # left by a driver stopped before this run took it
     started = time.perf_counter()
     eval_episodes = run.train.get("eval_episodes", 0)
     if is_agent(folder_path):
@@ -165,15 +167,35 @@ def ray_session(address: str | None = None, cpus: int | None = None):
         ray.shutdown()
 
 
-def _cancel(running: list, grace_s: float = STOP_GRACE_S) -> None:
+def _cancel(refs: list, grace_s: float = STOP_GRACE_S) -> None:
     """Cancels Ray tasks: a queued one never starts, a running one gets KeyboardInterrupt and saves what it
-    did (train's `finally`) within `grace_s`."""
+    did (train's `finally`) within `grace_s`. A cancel that reaches a task in a race with its start can be
+    lost (ray-project/ray#24359), so one still running CANCEL_AGAIN_S later is cancelled again."""
     import ray
 
-    for ref in running:
-        ray.cancel(ref)
-    if running:
-        ray.wait(list(running), num_returns=len(running), timeout=grace_s)
+    pending, deadline = list(refs), time.monotonic() + grace_s
+    while pending and time.monotonic() < deadline:
+        for ref in pending:
+            ray.cancel(ref)
+        _, pending = ray.wait(pending, num_returns=len(pending),
+                              timeout=max(0.0, min(CANCEL_AGAIN_S, deadline - time.monotonic())))
+
+
+def _stop_runs(running: dict[Any, Run], out: Path, grace_s: float = STOP_GRACE_S) -> None:
+    """Stops the running runs, each saving where it is: a stop file in each run's folder, which the run
+    takes within its next steps (train.StopFile), wherever it runs. A run that has not taken it after
+    CANCEL_AGAIN_S (one still loading, before its first step) is cancelled through Ray instead."""
+    import ray
+
+    if not running:
+        return
+    for r in running.values():
+        folder = out / "runs" / r.name
+        folder.mkdir(parents=True, exist_ok=True)
+        (folder / STOP_FILE).touch()
+    started = time.monotonic()
+    _, pending = ray.wait(list(running), num_returns=len(running), timeout=CANCEL_AGAIN_S)
+    _cancel(pending, grace_s - (time.monotonic() - started))
 
 
 def map_calls(calls: list[tuple[str, Callable, tuple]], desc: str, cpus_per_call: float = 1,
@@ -248,6 +270,9 @@ def run(plan: Plan, out: Path, address: str | None = None, resume: bool = False,
                         result = ray.get(ref)
                     except ray.exceptions.RayTaskError as error:
                         raise ExperimentError(f"run {r.name} failed: {str(error.cause).splitlines()[0]}") from None
+                    if result["steps"] < r.steps:  # someone put a stop file in its folder
+                        raise ExperimentError(f"run {r.name} was stopped at {result['steps']:,} steps of "
+                                              f"{r.steps:,}; --resume continues it")
                     record["runs"][r.name] = result
                     _save(out, {**record, "wall_time_s": record.get("wall_time_s", 0.0) + time.monotonic() - started})
                     if progress:
@@ -264,7 +289,7 @@ def run(plan: Plan, out: Path, address: str | None = None, resume: bool = False,
                     for name, p in live.items()), refresh=False)
                 bar.refresh()
         except BaseException:
-            _cancel(list(running))  # KeyboardInterrupt inside each run: it saves its agent and measures
+            _stop_runs(running, out)  # each saves its agent and measures where it is
             raise
         finally:
             bar.close()

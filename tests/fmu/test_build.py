@@ -50,3 +50,24 @@ def test_built_fmu_is_rebuilt_when_sources_change(twin_cache, monkeypatch, user_
     assert build.built_fmu() == user_fmu
     assert user_fmu.stat().st_mtime_ns > before
     assert stamp.read_text() == build.source_hash()
+
+
+def test_builds_of_one_fmu_at_once_each_leave_it_whole(tmp_path, monkeypatch):
+    # As runs starting together on one machine do: each writes its own partial file and renames it in.
+    import threading
+    from concurrent.futures import ThreadPoolExecutor
+
+    together, close = threading.Barrier(2, timeout=120), zipfile.ZipFile.close
+
+    def close_together(archive):  # both archives written before either is renamed into place
+        if archive.mode == "w":
+            together.wait()
+        close(archive)
+
+    monkeypatch.setattr(zipfile.ZipFile, "close", close_together)
+    with ThreadPoolExecutor(2) as pool:
+        built = list(pool.map(lambda _: build.build_fmu("Oscillator", tmp_path), range(2)))
+    assert built == [tmp_path / "Oscillator.fmu"] * 2
+    assert validate(built[0]) == []
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["Oscillator.fmu", "Oscillator.fmu.sha256"]
+    assert (tmp_path / "Oscillator.fmu.sha256").read_text() == build.source_hash("Oscillator")

@@ -110,14 +110,25 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: Path | None = None) -> Path:
         cmake_project = Path(fmpy.__file__).parent / "c-code"
         _run([cmake, "-S", str(cmake_project), "-B", str(build)], f"configuring {model}")
         _run([cmake, "--build", str(build), "--target", "install", "--config", "Release"], f"compiling {model}")
-        partial = target.with_suffix(".fmu.part")
+        partial = _partial(target)
         with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as archive:
             for path in sorted(unzipped.rglob("*")):
                 if path.is_file():
                     archive.write(path, path.relative_to(unzipped).as_posix())
         partial.replace(target)
-    _stamp(target).write_text(source_hash(model))
+    stamp = _partial(_stamp(target))
+    stamp.write_text(source_hash(model))
+    stamp.replace(_stamp(target))
     return target
+
+
+def _partial(path: Path) -> Path:
+    """A fresh name beside `path` to write it under before renaming it into place: processes building the
+    same FMU at once (runs starting together on one machine) each rename a whole file of their own."""
+    handle, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
+    os.close(handle)
+    os.chmod(name, 0o644)  # as an ordinary file: a shared cache is read by every user's runs
+    return Path(name)
 
 
 def _stamp(fmu: Path) -> Path:

@@ -65,15 +65,18 @@ def test_ctrl_c_keeps_what_is_done_and_resume_finishes_without_redoing_it(tmp_pa
 
     def state():
         record = json.loads((out / "experiment.json").read_text()) if (out / "experiment.json").exists() else {}
+        # Under way: past 1000 steps and short of half its 12000, so it cannot finish while Ctrl-C is sent.
         busy = [p.parent for p in (out / "runs").glob("*/progress.json")
-                if p.parent.name not in record.get("runs", {}) and json.loads(p.read_text() or "{}").get("steps", 0)
-                > 1000] if (out / "runs").exists() else []
+                if 1000 < json.loads(p.read_text() or "{}").get("steps", 0) < 6000] \
+            if (out / "runs").exists() else []
         return record.get("runs", {}), busy
 
     deadline = time.monotonic() + 400
     while time.monotonic() < deadline and not all(state()):  # a run finished and another well under way
         time.sleep(0.5)
-    assert all(state()), "no run finished with another under way"
+    if not all(state()):
+        process.kill()
+        pytest.fail(f"no run finished with another under way in 400 s: {state()}\n{process.communicate()[1]}")
     os.killpg(process.pid, signal.SIGINT)  # Ctrl-C: the whole terminal group
     _, stderr = process.communicate(timeout=180)
     assert process.returncode == 130, stderr
@@ -84,7 +87,7 @@ def test_ctrl_c_keeps_what_is_done_and_resume_finishes_without_redoing_it(tmp_pa
     assert finished and stopped and len(finished) + len(stopped) < 8
     steps = {f.name: json.loads((f / "agent.json").read_text())["steps"] for f in stopped}
     assert max(steps.values()) > 1000 and min(steps.values()) < 12000  # saved on the way out, where they were
-    assert all((f / "model.zip").is_file() for f in stopped)
+    assert all((f / "model.zip").is_file() and not (f / "stop").exists() for f in stopped)  # stop file taken
     run_twin("experiment", "run", plan, "--out", str(out), "--resume", timeout=900, check=True)
     record = json.loads((out / "experiment.json").read_text())
     assert len(record["runs"]) == 8
@@ -160,7 +163,7 @@ from policies.experiments.engine import map_calls, ray_session
 def job(folder, name):
     (folder / f"{name}.started").touch()
     try:
-        for _ in range(1800):  # Python at work, as a training run is: Ray's cancel interrupts it between steps
+        for _ in range(6000):  # Python at work, as a training run is: Ray's cancel interrupts it between steps
             time.sleep(0.1)
     finally:
         (folder / f"{name}.saved").touch()
@@ -177,11 +180,16 @@ def test_ctrl_c_stops_the_running_jobs_once_and_drops_the_queued_ones(tmp_path):
     script.write_text(STOPPABLE)
     process = subprocess.Popen([sys.executable, str(script), str(tmp_path)], cwd=REPO, start_new_session=True,
                                stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 120
+    deadline = time.monotonic() + 300
     while len(list(tmp_path.glob("*.started"))) < 2 and time.monotonic() < deadline:
         time.sleep(0.1)
+    started = sorted(p.stem for p in tmp_path.glob("*.started"))
     os.killpg(process.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole process group
-    _, stderr = process.communicate(timeout=120)  # well before the jobs' own three minutes are up
+    try:
+        _, stderr = process.communicate(timeout=180)  # well before the jobs' own ten minutes are up
+    except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGKILL)
+        pytest.fail(f"still running 180 s after Ctrl-C (jobs started: {started}):\n{process.communicate()[1]}")
     assert process.returncode != 0 and "KeyboardInterrupt" in stderr
     started = sorted(p.stem for p in tmp_path.glob("*.started"))
     assert len(started) == 2 and sorted(p.stem for p in tmp_path.glob("*.saved")) == started
