@@ -20,7 +20,10 @@ configuration only you can read (the path it prints; ~/.cache/twin/twins/0/zenoh
 --client-config says otherwise), and this client opens its session from that file. Every reply names
 the run its query came from ("run").
 
-Usage: external_policy.py [--zenoh-config FILE] [--endpoint tcp/127.0.0.1:7447] [--twin-id 0]
+Usage: external_policy.py [--zenoh-config FILE] [--endpoint tcp/127.0.0.1:7447] [--twin-id 0] [--trace FILE]
+
+--trace FILE writes every query the client gets and every reply it sends as JSON lines
+({"key": ..., "message": ...}), to compare with the schemas (twin protocol schema).
 """
 
 import argparse
@@ -165,7 +168,9 @@ def main():
                              "run's credentials); `twin run ... --policy external` prints its path")
     parser.add_argument("--endpoint", default=None, help="connect here instead of where the configuration says")
     parser.add_argument("--twin-id", default="0")
+    parser.add_argument("--trace", default=None, help="write every query and reply here, one JSON per line")
     args = parser.parse_args()
+    trace = open(args.trace, "w") if args.trace else None
 
     for _ in range(300):  # the twin writes the configuration once it listens; give it 30 s
         if os.path.exists(args.zenoh_config):
@@ -190,6 +195,8 @@ def main():
             with query:
                 operation = str(query.key_expr).rsplit("/", 1)[-1]
                 message = json.loads(query.payload.to_bytes())
+                if trace:
+                    trace.write(json.dumps({"key": str(query.key_expr), "message": message}) + "\n")
                 if operation == "step":
                     outputs = decide(description["scenario"], description, message["inputs"], state)
                     reply = {"v": 1, "type": "outputs", "run": run, "tick": message["tick"] + 1, "outputs": outputs}
@@ -200,7 +207,11 @@ def main():
                 else:  # terminate
                     reply = {"v": 1, "type": "report", "run": run, "report": {"steps": steps}}
                 query.reply(query.key_expr, json.dumps(reply), encoding=zenoh.Encoding.APPLICATION_JSON)
+                if trace:
+                    trace.write(json.dumps({"key": str(query.key_expr), "reply": reply}) + "\n")
             if operation == "terminate":
+                if trace:
+                    trace.close()
                 print(f"episode over after {steps} decisions")
                 token.undeclare()
                 queryable.undeclare()

@@ -281,6 +281,27 @@ def _cmd_keys(args) -> int:
     return 0
 
 
+def _cmd_protocol_schema(args) -> int:
+    from twin.scenarios.schemas import all_schemas
+
+    schemas = {name.removesuffix(".schema.json"): schema for name, schema in all_schemas().items()}
+    if args.out:
+        out = Path(args.out)
+        for name, schema in schemas.items():
+            path = out / f"{name}.schema.json"
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(json.dumps(schema, indent=2) + "\n")
+        print(f"wrote {len(schemas)} JSON Schemas to {out}")
+    elif args.name:
+        if args.name not in schemas:
+            raise TwinError(f"no schema named {args.name!r}; the schemas: {', '.join(schemas)}")
+        print(json.dumps(schemas[args.name], indent=2))
+    else:
+        for name, schema in schemas.items():
+            print(f"{name:28} {schema['title']}")
+    return 0
+
+
 def _cmd_report(args) -> int:
     from policies.experiments.report import render, report
 
@@ -538,12 +559,13 @@ def build_parser() -> argparse.ArgumentParser:
                                                                               "run until interrupted)")
     serve.set_defaults(func=_cmd_policy_serve)
 
-    report = commands.add_parser("report", help="train, evaluate and write up the runs of docs/results/report.md "
-                                                "(on Ray, as twin experiment)")
+    report = commands.add_parser("report", help="train the runs of docs/results/report.md (three experiment plans, "
+                                                "run as twin experiment runs them), evaluate and write them up")
     report.add_argument("--plan", choices=["full", "quick"], default="full",
                         help="full: the results' budgets (about an hour on 2 cores); quick: tiny, to check the "
                              "pipeline")
-    report.add_argument("--runs", default="runs", help="folder of the runs (kept runs are reused; default runs)")
+    report.add_argument("--runs", default="runs", help="folder of the runs, an experiment folder per scenario in it "
+                                                       "(finished runs kept, stopped ones continued; default runs)")
     report.add_argument("--out", default="docs/results/report.md",
                         help="the Markdown to write (figures in the folder beside it)")
     report.add_argument("--jobs", type=_positive_int, default=2, help="CPUs of the local Ray the jobs run on "
@@ -586,6 +608,14 @@ def build_parser() -> argparse.ArgumentParser:
                       help="a name or address the certificates are for (repeat; default localhost and 127.0.0.1)")
     keys.add_argument("--days", type=_positive_int, default=365, help="how long the certificates are valid")
     keys.set_defaults(func=_cmd_keys)
+
+    protocol = commands.add_parser("protocol", help="the Zenoh protocol's machine-readable definitions")
+    protocol_commands = protocol.add_subparsers(dest="protocol_command", required=True)
+    schema = protocol_commands.add_parser("schema", help="the JSON Schemas of its messages: list them, print one "
+                                                         "(NAME) or write them all (--out)")
+    schema.add_argument("name", nargs="?", default=None, help="a schema to print, e.g. reaching/policy-step")
+    schema.add_argument("--out", default=None, help="write every schema to this folder (NAME.schema.json)")
+    schema.set_defaults(func=_cmd_protocol_schema)
 
     bench = commands.add_parser("bench", help="measure control steps per second")
     bench.add_argument("scenario", choices=names)

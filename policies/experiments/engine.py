@@ -157,9 +157,13 @@ def start_ray(address: str | None, cpus: int | None = None):
 
 @contextmanager
 def ray_session(address: str | None = None, cpus: int | None = None):
-    """Ray for the duration of a `with`: the cluster at `address`, or a local one on 127.0.0.1."""
+    """Ray for the duration of a `with`: the cluster at `address`, or a local one on 127.0.0.1. Inside
+    another session this one is that session (twin report runs plans and then its evaluations in one)."""
     import ray
 
+    if ray.is_initialized():
+        yield
+        return
     start_ray(address, cpus)
     try:
         yield
@@ -181,16 +185,15 @@ def _cancel(refs: list, grace_s: float = STOP_GRACE_S) -> None:
                               timeout=max(0.0, min(CANCEL_AGAIN_S, deadline - time.monotonic())))
 
 
-def _stop_runs(running: dict[Any, Run], out: Path, grace_s: float = STOP_GRACE_S) -> None:
-    """Stops the running runs, each saving where it is: a stop file in each run's folder, which the run
-    takes within its next steps (train.StopFile), wherever it runs. A run that has not taken it after
-    CANCEL_AGAIN_S (one still loading, before its first step) is cancelled through Ray instead."""
+def _stop_runs(running: dict[Any, Path], grace_s: float = STOP_GRACE_S) -> None:
+    """Stops the running runs (Ray task -> run folder), each saving where it is: a stop file in each run's
+    folder, which the run takes within its next steps (train.StopFile), wherever it runs. A run that has
+    not taken it after CANCEL_AGAIN_S (one still loading, before its first step) is cancelled through Ray."""
     import ray
 
     if not running:
         return
-    for r in running.values():
-        folder = out / "runs" / r.name
+    for folder in running.values():
         folder.mkdir(parents=True, exist_ok=True)
         (folder / STOP_FILE).touch()
     started = time.monotonic()
@@ -233,69 +236,91 @@ def _progress(folder: Path) -> dict[str, Any]:
         return {}
 
 
+# Seconds per training step on one core of this machine, relative to reaching PPO's (about 400 steps/s), to
+# start the longest runs first: the last to finish are then short ones and the CPUs finish together.
+RELATIVE_STEP_COST = {("reaching", "ppo"): 1, ("reaching", "sac"): 8, ("hallway", "ppo"): 8, ("home", "ppo"): 36}
+
+
 def run(plan: Plan, out: Path, address: str | None = None, resume: bool = False, progress: bool = True,
         cpus: int | None = None) -> dict[str, Any]:
     """Runs every run of the plan not finished in `out` yet; returns the folder's record. On Ctrl-C the
     running runs save themselves before KeyboardInterrupt goes on."""
-    out = Path(out).absolute()
-    record = prepare(plan, out, resume)
-    runs = plan.runs()
-    todo = [r for r in runs if r.name not in record["runs"]]
-    # Longest first (SAC's steps cost more), so the last runs to finish are short ones.
-    todo.sort(key=lambda r: -r.steps * (8 if r.algo == "sac" else 1))
-    if not todo:
-        return record
+    return run_plans([(plan, out)], address, resume, progress, cpus)[0]
+
+
+def run_plans(experiments: list[tuple[Plan, Path]], address: str | None = None, resume: bool = False,
+              progress: bool = True, cpus: int | None = None) -> list[dict[str, Any]]:
+    """Runs several plans, each into its own folder, from one queue on one Ray (so one plan's last run does
+    not leave CPUs idle while the next plan waits); returns each folder's record, in order."""
+    experiments = [(plan, Path(out).absolute()) for plan, out in experiments]
+    records = [prepare(plan, out, resume) for plan, out in experiments]
+    queue = [(i, r) for i, (plan, _) in enumerate(experiments) for r in plan.runs()
+             if r.name not in records[i]["runs"]]
+    queue.sort(key=lambda item: -item[1].steps * RELATIVE_STEP_COST.get((experiments[item[0]][0].scenario,
+                                                                        item[1].algo), 1))
+    if not queue:
+        return records
     import ray
 
     started = time.monotonic()
+    names = " + ".join(plan.name for plan, _ in experiments)
+    folder = {(i, r.name): out / "runs" / r.name for i, (plan, out) in enumerate(experiments) for r in plan.runs()}
+    shown = (lambda i, r: r.name) if len(experiments) == 1 else (lambda i, r: f"{experiments[i][0].name}/{r.name}")
+    total = sum(r.steps for plan, _ in experiments for r in plan.runs())
+
+    def save(i: int, record: dict[str, Any]) -> None:
+        _save(experiments[i][1], {**record, "wall_time_s": record.get("wall_time_s", 0.0) + time.monotonic() - started})
+
     with ray_session(address, cpus):
-        slots = max(1, int(ray.cluster_resources().get("CPU", 1) // plan.cpus_per_run))
-        task = ray.remote(_train_run).options(num_cpus=plan.cpus_per_run, max_retries=0)
-        running: dict[Any, Run] = {}
-        total = sum(r.steps for r in runs)
-        done_steps = sum(record["runs"][r.name]["steps"] for r in runs if r.name in record["runs"])
-        bar = tqdm(total=total, initial=done_steps, unit="step", desc=plan.name, disable=not progress,
-                   dynamic_ncols=True, mininterval=2, file=sys.stderr)
-        queue = list(todo)
+        free = ray.cluster_resources().get("CPU", 1)
+        running: dict[Any, tuple[int, Run]] = {}
+        bar = tqdm(total=total, initial=sum(v["steps"] for rec in records for v in rec["runs"].values()),
+                   unit="step", desc=names, disable=not progress, dynamic_ncols=True, mininterval=2, file=sys.stderr)
         try:
             while queue or running:
-                while queue and len(running) < slots:
-                    r = queue.pop(0)
+                while queue and (not running or experiments[queue[0][0]][0].cpus_per_run <= free):
+                    i, r = queue.pop(0)
+                    plan = experiments[i][0]
+                    task = ray.remote(_train_run).options(num_cpus=plan.cpus_per_run, max_retries=0)
                     running[task.remote(r, plan.scenario, plan.envs, plan.cpus_per_run, plan.curriculum,
-                                        str(out / "runs" / r.name))] = r
+                                        str(folder[i, r.name]))] = (i, r)
+                    free -= plan.cpus_per_run
                 finished, _ = ray.wait(list(running), num_returns=1, timeout=2.0)
                 for ref in finished:
-                    r = running.pop(ref)
+                    i, r = running.pop(ref)
+                    free += experiments[i][0].cpus_per_run
                     try:
                         result = ray.get(ref)
                     except ray.exceptions.RayTaskError as error:
-                        raise ExperimentError(f"run {r.name} failed: {str(error.cause).splitlines()[0]}") from None
+                        raise ExperimentError(f"run {shown(i, r)} failed: {str(error.cause).splitlines()[0]}") \
+                            from None
                     if result["steps"] < r.steps:  # someone put a stop file in its folder
-                        raise ExperimentError(f"run {r.name} was stopped at {result['steps']:,} steps of "
+                        raise ExperimentError(f"run {shown(i, r)} was stopped at {result['steps']:,} steps of "
                                               f"{r.steps:,}; --resume continues it")
-                    record["runs"][r.name] = result
-                    _save(out, {**record, "wall_time_s": record.get("wall_time_s", 0.0) + time.monotonic() - started})
+                    records[i]["runs"][r.name] = result
+                    save(i, records[i])
                     if progress:
-                        tqdm.write(f"{r.name}: {result['steps']} steps in {result['wall_time_s'] / 60:.1f} min",
+                        tqdm.write(f"{shown(i, r)}: {result['steps']} steps in {result['wall_time_s'] / 60:.1f} min",
                                    file=sys.stderr)
-                live = {r.name: _progress(out / "runs" / r.name) for r in running.values()}
-                done_steps = sum(v["steps"] for v in record["runs"].values())
-                bar.n = min(total, done_steps + sum(p.get("steps", 0) for p in live.values()))
-                bar.set_description(f"{plan.name}: {len(record['runs'])} done, {len(running)} running, "
-                                    f"{len(queue)} queued", refresh=False)
+                live = {shown(i, r): _progress(folder[i, r.name]) for i, r in running.values()}
+                done = sum(v["steps"] for rec in records for v in rec["runs"].values())
+                bar.n = min(total, done + sum(p.get("steps", 0) for p in live.values()))
+                bar.set_description(f"{names}: {sum(len(rec['runs']) for rec in records)} done, {len(running)} "
+                                    f"running, {len(queue)} queued", refresh=False)
                 bar.set_postfix_str("; ".join(
                     f"{name} {p.get('steps', 0)}/{p.get('target', '?')}"
                     + (f" return {p['mean_return']:.2f}" if p.get("mean_return") is not None else "")
                     for name, p in live.items()), refresh=False)
                 bar.refresh()
         except BaseException:
-            _stop_runs(running, out)  # each saves its agent and measures where it is
+            _stop_runs({ref: folder[i, r.name] for ref, (i, r) in running.items()})  # each saves where it is
             raise
         finally:
             bar.close()
-            record["wall_time_s"] = record.get("wall_time_s", 0.0) + time.monotonic() - started
-            _save(out, record)
-    return record
+            for i, record in enumerate(records):
+                record["wall_time_s"] = record.get("wall_time_s", 0.0) + time.monotonic() - started
+                _save(experiments[i][1], record)
+    return records
 
 
 def estimate(plan: Plan, rates: dict[str, float]) -> dict[str, Any]:

@@ -220,6 +220,11 @@ def load(path: str | Path) -> Plan:
     return from_mapping(data, str(path), text)
 
 
+def from_text(text: str, source: str = "plan") -> Plan:
+    """A plan from its TOML text (a plan a command writes itself, as twin report's)."""
+    return from_mapping(tomllib.loads(text), source, text)
+
+
 def from_mapping(data: dict[str, Any], source: str = "plan", text: str = "") -> Plan:
     for section in data:
         if section not in SECTIONS:

@@ -2,10 +2,10 @@
 
     twin report [--plan full|quick] [--runs DIR] [--out docs/results/report.md] [--jobs 2] [--address HOST:PORT]
 
-Its jobs run as Ray tasks through the experiment engine (policies.experiments.engine), as `twin experiment
-run` does: locally on 127.0.0.1 with --jobs CPUs, or on a cluster with --address.
-
-1. trains the plan's agents (a run already trained to its steps in DIR is kept, a shorter one is resumed);
+1. trains the report's agents as three experiment plans (one per scenario, PLAN below), run by the experiment
+   engine as `twin experiment run` runs any plan: into DIR/report-SCENARIO/, checkpointed, resumable (run it
+   again and finished runs are kept, stopped ones continued), Ctrl-C stopping cleanly; locally on 127.0.0.1
+   with --jobs CPUs, or on a cluster with --address;
 2. evaluates them in the co-simulation, with the scripted and random policies beside them on the same seeds:
    reaching at p_right 0, 0.5 and 1 (hand x at the end of the ISI against the optimum 9·(2p − 1), distance
    to the optimal centering position), home at each sparsity level (completion per task type), hallway
@@ -20,66 +20,77 @@ from __future__ import annotations
 
 import json
 import os
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
 
-from policies.agents.store import BELIEF_FILE, AgentInfo, is_agent
-from policies.experiments.engine import map_calls, ray_session
+from policies.agents.store import BELIEF_FILE, AgentInfo
+from policies.experiments import plan as plans
+from policies.experiments.engine import map_calls, ray_session, run_plans
 from twin.scenarios.user_behaviour import SPARSITY, TASKS
 
 P_RIGHT = (0.0, 0.5, 1.0)
-# Training steps per second on one core of this machine, to schedule the longest runs first.
-STEPS_PER_SECOND = {("ppo", "reaching"): 400, ("sac", "reaching"): 60, ("ppo", "hallway"): 50, ("ppo", "home"): 11}
+
+# One plan per scenario. Reaching is warm-started: from scratch, runs of this size never touch a target (the
+# reward is a touch). Every run is seed 0 and evaluated once during training on one episode.
+PLAN = """[experiment]
+name = "report-{scenario}"
+scenario = "{scenario}"
+description = "twin report's {scenario} runs ({size} plan)."
+algorithms = {algorithms}
+seeds = [0]
+
+[budget]
+{budget}
+
+[train]
+belief_episodes = {belief_episodes}
+eval_episodes = 1
+warm_start = {warm_start}
+
+[conditions]
+intent = {intent}
+
+[analysis]
+kind = "learning"
+"""
 
 
 @dataclass(frozen=True)
-class Run:
-    name: str
-    scenario: str
-    algo: str
-    intent: bool
-    steps: int
-    warm_start: bool = False  # cloned from the scripted policy first (--warm-start)
-
-
-@dataclass(frozen=True)
-class Plan:
-    runs: tuple[Run, ...]
+class Size:
+    steps: dict[tuple[str, str], int]  # (scenario, algorithm) -> training steps
     episodes: int  # evaluation episodes per condition
     belief_episodes: int  # FMU episodes to fit the category belief on (and the agents' beliefs)
 
 
-def _runs(reaching_ppo: int, reaching_sac: int, hallway: int, home: int) -> tuple[Run, ...]:
-    runs = []
-    for algo, steps in (("ppo", reaching_ppo), ("sac", reaching_sac)):
-        for intent in (True, False):
-            # Warm-started: from scratch, runs of this size never touch a target (the reward is a touch).
-            runs.append(Run(f"reaching-{algo}{'' if intent else '-no-intent'}", "reaching", algo, intent, steps,
-                            warm_start=True))
-    runs.append(Run("hallway-ppo", "hallway", "ppo", True, hallway))
-    runs += [Run(f"home-ppo{'' if intent else '-no-intent'}", "home", "ppo", intent, home) for intent in (True, False)]
-    return tuple(runs)
+# Full: about an hour on two cores (each run's steps/s is in docs/results/report.md).
+SIZES = {"full": Size({("reaching", "ppo"): 300_000, ("reaching", "sac"): 40_000, ("hallway", "ppo"): 20_000,
+                       ("home", "ppo"): 10_000}, episodes=3, belief_episodes=8),
+         "quick": Size({("reaching", "ppo"): 600, ("reaching", "sac"): 400, ("hallway", "ppo"): 200,
+                        ("home", "ppo"): 128}, episodes=1, belief_episodes=1)}
+INTENT = {"reaching": (True, False), "hallway": (True,), "home": (True, False)}
 
 
-# Sized for about an hour on two cores (each run's steps/s is in docs/results/report.md).
-PLANS = {"full": Plan(_runs(300_000, 40_000, 20_000, 10_000), episodes=3, belief_episodes=8),
-         "quick": Plan(_runs(600, 400, 200, 128), episodes=1, belief_episodes=1)}
+def report_plans(size_name: str) -> list[plans.Plan]:
+    """The report's plans at one size, as `twin experiment run` would read them from files."""
+    size = SIZES[size_name]
+    toml = json.dumps  # a JSON list of strings or booleans, or a boolean, is the same in TOML
+    out = []
+    for scenario, intent in INTENT.items():
+        budget = {algo: steps for (s, algo), steps in size.steps.items() if s == scenario}
+        text = PLAN.format(scenario=scenario, size=size_name, algorithms=toml(list(budget)),
+                           budget="\n".join(f"{algo} = {steps}" for algo, steps in budget.items()),
+                           belief_episodes=size.belief_episodes, warm_start=toml(scenario == "reaching"),
+                           intent=toml(list(intent)))
+        out.append(plans.from_text(text, f"twin report's {scenario} plan"))
+    return out
 
 
-def _train(run: Run, folder: Path, belief_episodes: int, progress: bool) -> str:
-    from policies.agents.train import TrainOptions, resume, train
-
-    if is_agent(folder):
-        if AgentInfo.load(folder).steps < run.steps:
-            resume(folder, run.steps, progress=progress)
-    else:
-        train(TrainOptions(run.scenario, run.algo, run.intent, run.steps, seed=0, out=str(folder),
-                           belief_episodes=belief_episodes, warm_start=run.warm_start, eval_episodes=1,
-                           progress=progress))
-    return run.name
+def _report_name(plan: plans.Plan, run: plans.Run) -> str:
+    """reaching-ppo, reaching-ppo-no-intent, ...: the names the report's tables and figures use."""
+    return f"{plan.scenario}-{run.algo}{'' if run.train.get('intent', True) else '-no-intent'}"
 
 
 def _evaluate(folder: Path, episodes: int, policy: str | None, overrides: dict[str, Any]) -> dict[str, Any]:
@@ -98,53 +109,57 @@ def _category_belief(out: Path, episodes: int) -> dict[str, Any]:
 
 def report(plan_name: str = "full", runs_dir: Path = Path("runs"), out: Path = Path("docs/results/report.md"),
            jobs: int = 2, address: str | None = None) -> Path:
-    """jobs: CPUs of the local Ray the jobs run on (one each), or the cluster at `address`: the experiment
-    engine's (policies.experiments.engine), the one way the twin runs experiments."""
+    """jobs: CPUs of the local Ray the training and evaluation jobs run on (one each), or the cluster at
+    `address`: the experiment engine's (policies.experiments.engine), the one way the twin runs experiments."""
     with ray_session(address, jobs):
-        return _report(PLANS[plan_name], plan_name, Path(runs_dir), Path(out), progress=jobs == 1)
+        return _report(plan_name, Path(runs_dir), Path(out))
 
 
-def _report(plan: Plan, plan_name: str, runs_dir: Path, out: Path, progress: bool) -> Path:
+def _report(plan_name: str, runs_dir: Path, out: Path) -> Path:
+    size = SIZES[plan_name]
     runs_dir, out = runs_dir.absolute(), out.absolute()
     runs_dir.mkdir(parents=True, exist_ok=True)
     figures = out.with_suffix("")  # docs/results/report/ beside docs/results/report.md
     figures.mkdir(parents=True, exist_ok=True)
-    folders = {run.name: runs_dir / run.name for run in plan.runs}
-
-    # Longest first, so the workers finish together.
-    order = sorted(plan.runs, key=lambda r: -r.steps / STEPS_PER_SECOND[r.algo, r.scenario])
-    map_calls([(r.name, _train, (r, folders[r.name], plan.belief_episodes, progress)) for r in order], "training")
+    suffix = "" if plan_name == "full" else f"-{plan_name}"  # a folder belongs to one plan: sizes apart
+    experiments = [(plan, runs_dir / f"{plan.name}{suffix}") for plan in report_plans(plan_name)]
+    run_plans(experiments, resume=True)  # what is trained already is kept; a stopped run continues
+    runs = {_report_name(plan, run): (plan, run, folder / "runs" / run.name)
+            for plan, folder in experiments for run in plan.runs()}
+    folders = {name: folder for name, (_, _, folder) in runs.items()}
 
     calls: list[tuple[str, Callable, tuple]] = [
-        ("category", _category_belief, (figures / "home-category-confusion.png", plan.belief_episodes))]
-    for run in plan.runs:
-        baselines = (None, "scripted", "random") if run.intent and run.algo == "ppo" else (None,)
+        ("category", _category_belief, (figures / "home-category-confusion.png", size.belief_episodes))]
+    for name, (plan, run, folder) in runs.items():
+        intent = run.train.get("intent", True)
+        baselines = (None, "scripted", "random") if intent and run.algo == "ppo" else (None,)
         for policy in baselines:
-            who = run.name if policy is None else policy
-            if run.scenario == "reaching":
+            who = name if policy is None else policy
+            if plan.scenario == "reaching":
                 for p in P_RIGHT:
-                    calls.append((f"reaching|{who}|{p}", _evaluate, (folders[run.name], plan.episodes, policy,
-                                                                     {"p_right": p})))
-            elif run.scenario == "home":
+                    calls.append((f"reaching|{who}|{p}", _evaluate, (folder, size.episodes, policy, {"p_right": p})))
+            elif plan.scenario == "home":
                 for level in SPARSITY:
-                    calls.append((f"home|{who}|{level}", _evaluate, (folders[run.name], plan.episodes, policy,
+                    calls.append((f"home|{who}|{level}", _evaluate, (folder, size.episodes, policy,
                                                                      {"sparsity": level})))
             else:
-                calls.append((f"hallway|{who}|", _evaluate, (folders[run.name], plan.episodes, policy, {})))
+                calls.append((f"hallway|{who}|", _evaluate, (folder, size.episodes, policy, {})))
     evaluated = map_calls(calls, "evaluating")
 
-    results: dict[str, Any] = {"plan": plan_name, "episodes": plan.episodes, "cpus": os.cpu_count(),
+    results: dict[str, Any] = {"plan": plan_name, "episodes": size.episodes, "cpus": os.cpu_count(),
                                "runs": {}, "category_belief": evaluated.pop("category")}
-    for run in plan.runs:
-        info = AgentInfo.load(folders[run.name])
-        entry = {**asdict(run), "trained_steps": info.steps, "wall_time_s": info.wall_time_s,
+    for name, (plan, run, folder) in runs.items():
+        info = AgentInfo.load(folder)
+        entry = {"name": name, "scenario": plan.scenario, "algo": run.algo, "intent": info.intent,
+                 "steps": run.steps, "warm_start": info.warm_start, "folder": os.path.relpath(folder, runs_dir),
+                 "trained_steps": info.steps, "wall_time_s": info.wall_time_s,
                  "steps_per_second": info.steps / info.wall_time_s if info.wall_time_s else None}
-        if run.intent:
+        if info.intent:
             from policies.belief.model import IntentBelief
 
-            metrics = IntentBelief.load(folders[run.name] / BELIEF_FILE).metrics
+            metrics = IntentBelief.load(folder / BELIEF_FILE).metrics
             entry["belief_accuracy"], entry["prior_accuracy"] = metrics["belief_accuracy"], metrics["prior_accuracy"]
-        results["runs"][run.name] = entry
+        results["runs"][name] = entry
     for key, mean in evaluated.items():
         scenario, who, condition = key.split("|")
         results.setdefault(scenario, {}).setdefault(who, {})[condition] = mean
@@ -159,7 +174,8 @@ def render(runs_dir: Path = Path("runs"), out: Path = Path("docs/results/report.
     results = json.loads((runs_dir / "report.json").read_text())
     figures = out.with_suffix("")
     figures.mkdir(parents=True, exist_ok=True)
-    write_markdown(results, {name: runs_dir / name for name in results["runs"]}, out, figures)
+    write_markdown(results, {name: runs_dir / run.get("folder", name) for name, run in results["runs"].items()},
+                   out, figures)
     return out
 
 

@@ -250,6 +250,27 @@ def _verdict(fit: dict[str, Any] | None, study_slope: float | None) -> str:
     return "its 95 % CI includes 0: the study's effect is not reproduced at this budget"
 
 
+def _trend(plan: Plan, series: str, entry: dict[str, Any]) -> str | None:
+    """Where a series' slope points, for a budget smaller than the study's: the budget at which the slope
+    would reach the study's if it grew in proportion to training (a crude extrapolation, said as such), or
+    why there is nothing to extrapolate."""
+    algo = series.split("-")[0]
+    study, fit, steps = STUDY.get(algo), entry.get("regression"), plan.budget.get(algo, 0)
+    if not study or steps >= study["steps"] or fit is None:
+        return None
+    low, high = fit["slope_ci"]
+    if low > 0:
+        at = lambda slope: f"{steps * study['slope'] / slope / 1e6:.2g} M"  # noqa: E731
+        return (f"- {series}: slope {fit['slope']:.3f} per % after {steps:,} steps. Growing in proportion to "
+                f"training, it would reach the study's {study['slope']:.3f} at about {at(fit['slope'])} steps "
+                f"({at(high)} to {at(low)} over the slope's 95 % CI; the study trained "
+                f"{study['steps'] / 1e6:g} M).")
+    ret = entry["final_return"]
+    learned = f"final return {ret['mean']:.2f} against the study's {study['return']:.2f}" if ret else "no return"
+    return (f"- {series}: no trend to extrapolate (the slope's 95 % CI includes 0 after {steps:,} steps; "
+            f"{learned}). Whether centering appears needs the study's budget of {study['steps']:,} steps.")
+
+
 def markdown(plan: Plan, results: dict[str, Any], at: Path, figures: dict[str, Path], wall_time_s: float) -> str:
     """The write-up, its figure links relative to `at` (the page's folder)."""
     rel = lambda p: Path(os.path.relpath(p, at)).as_posix()  # noqa: E731
@@ -297,8 +318,15 @@ def markdown(plan: Plan, results: dict[str, Any], at: Path, figures: dict[str, P
                 lines.append(f"| {s} | {float(p):.1f} | {_ci(cell)} | {9 * (2 * float(p) - 1):+.1f} |")
         lines += ["", f"![final hand x against p]({rel(figures['final_x'])})", "",
                   "## Centering over training", "",
-                  f"![hand x at the ISI end over training]({rel(figures['over_training'])})", "",
-                  "## Distance to the optimal centre (9(2p − 1), 9, 0)", "",
+                  f"![hand x at the ISI end over training]({rel(figures['over_training'])})", ""]
+        trends = [t for t in (_trend(plan, s, e) for s, e in results["series"].items()) if t]
+        if trends:
+            lines += ["## Where the trend points", "", *trends, "",
+                      "The study's design at its budgets is `configs/experiments/reaching-centering.toml`: "
+                      "`twin experiment run` with `--dry-run` prints its runs and core-hours from the throughput "
+                      "measured here, and with `--address HOST:PORT` runs it on a Ray cluster "
+                      "(docs/experiments.md).", ""]
+        lines += ["## Distance to the optimal centre (9(2p − 1), 9, 0)", "",
                   "| series | final distance (mean, 95 % CI) | study |", "|---|---|---:|"]
         for s, entry in results["series"].items():
             lines.append(f"| {s} | {_ci(entry['final_distance'])} | "

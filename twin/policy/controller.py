@@ -10,8 +10,31 @@ import gymnasium
 import numpy as np
 
 from twin.can.joints import JointMessages
+from twin.errors import TwinError
 from twin.participant import Values
 from twin.policy.core import Observation
+
+
+def decision_index(outputs: Values, field: str, count: int) -> int:
+    """outputs[field] as an index below `count`; a TwinError naming the field for anything else (a
+    fraction, a string, a boolean is refused, not rounded: what the schema's integer allows, 3 or 3.0)."""
+    value = outputs.get(field) if isinstance(outputs, dict) else None
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not float(value).is_integer() \
+            or not 0 <= value < count:
+        raise TwinError(f"the external policy's outputs need '{field}': an index 0-{count - 1}, got {value!r}")
+    return int(value)
+
+
+def decision_numbers(outputs: Values, field: str, limits) -> list[float]:
+    """outputs[field] as len(limits) finite numbers within ±limits; a TwinError naming the field otherwise."""
+    value = outputs.get(field) if isinstance(outputs, dict) else None
+    if not isinstance(value, list) or len(value) != len(limits) or not all(
+            isinstance(x, (int, float)) and not isinstance(x, bool) and np.isfinite(x) for x in value):
+        raise TwinError(f"the external policy's outputs need '{field}': a list of {len(limits)} finite numbers, "
+                        f"got {value!r}")
+    if any(abs(x) > limit for x, limit in zip(value, limits)):
+        raise TwinError(f"the external policy sent {field} {value!r}, beyond the limits {list(limits)}")
+    return [float(x) for x in value]
 
 
 class Controller(ABC):
@@ -80,6 +103,21 @@ class Controller(ABC):
         return {"observation": [float(x) for x in np.ravel(observation.vector)],
                 "joint_position": [float(x) for x in observation.joint_positions],
                 "joint_velocity": [float(x) for x in observation.joint_velocities]}
+
+    def external_inputs_schema(self) -> dict[str, Any]:
+        """JSON Schema of external_inputs: what every step query to an external policy carries."""
+        numbers = lambda n: {"type": "array", "items": {"type": "number"}, "minItems": n, "maxItems": n}  # noqa: E731
+        size = int(np.prod(self.observation_space.shape or (1,)))
+        return {"type": "object", "required": ["observation", "joint_position", "joint_velocity"],
+                "properties": {"observation": {**numbers(size), "description": "the scenario's observation vector"},
+                               "joint_position": {**numbers(len(self.joints)),
+                                                  "description": f"encoder positions of {', '.join(self.joints)}, rad"},
+                               "joint_velocity": {**numbers(len(self.joints)),
+                                                  "description": "encoder velocities, rad/s"}}}
+
+    @abstractmethod
+    def external_decision_schema(self) -> dict[str, Any]:
+        """JSON Schema of the outputs external_decision accepts (the same ranges it checks)."""
 
     @abstractmethod
     def external_decision(self, outputs: Values) -> Any:

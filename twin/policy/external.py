@@ -13,6 +13,13 @@ from twin.policy.factory import PolicyRequest
 from twin.transport.remote import RemoteParticipant
 
 
+def description(scenario: str, controller: Controller) -> dict[str, Any]:
+    """The `config` of an external policy's init: the scenario, its observation's shape, the drivers and what
+    the decisions are made of (twin.scenarios.schemas describes it)."""
+    return {"scenario": scenario, "observation_shape": list(controller.observation_space.shape or ()),
+            "joints": list(controller.joints), **controller.external_description()}
+
+
 class ExternalPolicy(Policy):
     """The program answering as participant `name` of twin `twin_id`.
 
@@ -34,10 +41,8 @@ class ExternalPolicy(Policy):
     def make(cls, argument: str, request: PolicyRequest) -> "ExternalPolicy":
         """The `twin.policies` factory of `--policy external`."""
         c, o = request.controller, request.options
-        description = {"scenario": request.scenario, "observation_shape": list(c.observation_space.shape or ()),
-                       "joints": list(c.joints), **c.external_description()}
         return cls(c, request.session, o["twin_id"], o.get("external_name", "policy"), o.get("step_timeout", 2.0),
-                   o.get("connect_timeout", 60.0), description, o.get("participant_grace", 60.0),
+                   o.get("connect_timeout", 60.0), description(request.scenario, c), o.get("participant_grace", 60.0),
                    o.get("on_participant_loss", "stop"))
 
     def start(self, clock: Clock) -> None:

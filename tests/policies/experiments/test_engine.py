@@ -15,6 +15,12 @@ from tests.helpers import REPO, run_twin
 CI_PLAN = REPO / "configs" / "experiments" / "reaching-centering-ci.toml"
 
 
+def _as_in_a_terminal() -> None:
+    """Ctrl-C as a terminal delivers it: a process started in the background by a shell (CI launched that
+    way, nohup) inherits SIGINT ignored, and Python then never raises KeyboardInterrupt."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _plan(tmp_path, **replace) -> str:
     text = CI_PLAN.read_text()
     for old, new in replace.items():
@@ -60,8 +66,8 @@ def test_ctrl_c_keeps_what_is_done_and_resume_finishes_without_redoing_it(tmp_pa
     plan = _plan(tmp_path, **{"ppo = 600": "ppo = 12000", "sac = 300": "sac = 200"})
     out = tmp_path / "exp"
     process = subprocess.Popen([sys.executable, "-m", "twin_cli", "experiment", "run", plan, "--out", str(out)],
-                               cwd=REPO, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                               text=True)
+                               cwd=REPO, start_new_session=True, preexec_fn=_as_in_a_terminal,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
     def state():
         record = json.loads((out / "experiment.json").read_text()) if (out / "experiment.json").exists() else {}
@@ -123,6 +129,40 @@ def test_runs_are_scheduled_across_the_nodes_of_a_two_node_cluster(tmp_path, mon
         cluster.shutdown()
 
 
+TWO_PLANS = """
+import json, sys
+from pathlib import Path
+from policies.experiments import plan as plans
+from policies.experiments.engine import run_plans
+
+text, out = Path(sys.argv[1]).read_text(), Path(sys.argv[2])
+a = plans.from_text(text.replace('name = "reaching-centering-ci"', 'name = "a"'))
+b = plans.from_text(text.replace('name = "reaching-centering-ci"', 'name = "b"').replace("p_right = [0.0, 1.0]",
+                                                                                          "p_right = [0.5]"))
+records = run_plans([(a, out / "a"), (b, out / "b")], resume=True, progress=False, cpus=2)
+print(json.dumps([sorted(r["runs"]) for r in records]))
+"""
+
+
+def test_two_plans_run_from_one_queue_each_into_its_folder_and_are_kept_when_run_again(tmp_path):
+    # twin report's way: its scenario plans in one queue, run again over the same folders
+    plan = _plan(tmp_path, **{'algorithms = ["ppo", "sac"]': 'algorithms = ["ppo"]', "seeds = 2": "seeds = 1",
+                              "sac = 300\n": ""})
+    script = tmp_path / "two_plans.py"
+    script.write_text(TWO_PLANS)
+    out = tmp_path / "exp"
+    first = subprocess.run([sys.executable, str(script), plan, str(out)], cwd=REPO, capture_output=True, text=True,
+                           timeout=600)
+    assert first.returncode == 0, first.stderr
+    assert json.loads(first.stdout) == [["ppo-p_right=0.0-seed0", "ppo-p_right=1.0-seed0"], ["ppo-p_right=0.5-seed0"]]
+    models = {m: m.stat().st_mtime_ns for m in out.glob("*/runs/*/model.zip")}
+    assert len(models) == 3 and (out / "a" / "experiment.json").is_file() and (out / "b" / "plan.toml").is_file()
+    again = subprocess.run([sys.executable, str(script), plan, str(out)], cwd=REPO, capture_output=True, text=True,
+                           timeout=600)
+    assert again.returncode == 0 and again.stdout == first.stdout, again.stderr
+    assert {m: m.stat().st_mtime_ns for m in out.glob("*/runs/*/model.zip")} == models  # nothing trained again
+
+
 def test_an_unreachable_address_is_one_line(tmp_path):
     result = run_twin("experiment", "run", str(CI_PLAN), "--out", str(tmp_path / "exp"), "--address",
                       "127.0.0.1:1")
@@ -179,7 +219,7 @@ def test_ctrl_c_stops_the_running_jobs_once_and_drops_the_queued_ones(tmp_path):
     script = tmp_path / "stoppable.py"
     script.write_text(STOPPABLE)
     process = subprocess.Popen([sys.executable, str(script), str(tmp_path)], cwd=REPO, start_new_session=True,
-                               stderr=subprocess.PIPE, text=True)
+                               preexec_fn=_as_in_a_terminal, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 300
     while len(list(tmp_path.glob("*.started"))) < 2 and time.monotonic() < deadline:
         time.sleep(0.1)

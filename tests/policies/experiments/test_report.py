@@ -1,4 +1,5 @@
-"""`twin report` writes docs/results/report.md and its figures from the numbers of its runs."""
+"""`twin report` trains its plans through the experiment engine and writes docs/results/report.md and its
+figures from the numbers of its runs."""
 
 import json
 import shutil
@@ -24,3 +25,20 @@ def test_the_report_renders_from_its_numbers(tmp_path):
     # the observations are worked out from the numbers: the first reaching agent's touches
     first = next(n for n in results["reaching"] if n in results["runs"])
     assert f"- {first}: touches {results['reaching'][first]['0.5']['targets_touched']:.1f} targets" in text
+
+
+def test_the_reports_runs_are_three_plans_one_per_scenario():
+    from policies.experiments.report import SIZES, _report_name, report_plans
+
+    for size in SIZES:
+        found = {plan.scenario: plan for plan in report_plans(size)}
+        assert sorted(found) == ["hallway", "home", "reaching"]
+        names = sorted(_report_name(plan, run) for plan in found.values() for run in plan.runs())
+        assert names == ["hallway-ppo", "home-ppo", "home-ppo-no-intent", "reaching-ppo", "reaching-ppo-no-intent",
+                         "reaching-sac", "reaching-sac-no-intent"]
+        for (scenario, algo), steps in SIZES[size].steps.items():
+            assert found[scenario].budget[algo] == steps
+        assert all(run.train["warm_start"] == (plan.scenario == "reaching")
+                   for plan in found.values() for run in plan.runs())
+    # a folder belongs to one plan: the sizes are different experiments
+    assert {p.fingerprint() for p in report_plans("full")}.isdisjoint(p.fingerprint() for p in report_plans("quick"))

@@ -17,8 +17,7 @@ import numpy as np
 
 import robots
 from twin.can.joints import WHEEL_SPEED
-from twin.errors import TwinError
-from twin.policy.controller import Controller
+from twin.policy.controller import Controller, decision_index
 from twin.policy.core import Observation
 from twin.robots.mobile import CAN_JOINTS, TRACK, WHEEL_RADIUS, wheel_speeds
 from twin.scenarios.hallway import observation
@@ -95,11 +94,12 @@ class HallwayController(Controller):
     def external_description(self):
         return {"sounds": list(SOUNDS), "motions": list(MOTIONS)}
 
+    def external_decision_schema(self):
+        index = lambda names: {"type": "integer", "minimum": 0, "maximum": len(names) - 1,  # noqa: E731
+                               "description": "an index into " + ", ".join(names)}
+        return {"type": "object", "required": ["sound", "motion"],
+                "properties": {"sound": index(SOUNDS), "motion": index(MOTIONS)}}
+
     def external_decision(self, outputs):
-        try:
-            sound, motion = int(outputs["sound"]), int(outputs["motion"])
-        except (KeyError, TypeError, ValueError):
-            raise TwinError("the external policy's outputs need 'sound' (0-6) and 'motion' (0-4)") from None
-        if not (0 <= sound < len(SOUNDS) and 0 <= motion < len(MOTIONS)):
-            raise TwinError(f"the external policy sent sound {sound}, motion {motion}; expected 0-6 and 0-4")
+        sound, motion = decision_index(outputs, "sound", len(SOUNDS)), decision_index(outputs, "motion", len(MOTIONS))
         return {"sound": sound, "motion": motion}

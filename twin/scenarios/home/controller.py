@@ -11,7 +11,7 @@ import numpy as np
 import robots
 from twin.can.joints import WHEEL_SPEED
 from twin.errors import TwinError
-from twin.policy.controller import Controller
+from twin.policy.controller import Controller, decision_index
 from twin.policy.core import Observation
 from twin.robots.mobile import CAN_JOINTS, wheel_speeds
 from twin.robots.navigation import follow
@@ -153,11 +153,10 @@ class HomeController(Controller):
     def external_description(self):
         return {"actions": [name(a) for a in range(len(ACTIONS))]}
 
+    def external_decision_schema(self):
+        return {"type": "object", "required": ["action"], "properties": {"action": {
+            "type": "integer", "minimum": 0, "maximum": len(ACTIONS) - 1,
+            "description": "an index into the init config's actions"}}}
+
     def external_decision(self, outputs):
-        try:
-            action = int(outputs["action"])
-        except (KeyError, TypeError, ValueError):
-            raise TwinError(f"the external policy's outputs need 'action': 0-{len(ACTIONS) - 1}") from None
-        if not 0 <= action < len(ACTIONS):
-            raise TwinError(f"the external policy sent action {action}; expected 0-{len(ACTIONS) - 1}")
-        return action
+        return decision_index(outputs, "action", len(ACTIONS))

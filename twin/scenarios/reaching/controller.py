@@ -8,8 +8,7 @@ import numpy as np
 
 import robots
 from twin.can.joints import TORQUE
-from twin.errors import TwinError
-from twin.policy.controller import Controller
+from twin.policy.controller import Controller, decision_numbers
 from twin.policy.core import Observation
 from twin.robots.arm import CAN_JOINTS, TORQUE_LIMITS
 from twin.scenarios.reaching import observation
@@ -54,16 +53,11 @@ class ReachingController(Controller):
     def external_description(self):
         return {"torque_limits": list(TORQUE_LIMITS)}
 
+    def external_decision_schema(self):
+        return {"type": "object", "required": ["torque"], "properties": {"torque": {
+            "type": "array", "minItems": len(LIMITS), "maxItems": len(LIMITS),
+            "prefixItems": [{"type": "number", "minimum": -limit, "maximum": limit} for limit in TORQUE_LIMITS],
+            "description": f"N.m for {', '.join(self.joints)}, within the drivers' limits"}}}
+
     def external_decision(self, outputs):
-        try:
-            torque = np.asarray(outputs["torque"], dtype=float)
-        except (KeyError, TypeError, ValueError):
-            raise TwinError(f"the external policy's outputs need 'torque': "
-                            f"a list of {len(self.joints)} numbers") from None
-        if torque.shape != (len(self.joints),) or not np.all(np.isfinite(torque)):
-            raise TwinError(f"the external policy sent torque {outputs['torque']!r}; "
-                            f"expected {len(self.joints)} finite numbers")
-        if np.any(np.abs(torque) > LIMITS):
-            raise TwinError(f"the external policy sent torque {outputs['torque']!r}, beyond the drivers' limits "
-                            f"{list(TORQUE_LIMITS)} N.m")
-        return torque
+        return np.asarray(decision_numbers(outputs, "torque", TORQUE_LIMITS))

@@ -1,0 +1,21 @@
+"""The code in the docs a stranger implements a client from is valid: every Python block compiles and
+every JSON example parses (with `…` standing for elided numbers)."""
+
+import json
+import re
+
+import pytest
+
+from tests.helpers import REPO
+
+DOCS = ["README.md", "docs/protocol.md", "docs/can.md", "docs/scenarios.md"]
+
+
+@pytest.mark.parametrize("doc", DOCS)
+def test_the_code_blocks_are_valid(doc):
+    text = (REPO / doc).read_text()
+    for i, block in enumerate(re.findall(r"```python\n(.*?)```", text, re.S)):
+        compile(block, f"{doc} python block {i}", "exec")
+    for block in re.findall(r"```json\n(.*?)```", text, re.S):
+        for line in filter(str.strip, block.splitlines()):
+            json.loads(line.replace("…", "0"))

@@ -1,0 +1,47 @@
+"""JSON Schemas of what an external policy of each scenario is told at init, sent at every step and must
+answer: the protocol's envelopes (twin.transport.schema) refined by the scenario's controller (its
+observation size, drivers, decision ranges), so they cannot drift from what the twin sends and checks.
+
+    twin protocol schema [--out DIR]     # writes them all; docs/protocol.md renders them
+"""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+from twin import scenarios
+from twin.policy.external import description
+from twin.transport.protocol import VERSION
+from twin.transport.schema import MESSAGES, envelope_schemas, message_schema
+
+
+def external_policy_schemas(scenario: str) -> dict[str, dict[str, Any]]:
+    """What an external policy of `scenario` is told at init, sent at each step and must reply with."""
+    cls = scenarios.get(scenario)
+    controller = cls.controller(cls.configure(None))
+    told = description(scenario, controller)
+    config = {"type": "object", "required": sorted(told),
+              "properties": {key: {"const": value} for key, value in told.items()}}
+    spec = copy.deepcopy(MESSAGES["init"][0]["spec"])
+    spec["properties"].update(kind={"const": "external-policy"}, name={"const": "policy"}, config=config)
+    name = f"{scenario}-policy"
+    schemas = {"init": message_schema("init", spec=spec),
+               "step": message_schema("step", inputs=controller.external_inputs_schema()),
+               # the reply to init holds outputs too, which the twin ignores ({} will do): the envelope's
+               "step-reply": message_schema("outputs", outputs=controller.external_decision_schema())}
+    what = {"init": "the init query it is told its scenario in", "step": "the step query it decides on",
+            "step-reply": "its decision, the reply to a step"}
+    for kind, schema in schemas.items():
+        schema["$id"] = f"urn:twin:protocol:{VERSION}:{name}:{kind}"
+        schema["title"] = f"{scenario} external policy: {what[kind]}"
+    return schemas
+
+
+def all_schemas(scenario_names: list[str] | None = None) -> dict[str, dict[str, Any]]:
+    """file name -> schema: the envelopes, and each scenario's external-policy messages."""
+    found = {f"{t}.schema.json": s for t, s in envelope_schemas().items()}
+    for scenario in scenario_names or scenarios.names():
+        for kind, schema in external_policy_schemas(scenario).items():
+            found[f"{scenario}/policy-{kind}.schema.json"] = schema
+    return found
