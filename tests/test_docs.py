@@ -19,3 +19,10 @@ def test_the_code_blocks_are_valid(doc):
     for block in re.findall(r"```json\n(.*?)```", text, re.S):
         for line in filter(str.strip, block.splitlines()):
             json.loads(line.replace("…", "0"))
+
+
+def test_the_robots_page_is_what_the_urdfs_say():
+    from twin.robots.describe import robots_page
+
+    assert (REPO / "docs" / "robots.md").read_text() == robots_page(), \
+        "docs/robots.md is stale: twin protocol model --out docs/robots.md"

@@ -302,6 +302,17 @@ def _cmd_protocol_schema(args) -> int:
     return 0
 
 
+def _cmd_protocol_model(args) -> int:
+    from twin.robots.describe import robots_page
+
+    if args.out:
+        Path(args.out).write_text(robots_page())
+        print(f"wrote {args.out}")
+    else:
+        print(robots_page())
+    return 0
+
+
 def _cmd_report(args) -> int:
     from policies.experiments.report import render, report
 
@@ -616,6 +627,10 @@ def build_parser() -> argparse.ArgumentParser:
     schema.add_argument("name", nargs="?", default=None, help="a schema to print, e.g. reaching/policy-step")
     schema.add_argument("--out", default=None, help="write every schema to this folder (NAME.schema.json)")
     schema.set_defaults(func=_cmd_protocol_schema)
+    model = protocol_commands.add_parser("model", help="the robots' physical model (joints, axes, links, masses, "
+                                                       "limits) as Markdown, from their URDFs")
+    model.add_argument("--out", default=None, help="write it to this file (docs/robots.md) instead of printing it")
+    model.set_defaults(func=_cmd_protocol_model)
 
     bench = commands.add_parser("bench", help="measure control steps per second")
     bench.add_argument("scenario", choices=names)
