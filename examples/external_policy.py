@@ -194,18 +194,24 @@ def main():
                 return 1
             with query:
                 operation = str(query.key_expr).rsplit("/", 1)[-1]
-                message = json.loads(query.payload.to_bytes())
-                if trace:
-                    trace.write(json.dumps({"key": str(query.key_expr), "message": message}) + "\n")
-                if operation == "step":
-                    outputs = decide(description["scenario"], description, message["inputs"], state)
-                    reply = {"v": 1, "type": "outputs", "run": run, "tick": message["tick"] + 1, "outputs": outputs}
-                    steps += 1
-                elif operation == "init":
-                    description, run = message["spec"]["config"], message["run"]  # every reply names the run
-                    reply = {"v": 1, "type": "outputs", "run": run, "tick": 0, "outputs": {}}
-                else:  # terminate
-                    reply = {"v": 1, "type": "report", "run": run, "report": {"steps": steps}}
+                try:
+                    message = json.loads(query.payload.to_bytes())
+                    if trace:
+                        trace.write(json.dumps({"key": str(query.key_expr), "message": message}) + "\n")
+                    if operation == "step":
+                        outputs = decide(description["scenario"], description, message["inputs"], state)
+                        reply = {"v": 1, "type": "outputs", "run": run, "tick": message["tick"] + 1,
+                                 "outputs": outputs}
+                        steps += 1
+                    elif operation == "init":
+                        description, run = message["spec"]["config"], message["run"]  # every reply names the run
+                        reply = {"v": 1, "type": "outputs", "run": run, "tick": 0, "outputs": {}}
+                    else:  # terminate
+                        reply = {"v": 1, "type": "report", "run": run, "report": {"steps": steps}}
+                except (ValueError, KeyError, TypeError, IndexError) as error:  # a query it cannot serve: say so
+                    error = {"v": 1, "type": "error", "run": run, "message": f"{operation}: {error!r}"}
+                    query.reply_err(json.dumps(error), encoding=zenoh.Encoding.APPLICATION_JSON)
+                    continue
                 query.reply(query.key_expr, json.dumps(reply), encoding=zenoh.Encoding.APPLICATION_JSON)
                 if trace:
                     trace.write(json.dumps({"key": str(query.key_expr), "reply": reply}) + "\n")

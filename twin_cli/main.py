@@ -302,6 +302,16 @@ def _cmd_protocol_schema(args) -> int:
     return 0
 
 
+def _cmd_protocol_check(args) -> int:
+    from twin_cli.conformance import check
+
+    verdicts = check(args.scenario, args.command, steps=args.steps, timeout=args.timeout)
+    failed = sum(not v.passed for v in verdicts)
+    print(f"{len(verdicts) - failed} of {len(verdicts)} rules passed" if failed else
+          f"conformant: all {len(verdicts)} rules passed")
+    return min(failed, 100)
+
+
 def _cmd_protocol_model(args) -> int:
     from twin.robots.describe import robots_page
 
@@ -627,6 +637,14 @@ def build_parser() -> argparse.ArgumentParser:
     schema.add_argument("name", nargs="?", default=None, help="a schema to print, e.g. reaching/policy-step")
     schema.add_argument("--out", default=None, help="write every schema to this folder (NAME.schema.json)")
     schema.set_defaults(func=_cmd_protocol_schema)
+    conformance = protocol_commands.add_parser(
+        "check", help="play a mock master at an external policy (any language) and say which protocol rules it "
+                      "keeps: twin protocol check SCENARIO -- COMMAND ({config}: its Zenoh configuration)")
+    conformance.add_argument("scenario", choices=names)
+    conformance.add_argument("--steps", type=_positive_int, default=20, help="ordinary steps to send (default 20)")
+    conformance.add_argument("--timeout", type=_positive_float, default=30.0,
+                             help="s to wait for the client to join and to answer init (default 30)")
+    conformance.set_defaults(func=_cmd_protocol_check, command=[])  # the client's command: after --
     model = protocol_commands.add_parser("model", help="the robots' physical model (joints, axes, links, masses, "
                                                        "limits) as Markdown, from their URDFs")
     model.add_argument("--out", default=None, help="write it to this file (docs/robots.md) instead of printing it")
@@ -663,7 +681,13 @@ def set_threads(count: int) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    argv = list(sys.argv[1:] if argv is None else argv)
+    # `twin protocol check SCENARIO -- COMMAND ...`: the client's command line is not ours to parse
+    # (argparse mistakes its options for twin's under subcommands).
+    cut = argv.index("--") if "--" in argv and {"protocol", "check"} <= set(argv[:argv.index("--")]) else len(argv)
+    args = build_parser().parse_args(argv[:cut])
+    if args.func is _cmd_protocol_check:
+        args.command = argv[cut + 1:]
     set_threads(args.threads)
     signal.signal(signal.SIGTERM, _interrupt)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="twin: %(message)s")
