@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import cProfile
 import pstats
+import tempfile
 import time
+from pathlib import Path
 
 from twin import scenarios
 from twin.errors import TwinError
@@ -17,6 +19,7 @@ from twin.scenarios.run import RunOptions, run_scenario
 
 BASELINE = "co-simulation in-process"
 DISTRIBUTED = "co-simulation, FMU and policy processes"
+RECORDING = "co-simulation in-process, --record to MCAP"
 
 
 def _env_rate(scenario: str, steps: int, seed: int, profile: bool = False) -> tuple[float, int]:
@@ -47,7 +50,7 @@ def _env_rate(scenario: str, steps: int, seed: int, profile: bool = False) -> tu
 
 def bench(scenario: str, steps: int, seed: int = 0, train: list[str] | tuple = (),
           profile: bool = False) -> dict[str, float]:
-    """The rows: the co-simulation in-process (the baseline) and distributed, the env on random actions,
+    """The rows: the co-simulation in-process (the baseline), distributed and recorded, the env on random actions,
     and for each algorithm in `train` its env steps/s while it learns, with one env and with `twin
     train`'s default number. profile: print a profile of the env row (and report its slowed rate)."""
     learnable = scenarios.get(scenario).task.algorithms
@@ -59,6 +62,10 @@ def bench(scenario: str, steps: int, seed: int = 0, train: list[str] | tuple = (
         summary = run_scenario(RunOptions(scenario=scenario, steps=steps, seed=seed, fmu_process=fmu_process,
                                           policy_process=policy_process), quiet=True)
         rates[label] = summary["steps_per_second"]
+    with tempfile.TemporaryDirectory(prefix="twin-bench-") as folder:  # the baseline, recorded (twin.recording)
+        summary = run_scenario(RunOptions(scenario=scenario, steps=steps, seed=seed,
+                                          record=str(Path(folder) / "run.mcap")), quiet=True)
+        rates[RECORDING] = summary["steps_per_second"]
     env_rate, decisions = _env_rate(scenario, steps, seed, profile)
     decisions_differ = decisions != steps  # an action lasts many control steps (home)
     rates[f"{scenarios.get(scenario).env_id} (random actions, {decisions} decisions"

@@ -302,6 +302,24 @@ def _cmd_protocol_schema(args) -> int:
     return 0
 
 
+def _cmd_replay(args) -> int:
+    from twin.scenarios.replay import check
+    from twin.scenarios.run import write_summary
+
+    summary = check(args.recording)
+    if args.summary_json:
+        write_summary(args.summary_json, summary)
+    checked = summary["replay"]
+    if checked["hash_checked"]:
+        print(f"{args.recording}: {summary['steps']} steps replayed to trajectory {summary['trajectory_sha256']}, "
+              f"the run's" + (f"; rebuilt figures that differ from the recorded: {', '.join(checked['differing'])}"
+                               if checked["differing"] else "; every rebuilt figure is the recorded one"))
+    else:
+        print(f"{args.recording}: {summary['steps']} steps replayed to trajectory {summary['trajectory_sha256']}; "
+              f"{checked['note']}, so nothing to check it against")
+    return 0
+
+
 def _cmd_protocol_check(args) -> int:
     from twin_cli.conformance import check
 
@@ -420,6 +438,8 @@ def _add_run_arguments(p: argparse.ArgumentParser, names: list[str]) -> None:
     p.add_argument("--viz", action="store_true", help="serve a live Meshcat view (printed URL)")
     p.add_argument("--html", default=None, help="write a self-contained Meshcat replay of the run to FILE")
     p.add_argument("--summary-json", default=None, help="write the run's summary as JSON to FILE")
+    p.add_argument("--record", default=None, metavar="FILE.mcap",
+                   help="record every tick's clock and outputs, and the summary, to MCAP (twin replay reads it)")
     p.add_argument("--zenoh-port", type=_port, default=None,
                    help="loopback TCP port the master listens on (default: a free one; 7447 with --policy external)")
     p.add_argument("--zenoh-config", type=_readable_file, default=None,
@@ -629,6 +649,12 @@ def build_parser() -> argparse.ArgumentParser:
                       help="a name or address the certificates are for (repeat; default localhost and 127.0.0.1)")
     keys.add_argument("--days", type=_positive_int, default=365, help="how long the certificates are valid")
     keys.set_defaults(func=_cmd_keys)
+
+    replay = commands.add_parser("replay", help="rebuild a recorded run's summary from its MCAP recording "
+                                                "(twin run --record) and check its trajectory hash")
+    replay.add_argument("recording", help="the FILE.mcap")
+    replay.add_argument("--summary-json", default=None, help="write the rebuilt summary as JSON to FILE")
+    replay.set_defaults(func=_cmd_replay)
 
     protocol = commands.add_parser("protocol", help="the Zenoh protocol's machine-readable definitions")
     protocol_commands = protocol.add_subparsers(dest="protocol_command", required=True)

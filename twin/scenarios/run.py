@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import os
 import time
-from dataclasses import dataclass, fields
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any, Sequence
 
@@ -53,6 +53,7 @@ class RunOptions:
     can_user_config: bool = False
     zenoh_config: str | None = None
     summary_json: str | None = None
+    record: str | None = None  # an MCAP file of every tick's clock and outputs, and the summary (twin.recording)
     on_participant_loss: str = "stop"  # or "continue" on its safe outputs
     participant_grace: float = 60.0  # s a participant in another process may stay away before it is lost
     client_config: str | None = None  # where an external client's configuration goes (default: client_config())
@@ -115,6 +116,7 @@ def run_scenario(args: RunOptions, quiet: bool = False, observers: Sequence[Obse
     if args.policy == "external" and args.policy_process:
         raise TwinError("--policy external already runs outside twin; drop --policy-process")
     check_output(args.summary_json, "--summary-json")
+    check_output(args.record, "--record")
     check_output(args.html, "--html")
     check_output(args.client_config, "--client-config")
     written: list[bool] = []
@@ -179,6 +181,13 @@ def _run(args: RunOptions, quiet: bool, observers: Sequence[Observer], written: 
             from twin.viz.replay import HtmlReplay
 
             watchers.append(HtmlReplay(world, Path(args.html)))
+        recorder = None
+        if args.record:
+            from twin.recording import McapRecorder
+
+            recorder = McapRecorder(args.record, {"scenario": scenario.name,
+                                                  "config": json.dumps(asdict(scenario.config))})
+            watchers.append(recorder)
         master = Master(participants, scenario.connections(), clock, [*watchers, *observers], pacer)
         started = stepping = time.perf_counter()
         status, error, reports = "error", None, {}
@@ -209,6 +218,8 @@ def _run(args: RunOptions, quiet: bool, observers: Sequence[Observer], written: 
             if args.summary_json:
                 write_summary(args.summary_json, summary)
                 written.append(True)
+            if recorder is not None:
+                recorder.finish(summary, master.tick)
         if unfinished is not None:
             raise unfinished
     if not quiet:
