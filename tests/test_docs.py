@@ -26,3 +26,14 @@ def test_the_robots_page_is_what_the_urdfs_say():
 
     assert (REPO / "docs" / "robots.md").read_text() == robots_page(), \
         "docs/robots.md is stale: twin protocol model --out docs/robots.md"
+
+
+def test_the_hallway_camera_is_documented_as_the_code_has_it():
+    from twin.people.skeleton import NAMES
+    from twin.sensors.camera import PinholeCamera
+
+    text = (REPO / "docs" / "scenarios.md").read_text()
+    assert ", ".join(f"{i} `{n}`" for i, n in enumerate(NAMES)) in text
+    c = PinholeCamera()
+    assert f"a {c.width} × {c.height} pinhole (fx = fy = {c.fx:g}," in text and f"cx = {c.cx:g}, cy = {c.cy:g} px" \
+        in " ".join(text.split())
