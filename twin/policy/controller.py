@@ -115,9 +115,10 @@ class Controller(ABC):
                                "joint_velocity": {**numbers(len(self.joints)),
                                                   "description": "encoder velocities, rad/s"}}}
 
-    @abstractmethod
     def external_decision_schema(self) -> dict[str, Any]:
-        """JSON Schema of the outputs external_decision accepts (the same ranges it checks)."""
+        """JSON Schema of the outputs external_decision accepts (the same ranges it checks). A scenario
+        plug-in without one gets this: any object, checked by its external_decision alone."""
+        return {"type": "object", "description": "the scenario's decision (its controller checks it)"}
 
     @abstractmethod
     def external_decision(self, outputs: Values) -> Any:
