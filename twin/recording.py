@@ -26,19 +26,23 @@ SUMMARY_SCHEMA = {"$schema": "https://json-schema.org/draft/2020-12/schema", "ti
                   "type": "object", "required": ["steps", "trajectory_sha256"]}
 
 
+_ENCODER = json.JSONEncoder(separators=(",", ":"))  # NaN as the hash writes it: replayed the same
+
+
 def _json(value: Any) -> bytes:
-    return json.dumps(value, separators=(",", ":")).encode()  # NaN as the hash writes it: replayed the same
+    return _ENCODER.encode(value).encode()
 
 
 class McapRecorder(Observer):
     """Writes every tick's clock and outputs to `path`; finish(summary) ends the file with the summary."""
 
     def __init__(self, path: str | Path, metadata: dict[str, str]) -> None:
-        from mcap.writer import Writer
+        from mcap.writer import CompressionType, Writer
 
         self.path = Path(path)
         self._file = self.path.open("wb")
-        self._writer = Writer(self._file)
+        # Uncompressed: zstd took a third of the recorder's time a tick (`mcap compress` shrinks a file after)
+        self._writer = Writer(self._file, compression=CompressionType.NONE)
         self._writer.start(profile="", library="twin")
         self._writer.add_metadata("twin", metadata)  # what the run was: its scenario and configuration
         schemas = {kind: self._writer.register_schema(f"twin.{kind}", "jsonschema", _json(schema)) for kind, schema

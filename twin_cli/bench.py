@@ -57,15 +57,14 @@ def bench(scenario: str, steps: int, seed: int = 0, train: list[str] | tuple = (
     for algo in train:
         if algo not in learnable:
             raise TwinError(f"--train {algo}: the {scenario} scenario learns with {' or '.join(learnable)}")
-    rates = {}
-    for label, fmu_process, policy_process in ((BASELINE, False, False), (DISTRIBUTED, True, True)):
-        summary = run_scenario(RunOptions(scenario=scenario, steps=steps, seed=seed, fmu_process=fmu_process,
-                                          policy_process=policy_process), quiet=True)
-        rates[label] = summary["steps_per_second"]
+    rates = {BASELINE: run_scenario(RunOptions(scenario=scenario, steps=steps, seed=seed),
+                                    quiet=True)["steps_per_second"]}
     with tempfile.TemporaryDirectory(prefix="twin-bench-") as folder:  # the baseline, recorded (twin.recording)
-        summary = run_scenario(RunOptions(scenario=scenario, steps=steps, seed=seed,
-                                          record=str(Path(folder) / "run.mcap")), quiet=True)
-        rates[RECORDING] = summary["steps_per_second"]
+        recorded = RunOptions(scenario=scenario, steps=steps, seed=seed, record=str(Path(folder) / "run.mcap"))
+        rates[RECORDING] = run_scenario(recorded, quiet=True)["steps_per_second"]
+    # Last of the co-simulations: its host processes may still be exiting while the next row runs.
+    rates[DISTRIBUTED] = run_scenario(RunOptions(scenario=scenario, steps=steps, seed=seed, fmu_process=True,
+                                                 policy_process=True), quiet=True)["steps_per_second"]
     env_rate, decisions = _env_rate(scenario, steps, seed, profile)
     decisions_differ = decisions != steps  # an action lasts many control steps (home)
     rates[f"{scenarios.get(scenario).env_id} (random actions, {decisions} decisions"
