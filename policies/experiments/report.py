@@ -29,6 +29,7 @@ import numpy as np
 from policies.agents.store import BELIEF_FILE, AgentInfo
 from policies.experiments import plan as plans
 from policies.experiments.engine import map_calls, ray_session, run_plans
+from policies.experiments.writeup import number, pyplot, save_figure
 from twin.scenarios.user_behaviour import SPARSITY, TASKS
 
 P_RIGHT = (0.0, 0.5, 1.0)
@@ -181,25 +182,10 @@ def render(runs_dir: Path = Path("runs"), out: Path = Path("docs/results/report.
 
 # --- the write-up -------------------------------------------------------------------------------------------
 
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _save(figure, path: Path) -> None:
-    figure.tight_layout()
-    figure.savefig(path, dpi=110)
-    _plt().close(figure)
-
-
 def plot_learning_curves(folders: dict[str, Path], scenario: str, path: Path) -> None:
     from policies.agents.train import episodes
 
-    plt = _plt()
+    plt = pyplot()
     figure, axes = plt.subplots(figsize=(7, 4))
     for name, folder in folders.items():
         if not name.startswith(scenario):
@@ -214,11 +200,11 @@ def plot_learning_curves(folders: dict[str, Path], scenario: str, path: Path) ->
     axes.set_title(f"{scenario}: learning curves")
     if axes.lines:
         axes.legend(fontsize=8)
-    _save(figure, path)
+    save_figure(figure, path)
 
 
 def plot_centering(reaching: dict[str, dict], path: Path) -> None:
-    plt = _plt()
+    plt = pyplot()
     figure, axes = plt.subplots(figsize=(6, 4.5))
     p = np.array(P_RIGHT)
     axes.plot(p, 9 * (2 * p - 1), "k--", label="optimal 9(2p − 1)")
@@ -229,11 +215,11 @@ def plot_centering(reaching: dict[str, dict], path: Path) -> None:
     axes.set_ylabel("hand x at the end of the ISI (su)")
     axes.set_title("reaching: anticipatory centering")
     axes.legend(fontsize=8)
-    _save(figure, path)
+    save_figure(figure, path)
 
 
 def plot_completion(home: dict[str, dict], path: Path) -> None:
-    plt = _plt()
+    plt = pyplot()
     figure, panels = plt.subplots(1, len(TASKS), figsize=(11, 3.8), sharey=True)
     width = 0.8 / max(1, len(home))
     for i, (who, by_level) in enumerate(home.items()):
@@ -245,11 +231,7 @@ def plot_completion(home: dict[str, dict], path: Path) -> None:
         panel.set_title(task)
     panels[0].set_ylabel("completed / requested")
     panels[-1].legend(fontsize=8)
-    _save(figure, path)
-
-
-def _f(value, digits: int = 2) -> str:
-    return "n/a" if value is None else f"{value:.{digits}f}"
+    save_figure(figure, path)
 
 
 def _observations(results: dict[str, Any]) -> list[str]:
@@ -320,7 +302,7 @@ def write_markdown(results: dict[str, Any], folders: dict[str, Path], out: Path,
         start = "cloned from the scripted policy" if run.get("warm_start") else "from scratch"
         lines.append(f"| {name} | {run['scenario']} | {run['algo'].upper()} | {'yes' if run['intent'] else 'no'} | "
                      f"{start} | {run['trained_steps']} | {run['wall_time_s'] / 60:.1f} min | "
-                     f"{_f(run['steps_per_second'], 0)} | {belief} |")
+                     f"{number(run['steps_per_second'], 0)} | {belief} |")
     lines += ["", "## Learning curves", ""]
     for scenario in ("reaching", "hallway", "home"):
         path = figures / f"{scenario}-learning-curves.png"
@@ -337,11 +319,11 @@ def write_markdown(results: dict[str, Any], folders: dict[str, Path], out: Path,
                   + " | ".join(f"distance p={p}" for p in P_RIGHT) + " | targets touched (p=0.5) |",
                   "|---|" + "---:|" * (2 * len(P_RIGHT) + 1)]
         for who, by_p in results["reaching"].items():
-            xs = [_f(by_p[str(p)]["hand_x_at_isi_end"]["second_half"]) for p in P_RIGHT]
-            ds = [_f(by_p[str(p)]["centering_distance"]["second_half"]) for p in P_RIGHT]
+            xs = [number(by_p[str(p)]["hand_x_at_isi_end"]["second_half"]) for p in P_RIGHT]
+            ds = [number(by_p[str(p)]["centering_distance"]["second_half"]) for p in P_RIGHT]
             half = by_p["0.5"]
             lines.append(f"| {who} | " + " | ".join(xs + ds)
-                         + f" | {_f(half['targets_touched'], 1)} of {_f(half['targets_presented'], 1)} |")
+                         + f" | {number(half['targets_touched'], 1)} of {number(half['targets_presented'], 1)} |")
         lines += ["", f"![reaching centering]({rel(path)})"]
     if "home" in results:
         path = figures / "home-completion.png"
@@ -353,19 +335,19 @@ def write_markdown(results: dict[str, Any], folders: dict[str, Path], out: Path,
         for who, by_level in results["home"].items():
             for level in SPARSITY:
                 m = by_level[level]
-                lines.append(f"| {who} | {level} | " + " | ".join(_f(m["completion_rate"].get(t)) for t in TASKS)
-                             + f" | {_f(m['episode_return'], 1)} |")
+                lines.append(f"| {who} | {level} | " + " | ".join(number(m["completion_rate"].get(t)) for t in TASKS)
+                             + f" | {number(m['episode_return'], 1)} |")
         lines += ["", f"![home completion]({rel(path)})"]
     if "hallway" in results:
         lines += ["", "## Hallway", "", "| policy | block | guide | greet | collisions | time to goal (s) | return |",
                   "|---|---:|---:|---:|---:|---:|---:|"]
         for who, by in results["hallway"].items():
             m = by[""]
-            handled = [f"{_f(m['events_handled'][e], 2)}/{_f(m['events_presented'][e], 2)}"
+            handled = [f"{number(m['events_handled'][e], 2)}/{number(m['events_presented'][e], 2)}"
                        for e in ("block", "guide", "greet")]
             lines.append(f"| {who} | " + " | ".join(handled)
-                         + f" | {_f(m['collisions'], 2)} | {_f(m['time_to_goal_s'], 1)}"
-                         f" | {_f(m['episode_return'], 2)} |")
+                         + f" | {number(m['collisions'], 2)} | {number(m['time_to_goal_s'], 1)}"
+                         f" | {number(m['episode_return'], 2)} |")
     category = results["category_belief"]
     lines += ["", "## Intent recognition: the five behaviour categories", "",
               f"The home belief over {', '.join(category['names'])}, fitted on {category['train_episodes']} FMU "

@@ -133,7 +133,8 @@ def _comparisons(plan: Plan, numbers: dict[str, dict]) -> list[dict[str, Any]]:
 
 # --- figures --------------------------------------------------------------------------------------------
 
-def _plt():
+def pyplot():
+    """matplotlib's pyplot on the file-only Agg backend (no display on a cluster node or in CI)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -142,9 +143,16 @@ def _plt():
     return plt
 
 
+def save_figure(figure, path: Path) -> None:
+    """Writes a figure as PNG and frees it: the write-ups' figures all look alike."""
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    pyplot().close(figure)
+
+
 def plot_over_training(plan: Plan, results: dict[str, Any], path: Path) -> None:
     """Figures 5 and 7: mean hand x at the ISI end over training per condition, 95 % CI across seeds."""
-    plt = _plt()
+    plt = pyplot()
     names = list(results["series"])
     figure, axes = plt.subplots(1, len(names), figsize=(5.5 * len(names), 4), squeeze=False, sharey=True)
     colours = plt.cm.coolwarm
@@ -164,14 +172,12 @@ def plot_over_training(plan: Plan, results: dict[str, Any], path: Path) -> None:
         ax.set_xlabel("training steps")
     axes[0][0].set_ylabel("hand x at the ISI end (su)")
     axes[0][-1].legend(fontsize=7)
-    figure.tight_layout()
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
+    save_figure(figure, path)
 
 
 def plot_final_x(results: dict[str, Any], path: Path) -> None:
     """Figures 6, 8 and 9: each run's final hand x against p, the regression line and the optimum."""
-    plt = _plt()
+    plt = pyplot()
     figure, ax = plt.subplots(figsize=(6.5, 4.5))
     p = np.linspace(0, 1, 11)
     ax.plot(p, 9 * (2 * p - 1), "k--", label="optimal 9(2p − 1)")
@@ -189,14 +195,12 @@ def plot_final_x(results: dict[str, Any], path: Path) -> None:
     ax.set_xlabel("P(x = +9) in the second half of training")
     ax.set_ylabel("final hand x at the ISI end (su)")
     ax.legend(fontsize=8)
-    figure.tight_layout()
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
+    save_figure(figure, path)
 
 
 def plot_returns(plan: Plan, out: Path, results: dict[str, Any], path: Path) -> None:
     """Episode returns over training, mean across each series' runs (Figure 3)."""
-    plt = _plt()
+    plt = pyplot()
     figure, ax = plt.subplots(figsize=(7, 4))
     for i, s in enumerate(results["series"]):
         curves = []
@@ -217,14 +221,13 @@ def plot_returns(plan: Plan, out: Path, results: dict[str, Any], path: Path) -> 
     ax.set_ylabel("episode return")
     if ax.lines:
         ax.legend(fontsize=8)
-    figure.tight_layout()
-    figure.savefig(path, dpi=110)
-    plt.close(figure)
+    save_figure(figure, path)
 
 
 # --- the Markdown ---------------------------------------------------------------------------------------
 
-def _f(value, digits: int = 2) -> str:
+def number(value, digits: int = 2) -> str:
+    """A table cell: the value to `digits` decimals, or n/a."""
     return "n/a" if value is None else f"{value:.{digits}f}"
 
 
@@ -297,7 +300,7 @@ def markdown(plan: Plan, results: dict[str, Any], at: Path, figures: dict[str, P
               "|---|---|---:|---|"]
     for s, entry in results["series"].items():
         study = STUDY.get(s.split("-")[0], {}).get("return") if plan.analysis == "centering" else None
-        lines.append(f"| {s} | {_ci(entry['final_return'])} | {_f(study)} | {_ci(entry['steps_per_second'], 1)} |")
+        lines.append(f"| {s} | {_ci(entry['final_return'])} | {number(study)} | {_ci(entry['steps_per_second'], 1)} |")
     lines += ["", f"![returns over training]({rel(figures['returns'])})", ""]
     if plan.analysis == "centering":
         lines += ["## Centering: final hand x against p", "",
@@ -310,8 +313,9 @@ def markdown(plan: Plan, results: dict[str, Any], at: Path, figures: dict[str, P
             significance = f"{fit['p']:.2g}" if fit else "n/a"
             between = f"{test['f']:.2f} ({test['df'][0]}, {test['df'][1]}) {test['p']:.2g}" if test else "n/a"
             verdict = _verdict(fit, study.get("slope"))
-            lines.append(f"| {s} | {slope} | {_f(fit and fit['r2'])} | {_f(fit and fit['f'])} | {significance} | "
-                         f"{between} | {_f(study.get('slope'), 3)}, {_f(study.get('r2'))} | {verdict} |")
+            lines.append(f"| {s} | {slope} | {number(fit and fit['r2'])} | {number(fit and fit['f'])} | "
+                         f"{significance} | {between} | {number(study.get('slope'), 3)}, {number(study.get('r2'))} | "
+                         f"{verdict} |")
         lines += ["", "| series | p | final hand x (mean, 95 % CI) | optimum |", "|---|---:|---|---:|"]
         for s, entry in results["series"].items():
             for p, cell in entry["final_x_by_p"].items():
@@ -330,7 +334,7 @@ def markdown(plan: Plan, results: dict[str, Any], at: Path, figures: dict[str, P
                   "| series | final distance (mean, 95 % CI) | study |", "|---|---|---:|"]
         for s, entry in results["series"].items():
             lines.append(f"| {s} | {_ci(entry['final_distance'])} | "
-                         f"{_f(STUDY.get(s.split('-')[0], {}).get('distance'))} |")
+                         f"{number(STUDY.get(s.split('-')[0], {}).get('distance'))} |")
     if results["comparisons"]:
         lines += ["", "## SAC against PPO (one-sided Welch t-tests)", "",
                   "| SAC | PPO | measure | SAC mean | PPO mean | t (df) | p |", "|---|---|---|---:|---:|---|---:|"]
