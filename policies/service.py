@@ -56,7 +56,15 @@ from twin.policy.core import Observation, Policy
 from twin.policy.factory import PolicyRequest
 from twin.transport import protocol
 from twin.transport.session import POLICY_SERVICE_ENDPOINT as DEFAULT_ENDPOINT
-from twin.transport.session import Credentials, Gate, client_config, open_session, read_client_config, write_private
+from twin.transport.session import (
+    Credentials,
+    Gate,
+    client_config,
+    configured_endpoints,
+    open_session,
+    read_client_config,
+    write_private,
+)
 
 log = logging.getLogger(__name__)
 MAX_PENDING = 1000  # observations a client keeps for the service while it is away
@@ -76,12 +84,13 @@ def alive_key(name: str) -> str:
 
 
 class PolicyServer:
-    """folder: the trained agent. name: the service's name in keys. listen: its Zenoh endpoint.
-    window: seconds to wait, after a query, for other twins' queries of the same tick. config: where its
-    twins' Zenoh configuration is kept (default service_config(name)). zenoh_config: the user's own Zenoh
-    configuration, in place of the service's credentials."""
+    """folder: the trained agent. name: the service's name in keys. listen: its Zenoh endpoint (None:
+    DEFAULT_ENDPOINT, or nowhere if zenoh_config only connects, to a router). window: seconds to wait, after
+    a query, for other twins' queries of the same tick. config: where its twins' Zenoh configuration is kept
+    (default service_config(name)). zenoh_config: the user's own Zenoh configuration, in place of the
+    service's credentials."""
 
-    def __init__(self, folder: Path, name: str | None = None, listen: str = DEFAULT_ENDPOINT,
+    def __init__(self, folder: Path, name: str | None = None, listen: str | None = None,
                  window: float = 0.002, config: Path | None = None, zenoh_config: str | None = None) -> None:
         self.folder = Path(folder)
         self.info = AgentInfo.load(self.folder)
@@ -101,12 +110,17 @@ class PolicyServer:
         self.observation_size = scenario.observation.SIZE
         self.served = self.batches = self.rejected = 0
         self._queries: queue.Queue = queue.Queue()
-        self.endpoint, self.client_config, self._gate = listen, None, None
+        # With a configuration that only connects (to a router) and no --listen, it listens nowhere.
+        through = [] if listen or zenoh_config is None or configured_endpoints(zenoh_config) \
+            else configured_endpoints(zenoh_config, "connect")
+        listening = [] if through else [listen or DEFAULT_ENDPOINT]
+        self.endpoint, self.through_router = (listening or through)[0], bool(through)
+        self.client_config, self._gate = None, None
         if zenoh_config is None:
             self.client_config = Path(config or service_config(self.name))
             self._gate = Gate(self._credentials())
         try:
-            self.session = open_session(listen=[listen], gate=self._gate, config_file=zenoh_config)
+            self.session = open_session(listen=listening, connect=through, gate=self._gate, config_file=zenoh_config)
         except TwinError:
             if self._gate is not None:
                 self._gate.close()
@@ -256,7 +270,9 @@ class ServedPolicy(Policy):
                 time.sleep(0.1)
             endpoints, credentials = read_client_config(self.config)
             self.endpoint = self.endpoint or endpoints[0]
-        self.endpoint = self.endpoint or DEFAULT_ENDPOINT
+        # With the user's configuration and no endpoint given: through the router it connects to, if it does.
+        router = configured_endpoints(self.zenoh_config, "connect") if self.zenoh_config and not self.endpoint else []
+        self.endpoint = self.endpoint or (router[0] if router else DEFAULT_ENDPOINT)
         self.session = open_session(connect=[self.endpoint], credentials=credentials, config_file=self.zenoh_config)
         self._liveliness = self.session.liveliness().declare_subscriber(alive_key(self.name), self._on_liveliness,
                                                                         history=True)

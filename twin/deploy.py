@@ -11,7 +11,13 @@ run, its listener admits only them, its host processes get them on their
 standard input (never on a command line others can read), and an external
 client gets them in a file only the user can read (client_config). With the
 user's own Zenoh configuration (config_file) that configuration decides
-instead, for the master and its hosts alike.
+instead, for the master and its hosts alike: where it listens, or, when it
+only connects (to a Zenoh router, `twin router`), that the master listens
+nowhere and everything reaches it through the router.
+
+A participant may also be hosted: served by a `twin host NAME` that someone
+started elsewhere (another machine, joined through the router); the master
+then starts nothing for it and waits for it to appear.
 """
 
 from __future__ import annotations
@@ -33,7 +39,7 @@ from twin.participant import Participant, ParticipantSpec, Values
 from twin.transport import protocol
 from twin.transport.launcher import HostProcess
 from twin.transport.remote import RemoteParticipant, new_run_id
-from twin.transport.session import Credentials, Gate, configured_endpoints, endpoint, open_session, write_private
+from twin.transport.session import Credentials, Gate, endpoint, open_session, placement, write_private
 from twin.transport.session import client_config as client_config_of
 
 INIT_SECONDS = 60.0  # what building a participant and loading its models may take in its host process
@@ -41,26 +47,35 @@ INIT_SECONDS = 60.0  # what building a participant and loading its models may ta
 
 class Deployment:
     """twin_id: the twin's id in key expressions. port: loopback TCP port of the master's session.
-    remote: names of participants to run in their own process. zenoh: open a session even if
-    nothing is remote (for external participants and observers). config_file: the user's Zenoh
-    configuration (None: the run's own credentials). client_config: where to write, mode 0600, the
-    configuration an external client joins the run with."""
+    remote: names of participants to run in their own process, which the deployment starts. hosted: names
+    of participants served by hosts started elsewhere (`twin host`; needs config_file, since they cannot be
+    handed the run's credentials). zenoh: open a session even if nothing is remote (for external participants
+    and observers). config_file: the user's Zenoh configuration (None: the run's own credentials).
+    client_config: where to write, mode 0600, the configuration an external client joins the run with."""
 
     def __init__(self, twin_id: str, port: int, remote: Iterable[str] = (), zenoh: bool = False,
                  step_timeout: float = 2.0, connect_timeout: float = 60.0, config_file: str | None = None,
-                 client_config: str | Path | None = None, grace: float = 60.0, on_loss: str = "stop") -> None:
+                 client_config: str | Path | None = None, grace: float = 60.0, on_loss: str = "stop",
+                 hosted: Iterable[str] = ()) -> None:
         self.twin_id, self.port = twin_id, port
         self.run_id, self.grace, self.on_loss = new_run_id(), grace, on_loss
-        self.remote = set(remote)
+        self.hosted = set(hosted)
+        self.remote = set(remote) | self.hosted
+        if self.hosted and config_file is None:
+            raise TwinError(f"participant {', '.join(sorted(self.hosted))} hosted elsewhere needs a Zenoh "
+                            f"configuration its host shares (--zenoh-config; twin keys DIR --router makes one)")
         self.step_timeout, self.connect_timeout = step_timeout, connect_timeout
         self.config_file = config_file
-        # With the user's configuration the master listens where it says (a tls/ endpoint, say), if it says.
-        self.endpoint = next(iter(configured_endpoints(config_file) if config_file else []), endpoint(port))
+        # With the user's configuration the master listens where it says (a tls/ endpoint, say), if it says;
+        # if it only connects (to a router), the master listens nowhere and is reached through the router.
+        listen, self.router = placement(config_file, endpoint(port))
+        self.endpoint = (listen or self.router)[0]
         self.session = self._gate = self.client_config = None
         if self.remote or zenoh:
             self._gate = None if config_file else Gate(Credentials.new())
             try:
-                self.session = open_session(listen=[self.endpoint], gate=self._gate, config_file=config_file)
+                self.session = open_session(listen=listen, connect=self.router,
+                                            gate=self._gate, config_file=config_file)
             except TwinError:
                 if self._gate is not None:
                     self._gate.close()
@@ -81,11 +96,14 @@ class Deployment:
         if carried:
             spec = ParticipantSpec(spec.kind, spec.name, {**spec.config, "can": {
                 "interface": "carried", "channel": can_bus["channel"], "ignore_config": True}})
-        host = self.hosts[spec.name] = HostProcess(spec.name, self.twin_id, self.endpoint, self.config_file,
-                                                   self._gate.credentials if self._gate else None, self.run_id)
+        death = lambda: None  # noqa: E731  (a host started elsewhere: only its liveliness tells)
+        if spec.name not in self.hosted:
+            host = self.hosts[spec.name] = HostProcess(spec.name, self.twin_id, self.endpoint, self.config_file,
+                                                       self._gate.credentials if self._gate else None, self.run_id)
+            death = host.death
         # Its init may itself wait connect_timeout for a service (a served policy), then build and load.
         proxy = RemoteParticipant(spec.name, self.session, self.twin_id, spec, safe, self.step_timeout,
-                                  self.connect_timeout + INIT_SECONDS, self.run_id, self.grace, host.death,
+                                  self.connect_timeout + INIT_SECONDS, self.run_id, self.grace, death,
                                   self.on_loss)
         self._proxies.append(proxy)
         return CanCarrier(proxy, can_bus["channel"], self.session) if carried else proxy
@@ -105,6 +123,14 @@ class Deployment:
     def wait_until_ready(self) -> None:
         """Returns once every host process has its participant on the bus."""
         for proxy in self._proxies:
+            if proxy.name in self.hosted:
+                try:
+                    proxy.wait_until_present(self.connect_timeout)
+                except TwinError:
+                    raise TwinError(f"participant '{proxy.name}' is hosted elsewhere but no host served it within "
+                                    f"{self.connect_timeout:g} s: start twin host {proxy.name} --twin-id "
+                                    f"{self.twin_id} --zenoh-config FILE where it runs") from None
+                continue
             host = self.hosts[proxy.name]
             try:
                 proxy.wait_until_present(self.connect_timeout, host.running)

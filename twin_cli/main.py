@@ -259,7 +259,8 @@ def _cmd_policy_serve(args) -> int:
     joins = f"; its twins join with {server.client_config} (mode 0600)" if server.client_config else ""
     config = f" --service-config {server.client_config}" if args.config else ""
     print(f"serving {server.folder} ({server.info.scenario} {server.info.algo.upper()}) as policy service "
-          f"'{server.name}' on {server.endpoint}{joins}; twin run {server.info.scenario} "
+          f"'{server.name}' {'through the router at' if server.through_router else 'on'} {server.endpoint}{joins}; "
+          f"twin run {server.info.scenario} "
           f"--policy service:{server.name}{config}", flush=True)
     try:
         server.serve(until=time.monotonic() + args.duration if args.duration else None)
@@ -273,11 +274,36 @@ def _cmd_policy_serve(args) -> int:
 def _cmd_keys(args) -> int:
     from twin.transport.keys import make_keys
 
-    files = make_keys(Path(args.folder), args.host or ["localhost", "127.0.0.1"], args.endpoint, args.days)
+    files = make_keys(Path(args.folder), args.host or ["localhost", "127.0.0.1"], args.endpoint, args.days,
+                      args.router)
     folder = Path(args.folder)
     print(f"wrote {', '.join(files)} to {folder} (keys, credentials and configurations mode 0600)")
-    print(f"  the twin:  twin run SCENARIO --fmu-process --policy-process --zenoh-config {folder / 'twin.json5'}")
+    if args.router:
+        print(f"  the router: twin router --zenoh-config {folder / 'router.json5'}")
+        print(f"  a host:     twin host user --zenoh-config {folder / 'twin.json5'}")
+        print(f"  the twin:   twin run SCENARIO --hosted user --zenoh-config {folder / 'twin.json5'}")
+    else:
+        print(f"  the twin:  twin run SCENARIO --fmu-process --policy-process --zenoh-config {folder / 'twin.json5'}")
     print(f"  a client:  open its Zenoh session with {folder / 'client.json5'}")
+    return 0
+
+
+def _cmd_router(args) -> int:
+    from twin.transport.router import run_router
+
+    run_router(args.listen or [], args.zenoh_config,
+               on_ready=lambda endpoints: print(f"Zenoh router on {', '.join(endpoints)}", flush=True))
+    return 0
+
+
+def _cmd_host(args) -> int:
+    from twin.transport.host import host_runs
+
+    ready = f"hosting participant '{args.name}' of twin {args.twin_id}; waiting for a master (twin run --hosted " \
+            f"{args.name})"
+    served = host_runs(args.name, args.twin_id, args.zenoh_config, args.connect or [], args.fmu, args.runs,
+                       on_ready=lambda: print(ready, flush=True))
+    print(f"served {served} run(s)", flush=True)
     return 0
 
 
@@ -432,6 +458,9 @@ def _add_run_arguments(p: argparse.ArgumentParser, names: list[str]) -> None:
                         "(default ~/.cache/twin/services/NAME/zenoh-client.json5)")
     p.add_argument("--fmu-process", action="store_true", help="run the user-behaviour FMU in its own process")
     p.add_argument("--policy-process", action="store_true", help="run the policy in its own process")
+    p.add_argument("--hosted", action="append", choices=["user", "policy"], default=None,
+                   help="this participant is served by a host started elsewhere (twin host NAME, e.g. on another "
+                        "machine through a router); needs --zenoh-config (repeat for both)")
     p.add_argument("--fmu", default=None, help="user-behaviour FMU to use (default: the one built from fmus/)")
     p.add_argument("--realtime", action="store_true", help="pace the run to the wall clock")
     p.add_argument("--speed", type=_positive_float, default=1.0, help="with --realtime: simulated s per wall s")
@@ -587,8 +616,9 @@ def build_parser() -> argparse.ArgumentParser:
     serve.add_argument("folder", help="the agent's folder (twin train --out)")
     serve.add_argument("--name", type=_key_chunk, default=None,
                        help="the service's name in keys (default: the folder's name)")
-    serve.add_argument("--listen", default=DEFAULT_SERVICE_ENDPOINT,
-                       help=f"Zenoh endpoint to listen on (default {DEFAULT_SERVICE_ENDPOINT})")
+    serve.add_argument("--listen", default=None,
+                       help=f"Zenoh endpoint to listen on (default {DEFAULT_SERVICE_ENDPOINT}; with a --zenoh-config "
+                            f"that connects to a router, nowhere)")
     serve.add_argument("--config", default=None,
                        help="where to keep the Zenoh configuration twins join with (mode 0600; default "
                             "~/.cache/twin/services/NAME/zenoh-client.json5)")
@@ -648,7 +678,32 @@ def build_parser() -> argparse.ArgumentParser:
     keys.add_argument("--host", action="append", default=None,
                       help="a name or address the certificates are for (repeat; default localhost and 127.0.0.1)")
     keys.add_argument("--days", type=_positive_int, default=365, help="how long the certificates are valid")
+    keys.add_argument("--router", action="store_true",
+                      help="the endpoint is a Zenoh router's (twin router): write router.json5 too, and configurations "
+                           "that only connect to it, for a deployment across machines")
     keys.set_defaults(func=_cmd_keys)
+
+    router = commands.add_parser("router", help="a Zenoh router joining a deployment's machines (docs/deployment.md)")
+    router.add_argument("--listen", action="append", default=None,
+                        help="an endpoint to listen on, e.g. tcp/10.0.0.1:7447 (repeat; default: where --zenoh-config "
+                             "says)")
+    router.add_argument("--zenoh-config", type=_readable_file, default=None,
+                        help="the router's Zenoh configuration (twin keys DIR --router writes router.json5)")
+    router.set_defaults(func=_cmd_router)
+
+    host = commands.add_parser("host", help="serve a participant of twins on this machine (twin run --hosted NAME)")
+    host.add_argument("name", choices=["user", "policy"], help="the participant: user (the FMU) or policy")
+    host.add_argument("--zenoh-config", type=_readable_file, required=True,
+                      help="the Zenoh configuration it joins with (twin keys DIR --router writes twin.json5)")
+    host.add_argument("--twin-id", type=_key_chunk, default="0", help="the twin's id (default 0)")
+    host.add_argument("--connect", action="append", default=None,
+                      help="a Zenoh endpoint to connect to (default: as the configuration says)")
+    host.add_argument("--fmu", type=_readable_file, default=None,
+                      help="user: this machine's copy of the master's FMU (default: the master's path; refused if "
+                           "its sha256 is not the master's)")
+    host.add_argument("--runs", type=_positive_int, default=None, help="serve this many runs, then exit (default: "
+                                                                       "until interrupted)")
+    host.set_defaults(func=_cmd_host)
 
     replay = commands.add_parser("replay", help="rebuild a recorded run's summary from its MCAP recording "
                                                 "(twin run --record) and check its trajectory hash")

@@ -131,6 +131,11 @@ def _partial(path: Path) -> Path:
     return Path(name)
 
 
+def fmu_sha256(path: str | Path) -> str:
+    """The FMU file's sha256: a host checks it has the master's FMU, not merely one of the same name."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
 def _stamp(fmu: Path) -> Path:
     return fmu.with_name(fmu.name + ".sha256")
 

@@ -30,6 +30,7 @@ from typing import Any, ClassVar
 
 from twin import config as configuration
 from twin.errors import TwinError
+from twin.fmu.build import fmu_sha256
 from twin.master import Connection, Observer
 from twin.participant import ParticipantSpec, Values
 
@@ -121,7 +122,8 @@ class Scenario(ABC):
         policy_options: the run's settings for the policy's factory (twin.policy.core.PolicyRequest)."""
         config = asdict(self.config)
         return [
-            ParticipantSpec("fmu", "user", {"path": str(self.fmu), "start": self.config.fmu_start_values()}),
+            ParticipantSpec("fmu", "user", {"path": str(self.fmu), "sha256": fmu_sha256(self.fmu),
+                                            "start": self.config.fmu_start_values()}),
             ParticipantSpec("policy", "policy", {
                 "scenario": self.name, "policy": self.policy, "seed": self.config.seed, "can": can,
                 "can_timeout": self.config.can_timeout_s, "scenario_config": config,

@@ -39,6 +39,7 @@ class RunOptions:
     policy: str = "scripted"
     fmu_process: bool = False
     policy_process: bool = False
+    hosted: list[str] | None = None  # participants served by hosts started elsewhere (twin host)
     fmu: str | None = None
     realtime: bool = False
     speed: float = 1.0
@@ -113,8 +114,8 @@ def run_scenario(args: RunOptions, quiet: bool = False, observers: Sequence[Obse
     error, on SIGINT or SIGTERM) its summary so far is written to args.summary_json with its "status", and
     the HTML replay up to that point; the error or the interruption then goes on up.
     """
-    if args.policy == "external" and args.policy_process:
-        raise TwinError("--policy external already runs outside twin; drop --policy-process")
+    if args.policy == "external" and (args.policy_process or "policy" in (args.hosted or ())):
+        raise TwinError("--policy external already runs outside twin; drop --policy-process and --hosted policy")
     check_output(args.summary_json, "--summary-json")
     check_output(args.record, "--record")
     check_output(args.html, "--html")
@@ -152,7 +153,8 @@ def _run(args: RunOptions, quiet: bool, observers: Sequence[Observer], written: 
     with Deployment(args.twin_id, port, remote, zenoh=external, step_timeout=args.step_timeout,
                     connect_timeout=args.connect_timeout, config_file=args.zenoh_config,
                     client_config=(args.client_config or client_config(args.twin_id)) if external else None,
-                    grace=args.participant_grace, on_loss=args.on_participant_loss) as deployment:
+                    grace=args.participant_grace, on_loss=args.on_participant_loss,
+                    hosted=args.hosted or ()) as deployment:
         can = bus_spec(args.twin_id, scenario.name, user_config=args.can_user_config)
         options = {"twin_id": args.twin_id, "step_timeout": args.step_timeout, "connect_timeout": args.connect_timeout,
                    "participant_grace": args.participant_grace, "on_participant_loss": args.on_participant_loss,

@@ -17,6 +17,14 @@ It makes, in DIR (every secret file mode 0600):
 and the deployment runs as `twin run ... --zenoh-config DIR/twin.json5` (its host processes get the same
 file; the master listens on the endpoint given here), and a client opens its session with
 DIR/client.json5. Zenoh documents every field (its TLS, user-password and access-control pages).
+
+With router=True (`twin keys DIR --router`) the endpoint is a Zenoh router's (`twin router --zenoh-config
+DIR/router.json5`), and it also writes
+
+    router.json5                the router's configuration: it alone listens, with the twin's certificate
+
+while twin.json5 and client.json5 are in mode "client" and only connect to it: the master, hosts started
+with `twin host`, the policy service and external clients may then sit on different machines.
 """
 
 from __future__ import annotations
@@ -82,7 +90,7 @@ def _key_pem(key) -> str:
 
 
 def zenoh_config(folder: Path, certificate: str, user: Credentials, listen: list[str], connect: list[str],
-                 allowed: list[str]) -> dict:
+                 allowed: list[str], mode: str = "peer") -> dict:
     """A Zenoh configuration: TLS with mutual authentication, user and password, and access control that
     lets only the peers whose certificates have the common names `allowed` use twin/** keys."""
     tls = {"root_ca_certificate": str(folder / "ca.pem"), "enable_mtls": True, "verify_name_on_connect": True,
@@ -91,7 +99,7 @@ def zenoh_config(folder: Path, certificate: str, user: Credentials, listen: list
            "connect_certificate": str(folder / f"{certificate}.pem"),
            "connect_private_key": str(folder / f"{certificate}-key.pem")}
     return {
-        "mode": "peer",
+        "mode": mode,
         "listen": {"endpoints": listen},
         "connect": {"endpoints": connect},
         "scouting": {"multicast": {"enabled": False}, "gossip": {"enabled": False}},
@@ -107,9 +115,10 @@ def zenoh_config(folder: Path, certificate: str, user: Credentials, listen: list
     }
 
 
-def make_keys(folder: Path, hosts: list[str], endpoint: str, days: int = 365) -> dict[str, Path]:
+def make_keys(folder: Path, hosts: list[str], endpoint: str, days: int = 365, router: bool = False) -> dict[str, Path]:
     """Writes the CA, certificates, credentials and Zenoh configurations (see the module docstring) to
-    `folder`; endpoint: where the twin's master listens (a tls/ endpoint). Returns the files by name."""
+    `folder`; endpoint: where the twin's master listens (a tls/ endpoint), or with router=True, the router.
+    Returns the files by name."""
     from cryptography.hazmat.primitives.asymmetric import ec
 
     folder = Path(folder)
@@ -135,9 +144,13 @@ def make_keys(folder: Path, hosts: list[str], endpoint: str, days: int = 365) ->
     twin, client = (Credentials(user, Credentials.new().password) for user in (TWIN_USER, CLIENT_USER))
     write_private(folder / "credentials.txt", f"{twin.user}:{twin.password}\n{client.user}:{client.password}\n")
     allowed = [TWIN_NAME, CLIENT_NAME]
-    for name, user, listen, connect in (("twin", twin, [endpoint], []), ("client", client, [], [endpoint])):
-        write_private(folder / f"{name}.json5",
-                      json.dumps(zenoh_config(folder, name, user, listen, connect, allowed), indent=2) + "\n")
+    configs = [("twin", "twin", twin, [endpoint], [], "peer"), ("client", "client", client, [], [endpoint], "peer")]
+    if router:  # the router listens with the twin's certificate; everyone else connects to it
+        configs = [("router", "twin", twin, [endpoint], [], "router"), ("twin", "twin", twin, [], [endpoint], "client"),
+                   ("client", "client", client, [], [endpoint], "client")]
+    for name, certificate, user, listen, connect, mode in configs:
+        write_private(folder / f"{name}.json5", json.dumps(
+            zenoh_config(folder, certificate, user, listen, connect, allowed, mode), indent=2) + "\n")
     return {path.name: path for path in sorted(folder.iterdir())}
 
 

@@ -107,19 +107,43 @@ def read_client_config(path: str | Path) -> tuple[list[str], Credentials]:
         raise TwinError(f"{path} is not a Zenoh client configuration written by twin ({error})") from None
 
 
-def configured_endpoints(config_file: str | Path) -> list[str]:
-    """The endpoints a Zenoh configuration file says to listen on; [] where it leaves Zenoh's default (which
-    would listen on every address: twin then listens on loopback)."""
+def read_config(config_file: str | Path) -> zenoh.Config:
     try:
-        configured = zenoh.Config.from_file(str(config_file)).get_json("listen/endpoints")
+        return zenoh.Config.from_file(str(config_file))
     except (zenoh.ZError, OSError, ValueError) as error:
         raise TwinError(f"cannot read the Zenoh configuration {config_file}: {error}") from None
-    if configured == zenoh.Config().get_json("listen/endpoints"):
+
+
+def configured_mode(config_file: str | Path) -> str:
+    """The Zenoh mode a configuration file sets: "peer" (also Zenoh's default), "client" (through a router) or
+    "router"."""
+    return json.loads(read_config(config_file).get_json("mode")) or "peer"
+
+
+def configured_endpoints(config_file: str | Path, which: str = "listen") -> list[str]:
+    """The endpoints a Zenoh configuration file says to listen on (which="listen") or to connect to
+    ("connect"); [] where it leaves Zenoh's default (for listening that would be every address: twin then
+    listens on loopback, unless the file connects somewhere)."""
+    configured = read_config(config_file).get_json(f"{which}/endpoints")
+    if configured == zenoh.Config().get_json(f"{which}/endpoints"):
         return []
     endpoints = json.loads(configured)
-    if isinstance(endpoints, dict):  # per mode: twin's sessions are peers
-        endpoints = endpoints.get("peer", [])
+    if isinstance(endpoints, dict):  # per mode
+        endpoints = endpoints.get(configured_mode(config_file), [])
     return [str(e) for e in endpoints]
+
+
+def placement(config_file: str | Path | None, default: str) -> tuple[list[str], list[str]]:
+    """(listen, connect) of a twin process that listens on `default` unless the user's Zenoh configuration
+    says otherwise: where the file says to listen; nowhere if it only connects (to a router: everything then
+    reaches the process through the router); else on `default`."""
+    if config_file is None:
+        return [default], []
+    listen = configured_endpoints(config_file)
+    if listen:
+        return listen, []
+    connect = configured_endpoints(config_file, "connect")
+    return ([], connect) if connect else ([default], [])
 
 
 def open_session(listen: list[str] = (), connect: list[str] = (), credentials: Credentials | None = None,
@@ -132,10 +156,7 @@ def open_session(listen: list[str] = (), connect: list[str] = (), credentials: C
     the explicit endpoints, so nothing leaves loopback unless an endpoint says so.
     """
     if config_file is not None:
-        try:
-            config = zenoh.Config.from_file(str(config_file))
-        except (zenoh.ZError, OSError) as error:
-            raise TwinError(f"cannot read the Zenoh configuration {config_file}: {error}") from None
+        config = read_config(config_file)
     else:
         config = zenoh.Config()
         config.insert_json5("mode", '"peer"')
