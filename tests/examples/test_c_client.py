@@ -5,9 +5,7 @@ timeout, the reaching one bit for bit as the Python reference does, and bad inpu
 from __future__ import annotations
 
 import json
-import os
 import re
-import shutil
 import subprocess
 import sys
 import time
@@ -17,6 +15,7 @@ import pytest
 
 from tests.helpers import REPO, run_twin
 from tests.transport.test_external_client import hallway_went_well, home_went_well, reaching_went_well
+from twin.fmu.build import cmake
 
 SOURCES = REPO / "examples" / "c_client"
 RULES = ["joins", "init", "steps", "gap", "newest", "foreign", "malformed", "terminate", "exits"]
@@ -28,12 +27,8 @@ LIBC = {"errno.h", "fcntl.h", "math.h", "netdb.h", "netinet/in.h", "netinet/tcp.
 @pytest.fixture(scope="module")
 def clients(tmp_path_factory) -> Path:
     """The three clients, built once for this module (about 4 s on this machine)."""
-    if shutil.which("cmake") is None or shutil.which("cc") is None:
-        if os.environ.get("CI"):
-            pytest.fail("cmake and a C compiler are needed (README: system packages)")
-        pytest.skip("cmake or a C compiler is missing")
     build = tmp_path_factory.mktemp("c-client")
-    for step in (["cmake", "-S", str(SOURCES), "-B", str(build)], ["cmake", "--build", str(build)]):
+    for step in ([cmake(), "-S", str(SOURCES), "-B", str(build)], [cmake(), "--build", str(build)]):
         result = subprocess.run(step, capture_output=True, text=True, timeout=300)
         assert result.returncode == 0, result.stdout + result.stderr
     return build

@@ -1,7 +1,7 @@
-"""Across machines: where each process listens and connects, hosts started elsewhere, and the master, the FMU host, the policy service and an external client each in a network
-namespace of its own, joined through a Zenoh router in a fifth over veth pairs (TLS, user/password and
-access control from `twin keys --router`), play a reaching and a home episode to the same trajectory as
-in one process."""
+"""Across machines: where each process listens and connects, hosts started elsewhere, and the master, the
+FMU host, the policy service and an external client each in a network namespace of its own, joined through
+a Zenoh router in a fifth over veth pairs (TLS, user/password and access control from `twin keys --router`),
+playing a reaching and a home episode to the same trajectory as in one process."""
 
 from __future__ import annotations
 

@@ -75,7 +75,8 @@ def source_hash(model: str = DEFAULT_MODEL) -> str:
     return digest.hexdigest()
 
 
-def _cmake() -> str:
+def cmake() -> str:
+    """The cmake command: the wheel's (a dependency), else the machine's."""
     # The cmake wheel installs next to this interpreter, which need not be on PATH.
     search = os.pathsep.join([sysconfig.get_path("scripts"), os.path.dirname(sys.executable),
                               os.environ.get("PATH", "")])
@@ -106,10 +107,10 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: Path | None = None) -> Path:
         for path in _sources(model):
             shutil.copy(path, unzipped / "sources" / path.name)
         create_cmake_settings(unzipped, build, all_warnings=True, cmake_options=dict(_CMAKE_OPTIONS))
-        cmake = _cmake()
+        command = cmake()
         cmake_project = Path(fmpy.__file__).parent / "c-code"
-        _run([cmake, "-S", str(cmake_project), "-B", str(build)], f"configuring {model}")
-        _run([cmake, "--build", str(build), "--target", "install", "--config", "Release"], f"compiling {model}")
+        _run([command, "-S", str(cmake_project), "-B", str(build)], f"configuring {model}")
+        _run([command, "--build", str(build), "--target", "install", "--config", "Release"], f"compiling {model}")
         partial = _partial(target)
         with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as archive:
             for path in sorted(unzipped.rglob("*")):
