@@ -341,6 +341,78 @@ def _cmd_protocol_model(args) -> int:
     return 0
 
 
+def _domain(text: str) -> int:
+    value = _whole(text, 0)
+    if value > 232:
+        raise argparse.ArgumentTypeError(f"a ROS domain id is 0-232, got {value}")
+    return value
+
+
+def _ros_name(text: str) -> str:
+    """A ROS node name: letters, digits and _, not starting with a digit."""
+    if not text or not text.replace("_", "").isalnum() or not text.isascii() or text[0].isdigit():
+        raise argparse.ArgumentTypeError(f"a ROS node name is letters, digits and _ (not first), got '{text}'")
+    return text
+
+
+def _ros_namespace(text: str) -> str:
+    """An absolute ROS namespace: / or /a/b, each part a ROS name."""
+    parts = text.split("/")
+    if text != "/" and (not text.startswith("/") or any(not p or not p.replace("_", "").isalnum() or
+                                                         not p.isascii() or p[0].isdigit() for p in parts[1:])):
+        raise argparse.ArgumentTypeError(f"a ROS namespace is / or /name[/name...], got '{text}'")
+    return text
+
+
+def _cmd_ros2_bridge(args) -> int:
+    from twin.ros2.bridge import RosSide, run_bridge
+    from twin.ros2.rmw_zenoh import ROUTER_ENDPOINT, fully_qualified
+    from twin.scenarios.run import write_summary
+
+    domain = args.domain
+    if domain is None:
+        try:  # as every ROS 2 node takes it
+            domain = _domain(os.environ.get("ROS_DOMAIN_ID", "").strip() or "0")
+        except argparse.ArgumentTypeError as error:
+            raise TwinError(f"ROS_DOMAIN_ID: {error}") from None
+
+    cls = scenarios.get(args.scenario)
+    mapping = cls.ros2_mapping()
+    if mapping is None:
+        bridged = [n for n in scenarios.names() if scenarios.get(n).ros2_mapping() is not None]
+        raise TwinError(f"the ROS 2 bridge has no mapping for the {args.scenario} scenario; it bridges "
+                        f"{', '.join(bridged)}")
+    if args.ros_config and (args.ros_listen or args.ros_connect):
+        raise TwinError("--ros-config is the ROS side's whole Zenoh configuration: give it without --ros-listen "
+                        "and --ros-connect")
+    # As an rmw_zenoh node: connect to the router, listen on loopback for peers. Listening alone: the ROS nodes
+    # connect straight to the bridge, no router.
+    connect = args.ros_connect or ([] if args.ros_listen else [ROUTER_ENDPOINT])
+    ros = RosSide(args.ros_listen or ["tcp/127.0.0.1:0"], connect, args.ros_config)
+
+    def ready(node) -> None:
+        out = ", ".join(p.topic for p in node.publishers.values())
+        taken = ", ".join(s.topic for s in node.subscriptions.values())
+        print(f"ROS 2 node {fully_qualified(node.namespace, node.name)} on domain {node.domain} (the ROS side "
+              f"{ros.describe()}): publishes {out}; takes {taken}", flush=True)
+        print(f"joining the twin as its external policy with {args.client_config}", flush=True)
+
+    result = run_bridge(mapping, args.client_config, ros, domain=domain, node_name=args.node_name,
+                        namespace=args.namespace, twin_id=args.twin_id, wait=args.connect_timeout, ready=ready)
+    report = result.report
+    if args.summary_json:
+        write_summary(args.summary_json, report)
+    received = ", ".join(f"{t} {n}" for t, n in report["received"].items())
+    print(f"bridged {result.steps} steps; took {received}", flush=True)
+    for topic, reasons in report["rejected"].items():
+        print(f"  refused on {topic}: " + "; ".join(f"{n} x {reason}" for reason, n in reasons.items()))
+    for topic, types in report["other_types"].items():
+        print(f"  ignored on {topic} (another type): " + "; ".join(f"{n} x {t}" for t, n in types.items()))
+    nodes = ", ".join(report["ros_nodes"]) or "none"
+    print(f"  ROS nodes seen: {nodes}", flush=True)
+    return 0
+
+
 def _cmd_report(args) -> int:
     from policies.experiments.report import render, report
 
@@ -675,6 +747,33 @@ def build_parser() -> argparse.ArgumentParser:
                                                        "limits) as Markdown, from their URDFs")
     model.add_argument("--out", default=None, help="write it to this file (docs/robots.md) instead of printing it")
     model.set_defaults(func=_cmd_protocol_model)
+
+    ros2 = commands.add_parser("ros2", help="ROS 2 interop over rmw_zenoh (docs/ros2.md)")
+    ros2_commands = ros2.add_subparsers(dest="ros2_command", required=True, parser_class=_Parser)
+    bridge = ros2_commands.add_parser(
+        "bridge", help="join a `twin run SCENARIO --policy external` as its policy and give it a ROS 2 node on "
+                       "rmw_zenoh: state on ROS topics every step, commands from /cmd_vel and others")
+    bridge.add_argument("scenario", choices=names)
+    bridge.add_argument("--client-config", required=True,
+                        help="the Zenoh client configuration the twin writes (twin run ... --client-config FILE)")
+    bridge.add_argument("--domain", type=_domain, default=None,
+                        help="ROS domain id (default: ROS_DOMAIN_ID, else 0)")
+    bridge.add_argument("--namespace", type=_ros_namespace, default="/",
+                        help="the node's namespace; its topics go under it, /clock excepted (default /)")
+    bridge.add_argument("--node-name", type=_ros_name, default="twin_bridge", help="default twin_bridge")
+    bridge.add_argument("--ros-listen", action="append", default=[], metavar="ENDPOINT",
+                        help="where the ROS side listens (repeatable; default tcp/127.0.0.1:0, for the router's "
+                             "peers). Alone, without --ros-connect: ROS nodes connect here, no router")
+    bridge.add_argument("--ros-connect", action="append", default=[], metavar="ENDPOINT",
+                        help="where the ROS side connects (repeatable; default rmw_zenohd's tcp/127.0.0.1:7447)")
+    bridge.add_argument("--ros-config", type=_readable_file, default=None,
+                        help="the ROS side's own Zenoh configuration (e.g. rmw_zenoh's session configuration), "
+                             "instead of --ros-listen and --ros-connect")
+    bridge.add_argument("--twin-id", type=_key_chunk, default="0", help="the twin's id (default 0)")
+    bridge.add_argument("--connect-timeout", type=_positive_float, default=60.0,
+                        help="s to wait for the client configuration and then for the twin's init (default 60)")
+    bridge.add_argument("--summary-json", default=None, help="write what the bridge did as JSON to FILE")
+    bridge.set_defaults(func=_cmd_ros2_bridge)
 
     bench = commands.add_parser("bench", help="measure control steps per second")
     bench.add_argument("scenario", choices=names)

@@ -146,3 +146,9 @@ class Scenario(ABC):
     def summary_lines(self, summary: dict[str, Any]) -> list[str]:
         """The scenario's own lines of the printed summary."""
         return []
+
+    @classmethod
+    def ros2_mapping(cls):
+        """What `twin ros2 bridge` publishes and takes for this scenario (a twin.ros2.bridge.Mapping), or None:
+        the scenario has no ROS 2 face."""
+        return None

@@ -247,7 +247,8 @@ MASTER_GRACE = 15.0  # s the master's token may stay away before its participant
 
 
 def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[ParticipantSpec], Participant],
-          run: str | None = None) -> None:
+          run: str | None = None, wait_for_init: float | None = None, stop: Callable[[], bool] = lambda: False
+          ) -> None:
     """Answers the master's queries for participant `name` until it terminates or the master leaves (its
     liveliness token stays away MASTER_GRACE s).
 
@@ -256,6 +257,9 @@ def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[Part
     step) only the newest of the step queries waiting is answered: the master has given up on the others.
     run: the only run whose queries it takes (its host process is told on standard input); None: the run of
     the first init. Queries of any other run are dropped unanswered and counted, never acted on.
+    wait_for_init: seconds to wait for the first init before giving up with TwinError (None: for ever, as a host
+    process does, whose master started it). stop: checked after every query and every 0.2 s idle; True ends
+    serving (a participant whose init failed and was answered with an error, say).
     """
     requests: queue.SimpleQueue[zenoh.Query] = queue.SimpleQueue()
     master_away_since: list[float] = []  # when the master's token went, while it is away
@@ -273,14 +277,19 @@ def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[Part
     token = session.liveliness().declare_token(protocol.participant_key(twin_id, name, "alive"))
     participant: Participant | None = None
     stale = foreign = 0
+    started, initialized = time.monotonic(), False
     try:
-        while True:
+        while not stop():
             try:
                 query = requests.get(timeout=0.2)
             except queue.Empty:
                 if master_away_since and time.monotonic() - master_away_since[0] > MASTER_GRACE:
                     log.warning("the master left; %s stops", name)
                     return
+                if not initialized and wait_for_init is not None and time.monotonic() - started > wait_for_init:
+                    where = protocol.participant_key(twin_id, name, "*")
+                    raise TwinError(f"no twin asked for participant '{name}' on {where} within {wait_for_init:g} s"
+                                    ) from None
                 continue
             if str(query.key_expr).endswith("/step") and getattr(participant, "skips_stale_steps", False):
                 query, dropped = _newest(requests, query)
@@ -298,7 +307,7 @@ def serve(session: zenoh.Session, twin_id: str, name: str, build: Callable[[Part
                     if operation == "init":
                         if participant is not None:
                             participant.terminate()
-                        run = claimed
+                        run, initialized = claimed, True
                         participant = build(ParticipantSpec.from_json(message["spec"]))
                         outputs = participant.initialize(Clock(int(message["step_ns"])))
                         reply = protocol.encode("outputs", run=run, tick=0, outputs=outputs)

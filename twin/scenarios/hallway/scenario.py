@@ -32,6 +32,12 @@ class HallwayScenario(Scenario):
     task = HallwayTask
     flags = {"steps": "steps", "seed": "seed", "pedestrians": "pedestrians"}
 
+    @classmethod
+    def ros2_mapping(cls):
+        from twin.scenarios.hallway.ros2 import HallwayRos2  # the bridge's Zenoh only when a bridge runs
+
+        return HallwayRos2()
+
     def connections(self) -> list[Connection]:
         pairs = [
             ("world.pose_x", "user.hallway.robot_x"),
