@@ -8,7 +8,7 @@ import pytest
 
 from tests.helpers import REPO
 
-DOCS = ["README.md", "docs/protocol.md", "docs/can.md", "docs/scenarios.md"]
+DOCS = ["README.md", "docs/protocol.md", "docs/can.md", "docs/scenarios.md", "docs/ros2.md"]
 
 
 @pytest.mark.parametrize("doc", DOCS)

@@ -395,7 +395,8 @@ def _cmd_ros2_bridge(args) -> int:
         taken = ", ".join(s.topic for s in node.subscriptions.values())
         print(f"ROS 2 node {fully_qualified(node.namespace, node.name)} on domain {node.domain} (the ROS side "
               f"{ros.describe()}): publishes {out}; takes {taken}", flush=True)
-        print(f"joining the twin as its external policy with {args.client_config}", flush=True)
+        waiting = "" if Path(args.client_config).expanduser().exists() else " (once the twin has written it)"
+        print(f"joining the twin as its external policy with {args.client_config}{waiting}", flush=True)
 
     result = run_bridge(mapping, args.client_config, ros, domain=domain, node_name=args.node_name,
                         namespace=args.namespace, twin_id=args.twin_id, wait=args.connect_timeout, ready=ready)

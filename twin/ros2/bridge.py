@@ -31,7 +31,7 @@ from twin.clock import Clock
 from twin.errors import TwinError
 from twin.participant import Participant, ParticipantSpec, Values
 from twin.ros2.messages import Message, MessageType
-from twin.ros2.rmw_zenoh import Node, Publisher, open_ros_session
+from twin.ros2.rmw_zenoh import Node, Publisher, open_ros_session, zenoh_message
 from twin.transport.remote import serve
 
 log = logging.getLogger(__name__)
@@ -130,14 +130,10 @@ class RosSide:
 def _wait_for(path: Path, timeout: float) -> None:
     """The twin writes its client configuration once it listens: a bridge started with it waits (bounded)."""
     deadline = time.monotonic() + timeout
-    told = False
     while not path.exists():
         if time.monotonic() >= deadline:
             raise TwinError(f"no Zenoh client configuration at {path} after {timeout:g} s (is `twin run SCENARIO "
                             f"--policy external --client-config {path}` running?)")
-        if not told:
-            log.warning("waiting for %s (the twin writes it once it listens)", path)
-            told = True
         time.sleep(0.1)
 
 
@@ -150,8 +146,7 @@ def open_twin_session(client_config: Path) -> tuple[zenoh.Session, list[str]]:
         config.insert_json5("listen/endpoints", "[]")
         return zenoh.open(config), [str(e) for e in endpoints] if isinstance(endpoints, list) else []
     except (zenoh.ZError, OSError, ValueError) as error:
-        raise TwinError(f"{client_config} is not a Zenoh client configuration: {str(error).split(' at ')[0]}"
-                        ) from None
+        raise TwinError(f"{client_config} is not a Zenoh client configuration: {zenoh_message(error)}") from None
 
 
 @dataclass

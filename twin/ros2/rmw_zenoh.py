@@ -187,24 +187,33 @@ def open_ros_session(listen: list[str] = (), connect: list[str] = (), config_fil
     router on loopback, listens on loopback for its peers, gossip scouting on so that the router tells rmw_zenoh
     peers where to reach it) but with multicast scouting off, and listening and connecting only where told.
     config_file: a Zenoh configuration of the user's (rmw_zenoh's session configuration will do), taken as is."""
-    if config_file is not None:
-        try:
-            return zenoh.open(zenoh.Config.from_file(str(config_file)))
-        except (zenoh.ZError, OSError) as error:
-            raise TwinError(f"cannot open the ROS side's Zenoh session from {config_file}: {error}") from None
-    config = zenoh.Config()
-    config.insert_json5("mode", '"peer"')
-    config.insert_json5("scouting/multicast/enabled", "false")
-    config.insert_json5("scouting/gossip/enabled", "true")
-    config.insert_json5("listen/endpoints", json.dumps(list(listen)))
-    config.insert_json5("connect/endpoints", json.dumps(list(connect)))
     try:
+        if config_file is not None:
+            return zenoh.open(zenoh.Config.from_file(str(config_file)))
+        config = zenoh.Config()
+        config.insert_json5("mode", '"peer"')
+        config.insert_json5("scouting/multicast/enabled", "false")
+        config.insert_json5("scouting/gossip/enabled", "true")
+        config.insert_json5("listen/endpoints", json.dumps(list(listen)))
+        config.insert_json5("connect/endpoints", json.dumps(list(connect)))
         return zenoh.open(config)
-    except zenoh.ZError as error:
-        text = str(error).split(" at ")[0]
+    except (zenoh.ZError, OSError) as error:
+        text = zenoh_message(error)
         if "Address already in use" in text:
             raise TwinError(f"the ROS side cannot listen on {', '.join(listen)}: already in use") from None
-        raise TwinError(f"cannot open the ROS side's Zenoh session: {text}") from None
+        source = f" from {config_file}" if config_file is not None else ""
+        raise TwinError(f"cannot open the ROS side's Zenoh session{source}: {text}") from None
+
+
+def zenoh_message(error: Exception) -> str:
+    """What a Zenoh error says, without the Rust source locations and wrappers around it."""
+    text = str(error)
+    if 'msg: "' in text:
+        text = text.split('msg: "', 1)[1]
+    text = text.split(" at /")[0].split(" at ")[0].rstrip('".')
+    lines = [line.strip(" =|") for line in text.splitlines() if line.strip(" =|")]
+    # A parser's error spans lines (where, the line, a caret, what it expected): where and what suffice.
+    return f"{lines[0]}: {lines[-1]}" if len(lines) > 1 else text
 
 
 @dataclass

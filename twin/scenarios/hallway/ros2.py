@@ -40,6 +40,7 @@ from twin.ros2.bridge import Mapping
 from twin.ros2.messages import Message, stamp
 from twin.scenarios.hallway import observation
 from twin.scenarios.hallway.config import MOTIONS, HallwayConfig
+from twin.scenarios.user_behaviour import SOUNDS
 
 STOP_BELOW = 0.05  # m/s of linear.x: slower is stop (the hallway has no turning on the spot)
 RIGHT_BELOW = -0.05  # m/s of linear.y (REP 103: y is left), or
@@ -77,8 +78,8 @@ class HallwayRos2(Mapping):
     subscriptions = {"cmd_vel": ros.TWIST, "twin/motion": ros.STRING, "twin/sound": ros.STRING}
 
     def __init__(self) -> None:
-        self.sounds: list[str] = []
-        self.motions: list[str] = list(MOTIONS)
+        # The twin's names, until its init says them (commands may come before the episode starts).
+        self.sounds, self.motions = list(SOUNDS), list(MOTIONS)
         self.motion = "stop"
         self.pending_sound: str | None = None
         self.motions_received: dict[str, int] = {}
