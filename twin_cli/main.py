@@ -405,6 +405,8 @@ def _cmd_ros2_bridge(args) -> int:
         write_summary(args.summary_json, report)
     received = ", ".join(f"{t} {n}" for t, n in report["received"].items())
     print(f"bridged {result.steps} steps; took {received}", flush=True)
+    for line in result.lines:
+        print(f"  {line}")
     for topic, reasons in report["rejected"].items():
         print(f"  refused on {topic}: " + "; ".join(f"{n} x {reason}" for reason, n in reasons.items()))
     for topic, types in report["other_types"].items():

@@ -48,6 +48,8 @@ def test_a_motion_holds_and_a_sound_plays_once():
     assert mapping.decision() == {"sound": SOUNDS.index("happy"), "motion": 4}
     assert mapping.report() == {"motions_received": {"go": 1, "follow": 1}, "sounds_sent": {"hello": 1, "happy": 1},
                                 "sounds_superseded": 1, "last_motion": "follow"}
+    assert mapping.summary_lines() == ["motions taken: go 1, follow 1 (the last: follow); sounds sent: hello 1, "
+                                       "happy 1, 1 superseded by a later one"]
 
 
 @pytest.mark.parametrize("topic, message, said", [

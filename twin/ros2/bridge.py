@@ -17,7 +17,7 @@ is its Mapping (the hallway's: twin.scenarios.hallway.ros2).
 from __future__ import annotations
 
 import json
-import logging
+import struct
 import threading
 import time
 from abc import ABC, abstractmethod
@@ -33,8 +33,6 @@ from twin.participant import Participant, ParticipantSpec, Values
 from twin.ros2.messages import Message, MessageType
 from twin.ros2.rmw_zenoh import Node, Publisher, open_ros_session, zenoh_message
 from twin.transport.remote import serve
-
-log = logging.getLogger(__name__)
 
 PARTICIPANT = "policy"  # the name `twin run --policy external` waits for
 
@@ -71,6 +69,10 @@ class Mapping(ABC):
     def report(self) -> dict[str, Any]:
         return {}
 
+    def summary_lines(self) -> list[str]:
+        """What the bridge prints about the commands, when the episode is over."""
+        return []
+
 
 class BridgeParticipant(Participant):
     """The bridge as the twin's policy participant: each step publishes the state and answers with a decision."""
@@ -96,12 +98,13 @@ class BridgeParticipant(Participant):
     def step(self, tick: int, inputs: Values) -> Values:
         try:
             messages = self.mapping.state(tick, tick * self._clock.step_ns, inputs)
-        except (KeyError, TypeError, ValueError, IndexError) as error:
-            self.failure = f"step {tick}: inputs the {self.mapping.scenario} bridge cannot read ({error!r})"
+            now = time.time_ns()  # rmw_zenoh's source timestamp: the sender's system time
+            for topic, message in messages.items():
+                self.publishers[topic].publish(message, now)
+        except (KeyError, TypeError, ValueError, IndexError, OverflowError, struct.error) as error:
+            # Inputs of another shape than the scenario's (a twin of another version): say so and stop.
+            self.failure = f"step {tick}: inputs the {self.mapping.scenario} bridge cannot translate ({error!r})"
             raise TwinError(self.failure) from None
-        now = time.time_ns()  # rmw_zenoh's source timestamp: the sender's system time
-        for topic, message in messages.items():
-            self.publishers[topic].publish(message, now)
         with self._lock:
             decision = self.mapping.decision()
         self.steps += 1
@@ -122,7 +125,7 @@ class RosSide:
 
     def describe(self) -> str:
         if self.config_file:
-            return f"the Zenoh configuration {self.config_file}"
+            return f"from the Zenoh configuration {self.config_file}"
         return (f"listens on {', '.join(self.listen) or 'nothing'}, "
                 f"connects to {', '.join(self.connect) or 'nothing'}")
 
@@ -153,6 +156,7 @@ def open_twin_session(client_config: Path) -> tuple[zenoh.Session, list[str]]:
 class BridgeResult:
     steps: int
     report: dict[str, Any]
+    lines: list[str] = field(default_factory=list)  # the mapping's summary lines
 
 
 def run_bridge(mapping: Mapping, client_config: str | Path, ros: RosSide, domain: int = 0,
@@ -188,7 +192,7 @@ def run_bridge(mapping: Mapping, client_config: str | Path, ros: RosSide, domain
                 twin.close()
             with lock:
                 report = {"steps": steps, **node.report(), **mapping.report()}
-            return BridgeResult(steps, report)
+                return BridgeResult(steps, report, mapping.summary_lines())
         finally:
             node.close()
     finally:

@@ -143,3 +143,8 @@ class HallwayRos2(Mapping):
     def report(self) -> dict[str, Any]:
         return {"motions_received": dict(self.motions_received), "sounds_sent": dict(self.sounds_sent),
                 "sounds_superseded": self.sounds_superseded, "last_motion": self.motion}
+
+    def summary_lines(self) -> list[str]:
+        counted = lambda counts: ", ".join(f"{n} {c}" for n, c in counts.items()) or "none"  # noqa: E731
+        return [f"motions taken: {counted(self.motions_received)} (the last: {self.motion}); sounds sent: "
+                f"{counted(self.sounds_sent)}, {self.sounds_superseded} superseded by a later one"]
