@@ -36,18 +36,21 @@ def key(topic: str, ros_type: str) -> str:
 
 
 class RosNode:
-    """name: the node's name. connect: the bridge's ROS-side endpoint (no router here)."""
+    """name: the node's name. connect: the router's endpoint, or the bridge's when there is no router."""
 
     SUBSCRIBED = {"/joint_states": "sensor_msgs/msg/JointState", "/odom": "nav_msgs/msg/Odometry",
                   "/clock": "rosgraph_msgs/msg/Clock", "/twin/blocked_path": "std_msgs/msg/Bool",
                   "/twin/keypoints": "std_msgs/msg/Float32MultiArray"}
     PUBLISHED = {"/cmd_vel": "geometry_msgs/msg/Twist", "/twin/sound": "std_msgs/msg/String"}
 
-    def __init__(self, name: str, connect: str) -> None:
+    def __init__(self, name: str, connect: str, listen: tuple[str, ...] = ()) -> None:
+        # rmw_zenoh's default session, on loopback: a peer that connects to its router (here, or to the bridge
+        # itself), listens for its peers and learns of them by the router's gossip; no multicast.
         config = zenoh.Config()
         config.insert_json5("mode", '"peer"')
         config.insert_json5("scouting/multicast/enabled", "false")
-        config.insert_json5("listen/endpoints", "[]")
+        config.insert_json5("scouting/gossip/enabled", "true")
+        config.insert_json5("listen/endpoints", json.dumps(list(listen)))
         config.insert_json5("connect/endpoints", json.dumps([connect]))
         self.session = zenoh.open(config)
         self.zid = str(self.session.info.zid())

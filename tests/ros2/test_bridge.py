@@ -12,6 +12,7 @@ import time
 
 import pytest
 import xxhash
+import zenoh
 
 from tests.helpers import REPO, run_twin
 from tests.ros2.ros_node import TYPES, RosNode, dds_name
@@ -163,3 +164,35 @@ def test_bad_input_is_one_line(tmp_path, args, code, said):
     assert result.returncode == code, result.stderr
     assert said in result.stderr and "Traceback" not in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1, result.stderr
+
+
+def test_through_a_router_as_rmw_zenoh_nodes_meet(tmp_path, port, user_fmu):
+    """The bridge's default ROS side: it connects to the router (a Zenoh router like rmw_zenohd, on loopback)
+    and listens for peers; a node that knows only the router finds it in the graph and gets its topics."""
+    router_port = free_port()
+    settings = zenoh.Config()
+    settings.insert_json5("mode", '"router"')
+    settings.insert_json5("listen/endpoints", json.dumps([f"tcp/127.0.0.1:{router_port}"]))
+    settings.insert_json5("scouting/multicast/enabled", "false")
+    config, bridged = tmp_path / "client.json5", tmp_path / "bridge.json"
+    with zenoh.open(settings):
+        bridge = _start("ros2", "bridge", "hallway", "--client-config", str(config), "--ros-connect",
+                        f"tcp/127.0.0.1:{router_port}", "--summary-json", str(bridged))
+        node = twin = None
+        try:
+            node = RosNode("driver", f"tcp/127.0.0.1:{router_port}", listen=("tcp/127.0.0.1:0",))
+            node.wait_for_bridge("twin_bridge")
+            twin = _start("run", "hallway", "--policy", "external", "--zenoh-port", str(port), "--client-config",
+                          str(config), "--steps", "60")
+            (_, twin_err), (_, bridge_err) = _finish(twin, bridge)
+        finally:
+            for process in (bridge, twin):
+                if process is not None:
+                    process.kill()
+            if node is not None:
+                node.close()
+    assert twin.returncode == 0, twin_err
+    assert bridge.returncode == 0, bridge_err
+    report = json.loads(bridged.read_text())
+    assert len(node.received["/joint_states"]) >= 50 and report["received"]["/cmd_vel"] >= 40
+    assert "/driver" in report["ros_nodes"]
