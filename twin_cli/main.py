@@ -757,25 +757,27 @@ def build_parser() -> argparse.ArgumentParser:
         "bridge", help="join a `twin run SCENARIO --policy external` as its policy and give it a ROS 2 node on "
                        "rmw_zenoh: state on ROS topics every step, commands from /cmd_vel and others")
     bridge.add_argument("scenario", choices=names)
-    bridge.add_argument("--client-config", required=True,
+    bridge.add_argument("--client-config", required=True, metavar="FILE",
                         help="the Zenoh client configuration the twin writes (twin run ... --client-config FILE)")
-    bridge.add_argument("--domain", type=_domain, default=None,
+    bridge.add_argument("--domain", type=_domain, default=None, metavar="N",
                         help="ROS domain id (default: ROS_DOMAIN_ID, else 0)")
-    bridge.add_argument("--namespace", type=_ros_namespace, default="/",
+    bridge.add_argument("--namespace", type=_ros_namespace, default="/", metavar="/NS",
                         help="the node's namespace; its topics go under it, /clock excepted (default /)")
-    bridge.add_argument("--node-name", type=_ros_name, default="twin_bridge", help="default twin_bridge")
+    bridge.add_argument("--node-name", type=_ros_name, default="twin_bridge", metavar="NAME",
+                        help="the ROS node's name (default twin_bridge)")
     bridge.add_argument("--ros-listen", action="append", default=[], metavar="ENDPOINT",
                         help="where the ROS side listens (repeatable; default tcp/127.0.0.1:0, for the router's "
                              "peers). Alone, without --ros-connect: ROS nodes connect here, no router")
     bridge.add_argument("--ros-connect", action="append", default=[], metavar="ENDPOINT",
                         help="where the ROS side connects (repeatable; default rmw_zenohd's tcp/127.0.0.1:7447)")
-    bridge.add_argument("--ros-config", type=_readable_file, default=None,
+    bridge.add_argument("--ros-config", type=_readable_file, default=None, metavar="FILE",
                         help="the ROS side's own Zenoh configuration (e.g. rmw_zenoh's session configuration), "
                              "instead of --ros-listen and --ros-connect")
-    bridge.add_argument("--twin-id", type=_key_chunk, default="0", help="the twin's id (default 0)")
-    bridge.add_argument("--connect-timeout", type=_positive_float, default=60.0,
+    bridge.add_argument("--twin-id", type=_key_chunk, default="0", metavar="ID", help="the twin's id (default 0)")
+    bridge.add_argument("--connect-timeout", type=_positive_float, default=60.0, metavar="S",
                         help="s to wait for the client configuration and then for the twin's init (default 60)")
-    bridge.add_argument("--summary-json", default=None, help="write what the bridge did as JSON to FILE")
+    bridge.add_argument("--summary-json", default=None, metavar="FILE",
+                        help="write what the bridge did as JSON to FILE")
     bridge.set_defaults(func=_cmd_ros2_bridge)
 
     bench = commands.add_parser("bench", help="measure control steps per second")
