@@ -153,6 +153,8 @@ LOOPBACK = ["--ros-listen", "tcp/127.0.0.1:0"]  # and connect nowhere: nothing h
      "cannot open the ROS side's Zenoh session from"),
     (["hallway", "--client-config", "{clash}", "--ros-connect", "tcp/127.0.0.1:9"], 1,
      "the ROS side connects to the twin's own endpoint tcp/127.0.0.1:9; give the twin another port"),
+    (["hallway", "--client-config", "{clash}", "--connect-timeout", "1", *LOOPBACK], 1,  # a twin long gone
+     "no twin asked for participant 'policy' on twin/0/participant/policy/* within 1 s"),
     (["hallway", "--client-config", "c.json5", "--domain", "300"], 2, "a ROS domain id is 0-232, got 300"),
     (["hallway", "--client-config", "c.json5", "--namespace", "robot"], 2, "a ROS namespace is / or /name"),
 ])
