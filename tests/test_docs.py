@@ -8,7 +8,8 @@ import pytest
 
 from tests.helpers import REPO
 
-DOCS = ["README.md", "docs/protocol.md", "docs/can.md", "docs/scenarios.md", "docs/deployment.md"]
+DOCS = ["README.md", "docs/protocol.md", "docs/can.md", "docs/scenarios.md", "docs/deployment.md",
+        "docs/ros2.md"]
 
 
 @pytest.mark.parametrize("doc", DOCS)
