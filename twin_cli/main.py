@@ -143,11 +143,15 @@ def _cmd_fmu_validate(args) -> int:
     from twin.fmu.validate import validate
 
     path = Path(args.file) if args.file else built_fmu()
-    problems = validate(path)
-    for problem in problems:
+    result = validate(path)
+    for problem in result.problems:
         print(problem)
-    print(f"{path}: {len(problems)} problem{'s' if len(problems) != 1 else ''}", file=sys.stderr)
-    return min(len(problems), 255)
+    for warning in result.warnings:
+        print(f"{'problem' if args.strict else 'warning'}: {warning}")
+    problems = result.count(args.strict)
+    warnings = "" if args.strict else f", {len(result.warnings)} warning{'s' if len(result.warnings) != 1 else ''}"
+    print(f"{path}: {problems} problem{'s' if problems != 1 else ''}{warnings}", file=sys.stderr)
+    return min(problems, 255)
 
 
 def _cmd_fmu_simulate(args) -> int:
@@ -587,8 +591,11 @@ def build_parser() -> argparse.ArgumentParser:
                        help="model folder in fmus/ (default UserBehaviour)")
     build.add_argument("--out", default=None, help="output folder (default: twin's cache)")
     build.set_defaults(func=_cmd_fmu_build)
-    validate = fmu_commands.add_parser("validate", help="validate an FMU; exits with the number of problems")
+    validate = fmu_commands.add_parser("validate", help="validate an FMU as FMPy does; exits with the problem count")
     validate.add_argument("file", nargs="?", default=None, help="FMU file (default: the built UserBehaviour.fmu)")
+    validate.add_argument("--strict", action="store_true",
+                          help="count twin's warnings (a variable without a description or a Real without a unit) "
+                               "as problems too")
     validate.set_defaults(func=_cmd_fmu_validate)
     simulate = fmu_commands.add_parser("simulate", help="co-simulate one FMU through the master, write CSV")
     simulate.add_argument("file", help="FMI 2.0 co-simulation FMU")

@@ -36,6 +36,8 @@
     <Unit name="Hz"><BaseUnit s="-1"/></Unit>
     <Unit name="1/s"><BaseUnit s="-1"/></Unit>
     <Unit name="dB"/>
+    <!-- Dimensionless: probabilities, weights, rewards, intensities, embeddings. -->
+    <Unit name="1"/>
     <!-- One study unit of the Reacher study is 0.04 m: the targets at 9 su stand 0.36 m off the shoulder. -->
     <Unit name="su"><BaseUnit m="1" factor="0.04"/></Unit>
   </UnitDefinitions>
@@ -142,7 +144,7 @@
     <!-- 6 --><ScalarVariable name="reaching.isi_steps" valueReference="5" causality="parameter" variability="fixed" description="Inter-stimulus interval between a target and the next, in steps">
       <Integer min="1" start="50"/></ScalarVariable>
     <!-- 7 --><ScalarVariable name="reaching.p_right" valueReference="6" causality="parameter" variability="fixed" description="Probability that a target appears at x = +offset from step skew_from_step on (the study's frequency condition)">
-      <Real min="0" max="1" start="0.5"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.5"/></ScalarVariable>
     <!-- 8 --><ScalarVariable name="reaching.skew_from_step" valueReference="7" causality="parameter" variability="fixed" description="Step of the episode from which x follows p_right; before it both axes are drawn 50-50 (-1: halfway, episode_steps / 2, the per-episode curriculum; 0: p_right throughout)">
       <Integer min="-1" start="-1"/></ScalarVariable>
     <!-- 9 --><ScalarVariable name="reaching.target_offset" valueReference="8" causality="parameter" variability="fixed" description="Distance of the targets from the shoulder along x and along z">
@@ -150,11 +152,11 @@
     <!-- 10 --><ScalarVariable name="reaching.target_height" valueReference="9" causality="parameter" variability="fixed" description="Height of the targets above the shoulder">
       <Real unit="su" start="9.0"/></ScalarVariable>
     <!-- 11 --><ScalarVariable name="reaching.touch_reward" valueReference="10" causality="parameter" variability="fixed" description="Reward for touching a target at its onset">
-      <Real start="1.0"/></ScalarVariable>
+      <Real unit="1" start="1.0"/></ScalarVariable>
     <!-- 12 --><ScalarVariable name="reaching.touch_decay" valueReference="11" causality="parameter" variability="fixed" description="Touch reward lost per step between onset and touch">
-      <Real start="0.001"/></ScalarVariable>
+      <Real unit="1" start="0.001"/></ScalarVariable>
     <!-- 13 --><ScalarVariable name="reaching.motion_penalty" valueReference="12" causality="parameter" variability="fixed" description="Penalty per study unit the hand moves in a step">
-      <Real start="0.0001"/></ScalarVariable>
+      <Real unit="1" start="0.0001"/></ScalarVariable>
     <!-- 14 --><ScalarVariable name="reaching.touch" valueReference="13" causality="input" variability="discrete" description="The robot's hand touches the current target">
       <Boolean start="false"/></ScalarVariable>
     <!-- 15 --><ScalarVariable name="reaching.hand_x" valueReference="14" causality="input" variability="continuous" description="Hand position relative to the shoulder, x (right)">
@@ -178,11 +180,11 @@
     <!-- 24 --><ScalarVariable name="reaching.isi_end" valueReference="23" causality="output" variability="discrete" description="Last step of the inter-stimulus interval, one step before the next target appears">
       <Boolean/></ScalarVariable>
     <!-- 25 --><ScalarVariable name="reaching.reward_touch" valueReference="24" causality="output" variability="discrete" description="Touch reward of this step: touch_reward - touch_decay * steps since onset on a touch, else 0">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 26 --><ScalarVariable name="reaching.penalty_motion" valueReference="25" causality="output" variability="discrete" description="Motion penalty of this step: motion_penalty * hand displacement in su">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 27 --><ScalarVariable name="reaching.reward" valueReference="26" causality="output" variability="discrete" description="Reward of this step: reward_touch - penalty_motion">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 28 --><ScalarVariable name="reaching.targets_presented" valueReference="27" causality="output" variability="discrete" description="Targets shown so far">
       <Integer/></ScalarVariable>
     <!-- 29 --><ScalarVariable name="reaching.targets_touched" valueReference="28" causality="output" variability="discrete" description="Targets touched so far">
@@ -198,15 +200,15 @@
     <!-- 34 --><ScalarVariable name="hallway.pedestrians" valueReference="33" causality="parameter" variability="fixed" description="People in the corridor, the event actor included; 0 draws the count from count_weight_1..5">
       <Integer min="0" max="5" start="0"/></ScalarVariable>
     <!-- 35 --><ScalarVariable name="hallway.count_weight_1" valueReference="34" causality="parameter" variability="fixed" description="Relative frequency of 1 people (the hallway study's Table 3)">
-      <Real min="0" start="0.860504"/></ScalarVariable>
+      <Real unit="1" min="0" start="0.860504"/></ScalarVariable>
     <!-- 36 --><ScalarVariable name="hallway.count_weight_2" valueReference="35" causality="parameter" variability="fixed" description="Relative frequency of 2 people (the hallway study's Table 3)">
-      <Real min="0" start="0.080376"/></ScalarVariable>
+      <Real unit="1" min="0" start="0.080376"/></ScalarVariable>
     <!-- 37 --><ScalarVariable name="hallway.count_weight_3" valueReference="36" causality="parameter" variability="fixed" description="Relative frequency of 3 people (the hallway study's Table 3)">
-      <Real min="0" start="0.044385"/></ScalarVariable>
+      <Real unit="1" min="0" start="0.044385"/></ScalarVariable>
     <!-- 38 --><ScalarVariable name="hallway.count_weight_4" valueReference="37" causality="parameter" variability="fixed" description="Relative frequency of 4 people (the hallway study's Table 3)">
-      <Real min="0" start="0.013739"/></ScalarVariable>
+      <Real unit="1" min="0" start="0.013739"/></ScalarVariable>
     <!-- 39 --><ScalarVariable name="hallway.count_weight_5" valueReference="38" causality="parameter" variability="fixed" description="Relative frequency of 5 people (the hallway study's Table 3)">
-      <Real min="0" start="0.000996"/></ScalarVariable>
+      <Real unit="1" min="0" start="0.000996"/></ScalarVariable>
     <!-- 40 --><ScalarVariable name="hallway.speed_mean" valueReference="39" causality="parameter" variability="fixed" description="Mean preferred walking speed (Weidmann)">
       <Real unit="m/s" min="0" start="1.34"/></ScalarVariable>
     <!-- 41 --><ScalarVariable name="hallway.speed_sd" valueReference="40" causality="parameter" variability="fixed" description="Standard deviation of the preferred walking speed">
@@ -224,7 +226,7 @@
     <!-- 47 --><ScalarVariable name="hallway.event_spacing" valueReference="46" causality="parameter" variability="fixed" description="Distance the robot travels between events">
       <Real unit="m" min="0" start="8.0"/></ScalarVariable>
     <!-- 48 --><ScalarVariable name="hallway.step_aside_probability" valueReference="47" causality="parameter" variability="fixed" description="Probability that a blocking person steps aside when the robot asks for assistance">
-      <Real min="0" max="1" start="0.7"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.7"/></ScalarVariable>
     <!-- 49 --><ScalarVariable name="hallway.greeting_patience" valueReference="48" causality="parameter" variability="fixed" description="Time a greeting person waits for the robot to answer">
       <Real unit="s" min="0" start="4.0"/></ScalarVariable>
     <!-- 50 --><ScalarVariable name="hallway.block_patience" valueReference="49" causality="parameter" variability="fixed" description="Time a blocking person stays unless asked to make way">
@@ -262,7 +264,7 @@
     <!-- 66 --><ScalarVariable name="hallway.person0.gesture" valueReference="65" causality="output" variability="discrete" description="Gesture of person 0: 1 while waving, else 0">
       <Integer/></ScalarVariable>
     <!-- 67 --><ScalarVariable name="hallway.person0.engagement" valueReference="66" causality="output" variability="discrete" description="How keen person 0 is to interact, 0-1">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 68 --><ScalarVariable name="hallway.person1.x" valueReference="67" causality="output" variability="discrete" description="Position along the corridor of person 1 (passer-by 1)">
       <Real unit="m"/></ScalarVariable>
     <!-- 69 --><ScalarVariable name="hallway.person1.y" valueReference="68" causality="output" variability="discrete" description="Position across the corridor of person 1">
@@ -278,7 +280,7 @@
     <!-- 74 --><ScalarVariable name="hallway.person1.gesture" valueReference="73" causality="output" variability="discrete" description="Gesture of person 1: 1 while waving, else 0">
       <Integer/></ScalarVariable>
     <!-- 75 --><ScalarVariable name="hallway.person1.engagement" valueReference="74" causality="output" variability="discrete" description="How keen person 1 is to interact, 0-1">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 76 --><ScalarVariable name="hallway.person2.x" valueReference="75" causality="output" variability="discrete" description="Position along the corridor of person 2 (passer-by 2)">
       <Real unit="m"/></ScalarVariable>
     <!-- 77 --><ScalarVariable name="hallway.person2.y" valueReference="76" causality="output" variability="discrete" description="Position across the corridor of person 2">
@@ -294,7 +296,7 @@
     <!-- 82 --><ScalarVariable name="hallway.person2.gesture" valueReference="81" causality="output" variability="discrete" description="Gesture of person 2: 1 while waving, else 0">
       <Integer/></ScalarVariable>
     <!-- 83 --><ScalarVariable name="hallway.person2.engagement" valueReference="82" causality="output" variability="discrete" description="How keen person 2 is to interact, 0-1">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 84 --><ScalarVariable name="hallway.person3.x" valueReference="83" causality="output" variability="discrete" description="Position along the corridor of person 3 (passer-by 3)">
       <Real unit="m"/></ScalarVariable>
     <!-- 85 --><ScalarVariable name="hallway.person3.y" valueReference="84" causality="output" variability="discrete" description="Position across the corridor of person 3">
@@ -310,7 +312,7 @@
     <!-- 90 --><ScalarVariable name="hallway.person3.gesture" valueReference="89" causality="output" variability="discrete" description="Gesture of person 3: 1 while waving, else 0">
       <Integer/></ScalarVariable>
     <!-- 91 --><ScalarVariable name="hallway.person3.engagement" valueReference="90" causality="output" variability="discrete" description="How keen person 3 is to interact, 0-1">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 92 --><ScalarVariable name="hallway.person4.x" valueReference="91" causality="output" variability="discrete" description="Position along the corridor of person 4 (passer-by 4)">
       <Real unit="m"/></ScalarVariable>
     <!-- 93 --><ScalarVariable name="hallway.person4.y" valueReference="92" causality="output" variability="discrete" description="Position across the corridor of person 4">
@@ -326,7 +328,7 @@
     <!-- 98 --><ScalarVariable name="hallway.person4.gesture" valueReference="97" causality="output" variability="discrete" description="Gesture of person 4: 1 while waving, else 0">
       <Integer/></ScalarVariable>
     <!-- 99 --><ScalarVariable name="hallway.person4.engagement" valueReference="98" causality="output" variability="discrete" description="How keen person 4 is to interact, 0-1">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 100 --><ScalarVariable name="hallway.pedestrian_count" valueReference="99" causality="output" variability="discrete" description="People in this episode, the actor included">
       <Integer/></ScalarVariable>
     <!-- 101 --><ScalarVariable name="hallway.event" valueReference="100" causality="output" variability="discrete" description="The event being played (ground truth)">
@@ -352,81 +354,81 @@
     <!-- 111 --><ScalarVariable name="hallway.step_count" valueReference="110" causality="output" variability="discrete" description="Behaviour steps taken">
       <Integer/></ScalarVariable>
     <!-- 112 --><ScalarVariable name="home.intent_transition_0_0" valueReference="111" causality="parameter" variability="fixed" description="P(intent navigation_instruction next step | intent navigation_instruction now)">
-      <Real min="0" max="1" start="0.999"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.999"/></ScalarVariable>
     <!-- 113 --><ScalarVariable name="home.intent_transition_0_1" valueReference="112" causality="parameter" variability="fixed" description="P(intent information_request next step | intent navigation_instruction now)">
-      <Real min="0" max="1" start="0.0005"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0005"/></ScalarVariable>
     <!-- 114 --><ScalarVariable name="home.intent_transition_0_2" valueReference="113" causality="parameter" variability="fixed" description="P(intent action_request next step | intent navigation_instruction now)">
-      <Real min="0" max="1" start="0.0005"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0005"/></ScalarVariable>
     <!-- 115 --><ScalarVariable name="home.intent_transition_1_0" valueReference="114" causality="parameter" variability="fixed" description="P(intent navigation_instruction next step | intent information_request now)">
-      <Real min="0" max="1" start="0.0005"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0005"/></ScalarVariable>
     <!-- 116 --><ScalarVariable name="home.intent_transition_1_1" valueReference="115" causality="parameter" variability="fixed" description="P(intent information_request next step | intent information_request now)">
-      <Real min="0" max="1" start="0.999"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.999"/></ScalarVariable>
     <!-- 117 --><ScalarVariable name="home.intent_transition_1_2" valueReference="116" causality="parameter" variability="fixed" description="P(intent action_request next step | intent information_request now)">
-      <Real min="0" max="1" start="0.0005"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0005"/></ScalarVariable>
     <!-- 118 --><ScalarVariable name="home.intent_transition_2_0" valueReference="117" causality="parameter" variability="fixed" description="P(intent navigation_instruction next step | intent action_request now)">
-      <Real min="0" max="1" start="0.0005"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0005"/></ScalarVariable>
     <!-- 119 --><ScalarVariable name="home.intent_transition_2_1" valueReference="118" causality="parameter" variability="fixed" description="P(intent information_request next step | intent action_request now)">
-      <Real min="0" max="1" start="0.0005"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0005"/></ScalarVariable>
     <!-- 120 --><ScalarVariable name="home.intent_transition_2_2" valueReference="119" causality="parameter" variability="fixed" description="P(intent action_request next step | intent action_request now)">
-      <Real min="0" max="1" start="0.999"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.999"/></ScalarVariable>
     <!-- 121 --><ScalarVariable name="home.category_transition_0_0" valueReference="120" causality="parameter" variability="fixed" description="P(category request_help next step | category request_help now)">
-      <Real min="0" max="1" start="0.9988"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.9988"/></ScalarVariable>
     <!-- 122 --><ScalarVariable name="home.category_transition_0_1" valueReference="121" causality="parameter" variability="fixed" description="P(category idle next step | category request_help now)">
-      <Real min="0" max="1" start="0.0006"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0006"/></ScalarVariable>
     <!-- 123 --><ScalarVariable name="home.category_transition_0_2" valueReference="122" causality="parameter" variability="fixed" description="P(category urgent next step | category request_help now)">
-      <Real min="0" max="1" start="0.0003"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0003"/></ScalarVariable>
     <!-- 124 --><ScalarVariable name="home.category_transition_0_3" valueReference="123" causality="parameter" variability="fixed" description="P(category chatting next step | category request_help now)">
-      <Real min="0" max="1" start="0.0002"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0002"/></ScalarVariable>
     <!-- 125 --><ScalarVariable name="home.category_transition_0_4" valueReference="124" causality="parameter" variability="fixed" description="P(category busy next step | category request_help now)">
-      <Real min="0" max="1" start="0.0001"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0001"/></ScalarVariable>
     <!-- 126 --><ScalarVariable name="home.category_transition_1_0" valueReference="125" causality="parameter" variability="fixed" description="P(category request_help next step | category idle now)">
-      <Real min="0" max="1" start="0.006"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.006"/></ScalarVariable>
     <!-- 127 --><ScalarVariable name="home.category_transition_1_1" valueReference="126" causality="parameter" variability="fixed" description="P(category idle next step | category idle now)">
-      <Real min="0" max="1" start="0.99"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.99"/></ScalarVariable>
     <!-- 128 --><ScalarVariable name="home.category_transition_1_2" valueReference="127" causality="parameter" variability="fixed" description="P(category urgent next step | category idle now)">
-      <Real min="0" max="1" start="0.0015"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0015"/></ScalarVariable>
     <!-- 129 --><ScalarVariable name="home.category_transition_1_3" valueReference="128" causality="parameter" variability="fixed" description="P(category chatting next step | category idle now)">
-      <Real min="0" max="1" start="0.0015"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0015"/></ScalarVariable>
     <!-- 130 --><ScalarVariable name="home.category_transition_1_4" valueReference="129" causality="parameter" variability="fixed" description="P(category busy next step | category idle now)">
-      <Real min="0" max="1" start="0.001"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.001"/></ScalarVariable>
     <!-- 131 --><ScalarVariable name="home.category_transition_2_0" valueReference="130" causality="parameter" variability="fixed" description="P(category request_help next step | category urgent now)">
-      <Real min="0" max="1" start="0.0006"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0006"/></ScalarVariable>
     <!-- 132 --><ScalarVariable name="home.category_transition_2_1" valueReference="131" causality="parameter" variability="fixed" description="P(category idle next step | category urgent now)">
-      <Real min="0" max="1" start="0.0002"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0002"/></ScalarVariable>
     <!-- 133 --><ScalarVariable name="home.category_transition_2_2" valueReference="132" causality="parameter" variability="fixed" description="P(category urgent next step | category urgent now)">
-      <Real min="0" max="1" start="0.999"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.999"/></ScalarVariable>
     <!-- 134 --><ScalarVariable name="home.category_transition_2_3" valueReference="133" causality="parameter" variability="fixed" description="P(category chatting next step | category urgent now)">
-      <Real min="0" max="1" start="0.0001"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0001"/></ScalarVariable>
     <!-- 135 --><ScalarVariable name="home.category_transition_2_4" valueReference="134" causality="parameter" variability="fixed" description="P(category busy next step | category urgent now)">
-      <Real min="0" max="1" start="0.0001"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0001"/></ScalarVariable>
     <!-- 136 --><ScalarVariable name="home.category_transition_3_0" valueReference="135" causality="parameter" variability="fixed" description="P(category request_help next step | category chatting now)">
-      <Real min="0" max="1" start="0.003"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.003"/></ScalarVariable>
     <!-- 137 --><ScalarVariable name="home.category_transition_3_1" valueReference="136" causality="parameter" variability="fixed" description="P(category idle next step | category chatting now)">
-      <Real min="0" max="1" start="0.003"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.003"/></ScalarVariable>
     <!-- 138 --><ScalarVariable name="home.category_transition_3_2" valueReference="137" causality="parameter" variability="fixed" description="P(category urgent next step | category chatting now)">
-      <Real min="0" max="1" start="0.0005"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0005"/></ScalarVariable>
     <!-- 139 --><ScalarVariable name="home.category_transition_3_3" valueReference="138" causality="parameter" variability="fixed" description="P(category chatting next step | category chatting now)">
-      <Real min="0" max="1" start="0.992"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.992"/></ScalarVariable>
     <!-- 140 --><ScalarVariable name="home.category_transition_3_4" valueReference="139" causality="parameter" variability="fixed" description="P(category busy next step | category chatting now)">
-      <Real min="0" max="1" start="0.0015"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0015"/></ScalarVariable>
     <!-- 141 --><ScalarVariable name="home.category_transition_4_0" valueReference="140" causality="parameter" variability="fixed" description="P(category request_help next step | category busy now)">
-      <Real min="0" max="1" start="0.003"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.003"/></ScalarVariable>
     <!-- 142 --><ScalarVariable name="home.category_transition_4_1" valueReference="141" causality="parameter" variability="fixed" description="P(category idle next step | category busy now)">
-      <Real min="0" max="1" start="0.003"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.003"/></ScalarVariable>
     <!-- 143 --><ScalarVariable name="home.category_transition_4_2" valueReference="142" causality="parameter" variability="fixed" description="P(category urgent next step | category busy now)">
-      <Real min="0" max="1" start="0.0005"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0005"/></ScalarVariable>
     <!-- 144 --><ScalarVariable name="home.category_transition_4_3" valueReference="143" causality="parameter" variability="fixed" description="P(category chatting next step | category busy now)">
-      <Real min="0" max="1" start="0.0015"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.0015"/></ScalarVariable>
     <!-- 145 --><ScalarVariable name="home.category_transition_4_4" valueReference="144" causality="parameter" variability="fixed" description="P(category busy next step | category busy now)">
-      <Real min="0" max="1" start="0.992"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.992"/></ScalarVariable>
     <!-- 146 --><ScalarVariable name="home.sparsity" valueReference="145" causality="parameter" variability="fixed" description="How sparse the feedback is">
       <Enumeration declaredType="Sparsity" start="1"/></ScalarVariable>
     <!-- 147 --><ScalarVariable name="home.drop_light" valueReference="146" causality="parameter" variability="fixed" description="P(the feedback of a step is lost) at light sparsity">
-      <Real min="0" max="1" start="0.25"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.25"/></ScalarVariable>
     <!-- 148 --><ScalarVariable name="home.drop_moderate" valueReference="147" causality="parameter" variability="fixed" description="P(the feedback of a step is lost) at moderate sparsity">
-      <Real min="0" max="1" start="0.6"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.6"/></ScalarVariable>
     <!-- 149 --><ScalarVariable name="home.drop_heavy" valueReference="148" causality="parameter" variability="fixed" description="P(the feedback of a step is lost) at heavy sparsity">
-      <Real min="0" max="1" start="0.85"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.85"/></ScalarVariable>
     <!-- 150 --><ScalarVariable name="home.user_room" valueReference="149" causality="parameter" variability="fixed" description="Room the person stays in (0 living room ... 4 study)">
       <Integer min="0" max="4" start="0"/></ScalarVariable>
     <!-- 151 --><ScalarVariable name="home.object_room_0" valueReference="150" causality="parameter" variability="fixed" description="Room where the cup is kept">
@@ -438,17 +440,17 @@
     <!-- 154 --><ScalarVariable name="home.object_room_3" valueReference="153" causality="parameter" variability="fixed" description="Room where the medicine is kept">
       <Integer min="0" max="4" start="3"/></ScalarVariable>
     <!-- 155 --><ScalarVariable name="home.speech_noise" valueReference="154" causality="parameter" variability="fixed" description="Scale of the noise on the speech observations (1 is the default level)">
-      <Real min="0" start="1.0"/></ScalarVariable>
+      <Real unit="1" min="0" start="1.0"/></ScalarVariable>
     <!-- 156 --><ScalarVariable name="home.speech_dropout" valueReference="155" causality="parameter" variability="fixed" description="P(the speech modality is lost in a step although available)">
-      <Real min="0" max="1" start="0.1"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.1"/></ScalarVariable>
     <!-- 157 --><ScalarVariable name="home.face_noise" valueReference="156" causality="parameter" variability="fixed" description="Scale of the noise on the face observations (1 is the default level)">
-      <Real min="0" start="1.0"/></ScalarVariable>
+      <Real unit="1" min="0" start="1.0"/></ScalarVariable>
     <!-- 158 --><ScalarVariable name="home.face_dropout" valueReference="157" causality="parameter" variability="fixed" description="P(the face modality is lost in a step although available)">
-      <Real min="0" max="1" start="0.1"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.1"/></ScalarVariable>
     <!-- 159 --><ScalarVariable name="home.semantic_noise" valueReference="158" causality="parameter" variability="fixed" description="Scale of the noise on the semantic observations (1 is the default level)">
-      <Real min="0" start="0.3"/></ScalarVariable>
+      <Real unit="1" min="0" start="0.3"/></ScalarVariable>
     <!-- 160 --><ScalarVariable name="home.semantic_dropout" valueReference="159" causality="parameter" variability="fixed" description="P(the semantic modality is lost in a step although available)">
-      <Real min="0" max="1" start="0.1"/></ScalarVariable>
+      <Real unit="1" min="0" max="1" start="0.1"/></ScalarVariable>
     <!-- 161 --><ScalarVariable name="home.speak_interval" valueReference="160" causality="parameter" variability="fixed" description="Time before a pending request is said again">
       <Real unit="s" min="0" start="5.0"/></ScalarVariable>
     <!-- 162 --><ScalarVariable name="home.urgent_speak_interval" valueReference="161" causality="parameter" variability="fixed" description="Time before an urgent request is said again">
@@ -480,51 +482,51 @@
     <!-- 175 --><ScalarVariable name="home.speaking_rate" valueReference="174" causality="output" variability="discrete" description="Speaking rate">
       <Real unit="1/s"/></ScalarVariable>
     <!-- 176 --><ScalarVariable name="home.speech_emotion" valueReference="175" causality="output" variability="discrete" description="Speech-emotion classifier's confidence in a positive emotion">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 177 --><ScalarVariable name="home.face_missing" valueReference="176" causality="output" variability="discrete" description="No face observed this step">
       <Boolean/></ScalarVariable>
     <!-- 178 --><ScalarVariable name="home.au1" valueReference="177" causality="output" variability="discrete" description="Facial action unit 1 intensity, 0-5">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 179 --><ScalarVariable name="home.au2" valueReference="178" causality="output" variability="discrete" description="Facial action unit 2 intensity, 0-5">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 180 --><ScalarVariable name="home.au4" valueReference="179" causality="output" variability="discrete" description="Facial action unit 4 intensity, 0-5">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 181 --><ScalarVariable name="home.au6" valueReference="180" causality="output" variability="discrete" description="Facial action unit 6 intensity, 0-5">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 182 --><ScalarVariable name="home.au12" valueReference="181" causality="output" variability="discrete" description="Facial action unit 12 intensity, 0-5">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 183 --><ScalarVariable name="home.au15" valueReference="182" causality="output" variability="discrete" description="Facial action unit 15 intensity, 0-5">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 184 --><ScalarVariable name="home.au25" valueReference="183" causality="output" variability="discrete" description="Facial action unit 25 intensity, 0-5">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 185 --><ScalarVariable name="home.semantic_missing" valueReference="184" causality="output" variability="discrete" description="No semantic input this step">
       <Boolean/></ScalarVariable>
     <!-- 186 --><ScalarVariable name="home.embedding_0" valueReference="185" causality="output" variability="discrete" description="Semantic-input embedding, component 0: intent axes 0-2, target slots 3-7, social axis 8">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 187 --><ScalarVariable name="home.embedding_1" valueReference="186" causality="output" variability="discrete" description="Semantic-input embedding, component 1: intent axes 0-2, target slots 3-7, social axis 8">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 188 --><ScalarVariable name="home.embedding_2" valueReference="187" causality="output" variability="discrete" description="Semantic-input embedding, component 2: intent axes 0-2, target slots 3-7, social axis 8">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 189 --><ScalarVariable name="home.embedding_3" valueReference="188" causality="output" variability="discrete" description="Semantic-input embedding, component 3: intent axes 0-2, target slots 3-7, social axis 8">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 190 --><ScalarVariable name="home.embedding_4" valueReference="189" causality="output" variability="discrete" description="Semantic-input embedding, component 4: intent axes 0-2, target slots 3-7, social axis 8">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 191 --><ScalarVariable name="home.embedding_5" valueReference="190" causality="output" variability="discrete" description="Semantic-input embedding, component 5: intent axes 0-2, target slots 3-7, social axis 8">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 192 --><ScalarVariable name="home.embedding_6" valueReference="191" causality="output" variability="discrete" description="Semantic-input embedding, component 6: intent axes 0-2, target slots 3-7, social axis 8">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 193 --><ScalarVariable name="home.embedding_7" valueReference="192" causality="output" variability="discrete" description="Semantic-input embedding, component 7: intent axes 0-2, target slots 3-7, social axis 8">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 194 --><ScalarVariable name="home.embedding_8" valueReference="193" causality="output" variability="discrete" description="Semantic-input embedding, component 8: intent axes 0-2, target slots 3-7, social axis 8">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 195 --><ScalarVariable name="home.semantic_sentiment" valueReference="194" causality="output" variability="discrete" description="P(the utterance is positive)">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 196 --><ScalarVariable name="home.feedback_present" valueReference="195" causality="output" variability="discrete" description="This step's feedback reached the robot">
       <Boolean/></ScalarVariable>
     <!-- 197 --><ScalarVariable name="home.feedback_success" valueReference="196" causality="output" variability="discrete" description="Feedback: a task succeeded">
       <Boolean/></ScalarVariable>
     <!-- 198 --><ScalarVariable name="home.feedback_load_change" valueReference="197" causality="output" variability="discrete" description="Feedback: change of the person's load">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 199 --><ScalarVariable name="home.feedback_idle" valueReference="198" causality="output" variability="discrete" description="Feedback: the person waits on an idle robot">
       <Boolean/></ScalarVariable>
     <!-- 200 --><ScalarVariable name="home.intent" valueReference="199" causality="output" variability="discrete" description="The person's intent (ground truth, never observed)">
@@ -536,9 +538,9 @@
     <!-- 203 --><ScalarVariable name="home.request_target" valueReference="202" causality="output" variability="discrete" description="Room, topic or object of the request (ground truth)">
       <Integer/></ScalarVariable>
     <!-- 204 --><ScalarVariable name="home.valence" valueReference="203" causality="output" variability="discrete" description="The person's emotional valence, -1..1 (ground truth)">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 205 --><ScalarVariable name="home.load" valueReference="204" causality="output" variability="discrete" description="The person's load (ground truth)">
-      <Real/></ScalarVariable>
+      <Real unit="1"/></ScalarVariable>
     <!-- 206 --><ScalarVariable name="home.tasks_requested_navigation" valueReference="205" causality="output" variability="discrete" description="navigation requests so far">
       <Integer/></ScalarVariable>
     <!-- 207 --><ScalarVariable name="home.tasks_completed_navigation" valueReference="206" causality="output" variability="discrete" description="navigation requests completed">

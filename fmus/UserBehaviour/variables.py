@@ -365,6 +365,8 @@ def model_description(vs: list[Var]) -> str:
         '    <Unit name="Hz"><BaseUnit s="-1"/></Unit>',
         '    <Unit name="1/s"><BaseUnit s="-1"/></Unit>',
         '    <Unit name="dB"/>',
+        "    <!-- Dimensionless: probabilities, weights, rewards, intensities, embeddings. -->",
+        '    <Unit name="1"/>',
         "    <!-- One study unit of the Reacher study is 0.04 m: the targets at 9 su stand 0.36 m off the shoulder. -->",
         '    <Unit name="su"><BaseUnit m="1" factor="0.04"/></Unit>',
         "  </UnitDefinitions>",
@@ -394,8 +396,9 @@ def model_description(vs: list[Var]) -> str:
             element, attributes = "Enumeration", f' declaredType="{var.type}"'
         else:
             element = var.type
-        if var.unit:
-            attributes += f' unit="{escape(var.unit)}"'
+        unit = var.unit or ("1" if var.type == "Real" else None)  # a Real without a unit is a dimensionless one
+        if unit:
+            attributes += f' unit="{escape(unit)}"'
         if var.minimum is not None:
             attributes += f' min="{var.minimum:g}"'
         if var.maximum is not None:

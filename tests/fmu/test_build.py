@@ -8,7 +8,7 @@ import pytest
 import fmus
 from twin.errors import TwinError
 from twin.fmu import build
-from twin.fmu.validate import validate
+from twin.fmu.validate import Validation, validate
 
 
 def test_built_fmu_is_a_source_and_binary_fmu(user_fmu):
@@ -22,7 +22,7 @@ def test_built_fmu_is_a_source_and_binary_fmu(user_fmu):
 
 @pytest.mark.parametrize("fixture", ["user_fmu", "oscillator_fmu"])
 def test_fmus_validate_without_problems(fixture, request):
-    assert validate(request.getfixturevalue(fixture)) == []
+    assert validate(request.getfixturevalue(fixture)) == Validation()  # not even a warning
 
 
 def test_a_compiler_warning_fails_the_build(tmp_path, monkeypatch):
@@ -68,6 +68,6 @@ def test_builds_of_one_fmu_at_once_each_leave_it_whole(tmp_path, monkeypatch):
     with ThreadPoolExecutor(2) as pool:
         built = list(pool.map(lambda _: build.build_fmu("Oscillator", tmp_path), range(2)))
     assert built == [tmp_path / "Oscillator.fmu"] * 2
-    assert validate(built[0]) == []
+    assert validate(built[0]) == Validation()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["Oscillator.fmu", "Oscillator.fmu.sha256"]
     assert (tmp_path / "Oscillator.fmu.sha256").read_text() == build.source_hash("Oscillator")
