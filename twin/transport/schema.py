@@ -44,6 +44,16 @@ MESSAGES: dict[str, tuple[dict[str, Any], list[str], str]] = {
     "values": ({"participant": TEXT, "tick": INTEGER, "time": {"type": "number", "minimum": 0}, "values": OBJECT},
                ["participant", "tick", "time", "values"],
                "master, put on twin/<id>/world/state, user/observation, policy/action"),
+    "act": ({"client": {**TEXT, "description": "an id unique to one run of one twin: the service keeps its belief"},
+             "seed": {"type": "integer", "description": "the run's seed"},
+             "tick": {**INTEGER, "description": "the tick the decision is for"},
+             "first": {**INTEGER, "description": "the count of the client's observations before these"},
+             "observations": {"type": "array", "minItems": 1,
+                              "items": {"type": "array", "items": {"type": "number"}},
+                              "description": "the observations since the last answered query, oldest first"}},
+            ["client", "seed", "tick", "observations"], "twin -> policy service, query on twin/policy/<name>/act"),
+    "action": ({"tick": INTEGER, "action": {"type": "array", "description": "the agent's action"}},
+               ["tick", "action"], "policy service -> twin, the reply to act"),
 }
 
 

@@ -190,3 +190,55 @@ def test_an_agent_whose_folder_disagrees_with_its_model_is_refused(tmp_path, hal
     result = run_twin(*command, str(folder), timeout=120)
     assert result.returncode == 1 and "observation space does not match" in result.stderr, result.stderr
     assert "Traceback" not in result.stderr
+
+
+class _Recording:
+    """A Zenoh session that keeps every query payload it sends and every reply payload it gets."""
+
+    def __init__(self, session, into: list) -> None:
+        self._session, self._into = session, into
+
+    def get(self, key, payload, **options):
+        self._into.append(("act", json.loads(payload)))
+        replies = list(self._session.get(key, payload=payload, **options))
+        self._into += [("action", json.loads(reply.ok.payload.to_bytes())) for reply in replies if reply.ok]
+        return replies
+
+    def __getattr__(self, name):
+        return getattr(self._session, name)
+
+
+def test_what_a_twin_asks_the_service_and_is_answered_is_valid_under_the_schemas(hallway_agent):
+    """Real traffic, the twin's ServedPolicy against `twin policy serve`, validated against the schemas
+    `twin protocol schema` writes (docs/protocol/schemas/hallway/service-*.schema.json)."""
+    import jsonschema
+
+    from policies.service import ServedPolicy
+    from twin.policy.core import Observation
+    from twin.scenarios.hallway import observation
+    from twin.scenarios.hallway.config import HallwayConfig
+    from twin.scenarios.hallway.controller import HallwayController
+    from twin.scenarios.schemas import all_schemas
+
+    listen = endpoint(free_port())
+    service = serve(hallway_agent, listen, "schemas")
+    traffic = []
+    try:
+        policy = ServedPolicy("schemas", HallwayController(HallwayConfig()), endpoint=listen, timeout=5.0)
+        policy.reset(5)
+        policy.session = _Recording(policy.session, traffic)
+        rng = np.random.default_rng(0)
+        for tick in range(5):
+            seen = Observation(tick, rng.normal(size=observation.SIZE), np.zeros(2), np.zeros(2))
+            policy.observe(seen)
+            policy.act(seen)
+        policy.close()
+    finally:
+        stop(service)
+    schemas = all_schemas(["hallway"])
+    for kind, message in traffic:
+        jsonschema.validate(message, schemas[f"hallway/service-{kind}.schema.json"])
+    assert [kind for kind, _ in traffic] == ["act", "action"] * 5
+    wrong = dict(traffic[1][1], action=[7, 0])  # sound 7 of 0-6
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(wrong, schemas["hallway/service-action.schema.json"])
