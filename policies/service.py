@@ -62,6 +62,23 @@ log = logging.getLogger(__name__)
 MAX_PENDING = 1000  # observations a client keeps for the service while it is away
 
 
+_DRAFT = "https://json-schema.org/draft/2020-12/schema"
+QUERY_SCHEMA = {"$schema": _DRAFT, "$id": "urn:twin:policy-service:act", "type": "object",
+                "title": "act (twin -> policy service, query on twin/policy/<name>/act)",
+                "required": ["v", "type", "client", "seed", "tick", "first", "observations"],
+                "properties": {"v": {"const": protocol.VERSION}, "type": {"const": "act"}, "client": {"type": "string"},
+                               "seed": {"type": "integer"}, "tick": {"type": "integer", "minimum": 0},
+                               "first": {"type": "integer", "minimum": 0},
+                               "observations": {"type": "array", "minItems": 1,
+                                                "items": {"type": "array", "items": {"type": "number"}}}}}
+REPLY_SCHEMA = {"$schema": _DRAFT, "$id": "urn:twin:policy-service:action", "type": "object",
+                "title": "action (policy service -> twin, the reply to act)",
+                "required": ["v", "type", "tick", "action"],
+                "properties": {"v": {"const": protocol.VERSION}, "type": {"const": "action"},
+                               "tick": {"type": "integer", "minimum": 0},
+                               "action": {"type": "array", "items": {"type": "number"}}}}
+
+
 def service_config(name: str) -> Path:
     """Where the service `name` keeps the Zenoh configuration its twins join with."""
     return cache_dir() / "services" / name / "zenoh-client.json5"
@@ -207,7 +224,10 @@ class ServedPolicy(Policy):
     actions into decisions). config: the service's Zenoh client configuration (default service_config(name)),
     or zenoh_config: the user's own. endpoint: where the service is, if not where the configuration says.
     timeout: seconds to wait for an answer before the safe action applies. connect_timeout: seconds to wait
-    for the service at the start of a run."""
+    for the service at the start of a run. A recording (twin.policy.tap) gets its queries and the replies
+    (exchanges)."""
+
+    exchanges = {"service/query": QUERY_SCHEMA, "service/reply": REPLY_SCHEMA}
 
     def __init__(self, name: str, controller: Controller, config: Path | None = None, endpoint: str | None = None,
                  zenoh_config: str | None = None, timeout: float = 1.0, connect_timeout: float = 60.0) -> None:
@@ -296,6 +316,9 @@ class ServedPolicy(Policy):
             return None
         payload = protocol.encode("act", client=self.client, seed=self._seed, tick=tick,
                                   first=self._observed - len(self._pending), observations=list(self._pending))
+        exchanged = self.exchanged
+        if exchanged is not None:
+            exchanged.append(("service/query", payload))
         try:
             replies = self.session.get(act_key(self.name), payload=payload, encoding=protocol.ENCODING,
                                        timeout=self.timeout)
@@ -305,7 +328,10 @@ class ServedPolicy(Policy):
                     if text == "Timeout":
                         return None
                     raise TwinError(f"policy service '{self.name}' refused tick {tick}: {text}")
-                message = protocol.decode(reply.ok.payload.to_bytes(), "action")
+                answer = reply.ok.payload.to_bytes()
+                message = protocol.decode(answer, "action")
+                if exchanged is not None:
+                    exchanged.append(("service/reply", answer))
                 self._pending.clear()
                 return message["action"]
         except zenoh.ZError:

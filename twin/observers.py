@@ -14,6 +14,14 @@ from tqdm import tqdm
 
 from twin.master import Master, Observer
 
+_CANONICAL = json.JSONEncoder(sort_keys=True, separators=(",", ":"))  # json.dumps' own, with these settings
+
+
+def outputs_text(outputs: dict[str, dict]) -> dict[str, str]:
+    """Each participant's outputs as the canonical JSON the trajectory hash covers."""
+    encode = _CANONICAL.encode
+    return {name: encode(values) for name, values in outputs.items()}
+
 
 class TrajectoryHash(Observer):
     """SHA-256 over every participant output at every tick.
@@ -30,6 +38,8 @@ class TrajectoryHash(Observer):
     def __init__(self, names: dict[str, str] | None = None) -> None:
         self._digest = hashlib.sha256()
         self.names = dict(names or {})
+        self.tick = -1  # the tick last hashed, and each participant's outputs as hashed then (texts)
+        self.texts: dict[str, str] = {}
 
     def on_start(self, master: Master) -> None:
         self._add(0, master)
@@ -38,10 +48,15 @@ class TrajectoryHash(Observer):
         self._add(tick, master)
 
     def _add(self, tick: int, master: Master) -> None:
-        outputs = master.outputs
-        if self.names:  # renamed only where a name is mapped; most observers hash the outputs as they are
-            outputs = {self.names.get(name, name): values for name, values in outputs.items()}
-        self._digest.update(json.dumps([tick, outputs], sort_keys=True, separators=(",", ":")).encode())
+        # json.dumps([tick, outputs], sort_keys=True, separators=(",", ":")), byte for byte, made of each
+        # participant's outputs as canonical JSON on its own: a recorder of the same tick writes those texts
+        # (twin.recording) instead of encoding the outputs a second time.
+        self.texts = texts = outputs_text(master.outputs)
+        names = self.names
+        body = ",".join(f'"{name}":{text}' for name, text in
+                        sorted((names.get(name, name), text) for name, text in texts.items()))
+        self._digest.update(f"[{tick},{{{body}}}]".encode())
+        self.tick = tick
 
     @property
     def hexdigest(self) -> str:

@@ -2,26 +2,38 @@
 CLI open, and read back for `twin replay`.
 
 Channels, every message JSON (message encoding "json") with its JSON Schema attached (schema encoding
-"jsonschema", twin.transport.schema):
+"jsonschema"):
 
     /twin/clock                   clock     after initialisation (tick 0) and after every tick
     /twin/<participant>/outputs   values    each participant's outputs at that tick: what the trajectory hash
                                             covers, so a recording replays to the run's hash
     /twin/summary                 summary   the run's summary, once, at the end
 
+and the channels of the run's taps (Tap: what the outputs do not hold), e.g. the CAN frames of each bus
+(twin.can.tap), what the policy saw and decided (twin.policy.tap), the scene a viewer draws (twin.viz.tap).
 A message's log time is its simulated time, tick x step, in nanoseconds.
+
+Cost: the outputs are written as the very text the trajectory hash covered (TrajectoryHash.texts), every
+message is JSON text made once, and the file is uncompressed (zstd took a third of the recorder's time a
+tick; `mcap compress` shrinks a file after).
 """
 
 from __future__ import annotations
 
 import json
+import struct
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any, Iterable, Iterator
+
+import orjson
 
 from twin.errors import TwinError
 from twin.master import Master, Observer
+from twin.observers import TrajectoryHash, outputs_text
 from twin.transport.schema import message_schema
 
+FORMAT = "2"  # the recording's layout (metadata "recording_format"): 2 added the taps' channels
 SUMMARY_SCHEMA = {"$schema": "https://json-schema.org/draft/2020-12/schema", "title": "a twin run's summary",
                   "type": "object", "required": ["steps", "trajectory_sha256"]}
 
@@ -33,84 +45,205 @@ def _json(value: Any) -> bytes:
     return _ENCODER.encode(value).encode()
 
 
+def json_text(value: Any) -> str:
+    """Compact JSON text of a value, as Python's json writes it (and the trajectory hash)."""
+    return _ENCODER.encode(value)
+
+
+def fast_text(value: Any) -> str:
+    """Compact JSON text of a value (numpy arrays too) by orjson, for the taps' many numbers: a twentieth of
+    json's time. Numbers read back to the same floats (shortest round-trip text, if not always the same
+    characters as Python's); a non-finite number, which JSON has not, is written null."""
+    return orjson.dumps(value, option=orjson.OPT_SERIALIZE_NUMPY).decode()
+
+
+class Tap:
+    """A source of messages that the master's outputs do not hold, recorded on channels of its own.
+
+    channels: topic -> (schema name, JSON Schema). take(master, tick): after initialisation (tick 0) and
+    after every tick, the messages since the last call, as (topic, the tick the message belongs to, its JSON
+    text). close(): at the end of the run.
+    """
+
+    channels: dict[str, tuple[str, dict]] = {}
+
+    def take(self, master: Master, tick: int) -> Iterable[tuple[str, int, str]]:
+        return ()
+
+    def close(self) -> None:
+        """Releases what the tap holds."""
+
+
+_MESSAGE = struct.Struct("<BQHIQQ")  # an MCAP Message record's opcode, length, channel, sequence, log and publish time
+
+
+def _writer(file):
+    """An uncompressed MCAP writer (the mcap package's) whose add_message writes a message record in one go: the
+    same bytes and indexes as the package's own, a sixth of its time. Where the package's internals are not
+    the ones this knows (another version of it), the package's own add_message."""
+    from mcap.records import MessageIndex
+    from mcap.writer import CompressionType, Writer
+
+    class FastWriter(Writer):
+        def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int = 0):
+            stats, chunk = self._Writer__statistics, self._Writer__chunk_builder
+            if stats.message_count == 0 or log_time < stats.message_start_time:
+                stats.message_start_time = log_time
+            if log_time > stats.message_end_time:
+                stats.message_end_time = log_time
+            stats.channel_message_counts[channel_id] += 1
+            stats.message_count += 1
+            if chunk.num_messages == 0 or log_time < chunk.message_start_time:
+                chunk.message_start_time = log_time
+            if log_time > chunk.message_end_time:
+                chunk.message_end_time = log_time
+            index = chunk.message_indices.get(channel_id)
+            if index is None:
+                index = chunk.message_indices[channel_id] = MessageIndex(channel_id=channel_id, records=[])
+            buffer = chunk.record_writer._buffer
+            index.records.append((log_time, buffer.tell()))
+            chunk.num_messages += 1
+            buffer.write(_MESSAGE.pack(0x05, 22 + len(data), channel_id, sequence, log_time, publish_time))
+            buffer.write(data)
+            if buffer.tell() > self._Writer__chunk_size:
+                self._Writer__finalize_chunk()
+
+    writer = FastWriter(file, compression=CompressionType.NONE)
+    try:
+        chunk = writer._Writer__chunk_builder
+        known = all(hasattr(chunk, name) for name in ("num_messages", "message_indices", "message_start_time",
+                                                      "message_end_time")) \
+            and hasattr(chunk.record_writer, "_buffer") and hasattr(writer, "_Writer__statistics") \
+            and hasattr(writer, "_Writer__chunk_size") and hasattr(writer, "_Writer__finalize_chunk")
+    except AttributeError:
+        known = False
+    if not known:
+        writer.add_message = lambda *args, **kwargs: Writer.add_message(writer, *args, **kwargs)
+    return writer
+
+
 class McapRecorder(Observer):
-    """Writes every tick's clock and outputs to `path`; finish(summary) ends the file with the summary."""
+    """Writes every tick's clock, outputs and taps' messages to `path`; finish(summary) ends the file with the
+    summary. hasher: the run's trajectory hash, observed before this recorder (its texts are written as they
+    are); taps: more channels."""
 
-    def __init__(self, path: str | Path, metadata: dict[str, str]) -> None:
-        from mcap.writer import CompressionType, Writer
-
+    def __init__(self, path: str | Path, metadata: dict[str, str], taps: Iterable[Tap] = (),
+                 hasher: TrajectoryHash | None = None) -> None:
         self.path = Path(path)
+        self.taps, self.hasher = list(taps), hasher
         self._file = self.path.open("wb")
-        # Uncompressed: zstd took a third of the recorder's time a tick (`mcap compress` shrinks a file after)
-        self._writer = Writer(self._file, compression=CompressionType.NONE)
+        self._writer = _writer(self._file)
         self._writer.start(profile="", library="twin")
-        self._writer.add_metadata("twin", metadata)  # what the run was: its scenario and configuration
-        schemas = {kind: self._writer.register_schema(f"twin.{kind}", "jsonschema", _json(schema)) for kind, schema
-                   in (("clock", message_schema("clock")), ("values", message_schema("values")),
-                       ("summary", SUMMARY_SCHEMA))}
-        self._schemas, self._channels = schemas, {}
-        self._channel("/twin/clock", "clock")
+        self._writer.add_metadata("twin", {**metadata, "recording_format": FORMAT})  # the scenario, its config
+        self._schemas: dict[str, int] = {}
+        self._channels: dict[str, int] = {}
+        for kind, schema in (("clock", message_schema("clock")), ("values", message_schema("values")),
+                             ("summary", SUMMARY_SCHEMA)):
+            self._schema(f"twin.{kind}", schema)
+        self._channel("/twin/clock", "twin.clock")
+        self._channel("/twin/summary", "twin.summary")
+        for tap in self.taps:
+            for topic, (name, schema) in tap.channels.items():
+                self._schema(name, schema)
+                self._channel(topic, name)
         self._step_ns = 0
+        self._step = 0.0
+        self._values: dict[str, tuple[int, str]] = {}  # participant -> its channel, the start of its messages
+        self._add = self._writer.add_message
 
-    def _channel(self, topic: str, kind: str) -> int:
+    def _schema(self, name: str, schema: dict) -> int:
+        if name not in self._schemas:
+            self._schemas[name] = self._writer.register_schema(name, "jsonschema", _json(schema))
+        return self._schemas[name]
+
+    def _channel(self, topic: str, schema: str) -> int:
         if topic not in self._channels:
-            self._channels[topic] = self._writer.register_channel(topic, "json", self._schemas[kind])
+            self._channels[topic] = self._writer.register_channel(topic, "json", self._schemas[schema])
         return self._channels[topic]
 
-    def _put(self, topic: str, kind: str, tick: int, message: dict) -> None:
+    def _put(self, topic: str, tick: int, text: str) -> None:
         at = tick * self._step_ns
-        self._writer.add_message(self._channel(topic, kind), log_time=at, publish_time=at, data=_json(message))
+        self._add(self._channels[topic], log_time=at, publish_time=at, data=text.encode())
 
     def on_start(self, master: Master) -> None:
-        self._step_ns = master.clock.step_ns
+        self._step_ns, self._step = master.clock.step_ns, master.clock.step
         self._record(master, 0)
 
     def on_tick(self, master: Master, tick: int) -> None:
         self._record(master, tick)
 
     def _record(self, master: Master, tick: int) -> None:
-        self._put("/twin/clock", "clock", tick, {"v": 1, "type": "clock", "tick": tick, "time": master.time,
-                                                 "step": master.clock.step})
-        for name, values in master.outputs.items():
-            self._put(f"/twin/{name}/outputs", "values", tick, {"v": 1, "type": "values", "participant": name,
-                                                                "tick": tick, "time": master.time,
-                                                                "values": values})
+        time = master.time
+        self._put("/twin/clock", tick, f'{{"v":1,"type":"clock","tick":{tick},"time":{time!r},"step":{self._step!r}}}')
+        hasher = self.hasher
+        texts = hasher.texts if hasher is not None and hasher.tick == tick else outputs_text(master.outputs)
+        at = tick * self._step_ns
+        for name, text in texts.items():
+            known = self._values.get(name)
+            if known is None:
+                known = self._values[name] = (self._channel(f"/twin/{name}/outputs", "twin.values"),
+                                              f'{{"v":1,"type":"values","participant":{json_text(name)},"tick":')
+            self._add(known[0], log_time=at, publish_time=at,
+                      data=f'{known[1]}{tick},"time":{time!r},"values":{text}}}'.encode())
+        for tap in self.taps:
+            for topic, at_tick, message in tap.take(master, tick):
+                self._put(topic, at_tick, message)
 
     def finish(self, summary: dict[str, Any] | None, tick: int) -> None:
         """Ends the file, with the summary if there is one (a run that failed early has none)."""
         if self._file.closed:
             return
+        for tap in self.taps:
+            tap.close()
         if summary is not None:
-            self._put("/twin/summary", "summary", tick, summary)
+            self._put("/twin/summary", tick, json_text(summary))
         self._writer.finish()
         self._file.close()
 
 
-def read_recording(path: str | Path) -> tuple[dict[str, str], list[dict], dict[int, dict[str, dict]], dict | None]:
-    """(the run's metadata, clock messages, tick -> participant -> outputs, summary or None) of a recording."""
+@dataclass
+class Recording:
+    """What read_recording finds in a file: the run's metadata, its clock messages, tick -> participant ->
+    outputs, the summary (None: the run did not end), and every other channel's messages by topic."""
+
+    metadata: dict[str, str]
+    clock: list[dict]
+    outputs: dict[int, dict[str, dict]]
+    summary: dict | None
+    topics: dict[str, list[dict]] = field(default_factory=dict)
+    schemas: dict[str, dict] = field(default_factory=dict)  # topic -> its channel's JSON Schema
+
+
+def read_recording(path: str | Path) -> Recording:
+    """Every message of a recording; a TwinError in one line for a file that is not one."""
     from mcap.exceptions import McapError
     from mcap.reader import make_reader
 
-    metadata, clock, outputs, summary = {}, [], {}, None
+    found = Recording({}, [], {}, None)
     try:
         with Path(path).open("rb") as file:
             reader = make_reader(file)
-            metadata = next((m.metadata for m in reader.iter_metadata() if m.name == "twin"), {})
-            for _, channel, message in reader.iter_messages(log_time_order=False):
+            found.metadata = next((m.metadata for m in reader.iter_metadata() if m.name == "twin"), {})
+            for schema, channel, message in reader.iter_messages(log_time_order=False):
                 data = json.loads(message.data)
-                if channel.topic == "/twin/clock":
-                    clock.append(data)
-                elif channel.topic == "/twin/summary":
-                    summary = data
-                elif channel.topic.endswith("/outputs"):
-                    outputs.setdefault(data["tick"], {})[data["participant"]] = data["values"]
+                topic = channel.topic
+                if topic == "/twin/clock":
+                    found.clock.append(data)
+                elif topic == "/twin/summary":
+                    found.summary = data
+                elif topic.endswith("/outputs") and data.get("type") == "values":
+                    found.outputs.setdefault(data["tick"], {})[data["participant"]] = data["values"]
+                else:
+                    found.topics.setdefault(topic, []).append(data)
+                if topic not in found.schemas and schema is not None:
+                    found.schemas[topic] = json.loads(schema.data)
     except FileNotFoundError:
         raise TwinError(f"no recording at {path}") from None
-    except (McapError, OSError, ValueError, KeyError, TypeError) as error:
+    except (McapError, OSError, ValueError, KeyError, TypeError, AttributeError) as error:
         raise TwinError(f"{path} is not a twin recording: {error.__class__.__name__}: {error}") from None
-    if not clock or "scenario" not in metadata:
+    if not found.clock or "scenario" not in found.metadata:
         raise TwinError(f"{path} is not a twin recording: it has no /twin/clock messages or no twin metadata")
-    return metadata, clock, outputs, summary
+    return found
 
 
 def ticks(clock: list[dict], outputs: dict[int, dict[str, dict]]) -> Iterator[tuple[int, float, dict]]:

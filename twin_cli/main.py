@@ -303,10 +303,21 @@ def _cmd_protocol_schema(args) -> int:
 
 
 def _cmd_replay(args) -> int:
-    from twin.scenarios.replay import check
-    from twin.scenarios.run import write_summary
+    from twin.scenarios import replay
+    from twin.scenarios.run import check_output, write_summary
 
-    summary = check(args.recording)
+    check_output(args.summary_json, "--summary-json")
+    check_output(args.html, "--html")
+    if args.policy:
+        scored = replay.rescore(args.recording, args.policy)
+        if args.summary_json:
+            write_summary(args.summary_json, scored)
+        dimensions = ", ".join(f"{name} {d['agreement']:.3f}" for name, d in scored["per_dimension"].items())
+        recorded = f" ({scored['recorded_policy']})" if scored.get("recorded_policy") else ""
+        print(f"{args.recording}: --policy {args.policy} agrees with the recorded policy{recorded} on "
+              f"{scored['agreement']:.3f} of its {scored['decisions']} decisions; by dimension: {dimensions}")
+        return 0
+    summary = replay.check(args.recording)
     if args.summary_json:
         write_summary(args.summary_json, summary)
     checked = summary["replay"]
@@ -317,6 +328,9 @@ def _cmd_replay(args) -> int:
     else:
         print(f"{args.recording}: {summary['steps']} steps replayed to trajectory {summary['trajectory_sha256']}; "
               f"{checked['note']}, so nothing to check it against")
+    if args.html:
+        frames = replay.html(args.recording, args.html)
+        print(f"wrote the Meshcat replay ({frames} frames) to {args.html}")
     return 0
 
 
@@ -653,7 +667,13 @@ def build_parser() -> argparse.ArgumentParser:
     replay = commands.add_parser("replay", help="rebuild a recorded run's summary from its MCAP recording "
                                                 "(twin run --record) and check its trajectory hash")
     replay.add_argument("recording", help="the FILE.mcap")
-    replay.add_argument("--summary-json", default=None, help="write the rebuilt summary as JSON to FILE")
+    replay.add_argument("--summary-json", default=None, help="write the rebuilt summary (with --policy: the "
+                                                              "agreement) as JSON to FILE")
+    replay.add_argument("--html", default=None, help="also write the run's self-contained Meshcat replay to FILE, "
+                                                     "from the recording alone")
+    replay.add_argument("--policy", default=None, metavar="DIR|scripted|random",
+                        help="re-score: how often this policy's decisions on the recorded observations agree with "
+                             "the recorded ones (reaching, hallway; docs/protocol.md)")
     replay.set_defaults(func=_cmd_replay)
 
     protocol = commands.add_parser("protocol", help="the Zenoh protocol's machine-readable definitions")

@@ -120,6 +120,12 @@ class Controller(ABC):
         plug-in without one gets this: any object, checked by its external_decision alone."""
         return {"type": "object", "description": "the scenario's decision (its controller checks it)"}
 
+    def external_outputs(self, decision: Any) -> Values:
+        """A decision as an external policy would send it: what external_decision reads back (and the
+        decision schema describes). A scenario plug-in without one gets the decision as JSON under "decision"."""
+        value = decision.tolist() if isinstance(decision, np.ndarray) else decision
+        return {"decision": value}
+
     @abstractmethod
     def external_decision(self, outputs: Values) -> Any:
         """The decision in an external policy's outputs; raises TwinError when they are not one."""

@@ -27,7 +27,14 @@ class Observation:
 
 
 class Policy(ABC):
-    """Maps observations to decisions in its controller's decision space."""
+    """Maps observations to decisions in its controller's decision space.
+
+    A policy that exchanges messages with something else (a policy service) names them in exchanges (name ->
+    JSON Schema) and, while `exchanged` is a list (a recording sets it), appends each one as (name, its JSON).
+    """
+
+    exchanges: dict[str, dict[str, Any]] = {}
+    exchanged: list[tuple[str, bytes]] | None = None
 
     def reset(self, seed: int) -> None:
         """Called once before the first observation of a run."""

@@ -42,6 +42,8 @@ class PolicyParticipant(Participant):
         self.observation: Observation | None = None
         self._prepared = -1
         self.decisions = 0
+        self.decision: Any = None  # the last decision, made at tick decided_at (what a recording reads)
+        self.decided_at = -1
 
     def initialize(self, clock: Clock) -> Values:
         node = CanNode(open_bus(self.can_spec, session=self._session), database.load(self.controller.dbc),
@@ -64,7 +66,9 @@ class PolicyParticipant(Participant):
     def step(self, tick: int, inputs: Values) -> Values:
         self.prepare(tick, inputs)
         if self.controller.needs_decision():
-            self.controller.decide(self.policy.act(self.observation))
+            self.decision = self.policy.act(self.observation)
+            self.decided_at = tick
+            self.controller.decide(self.decision)
             self.decisions += 1
         setpoints, outputs = self.controller.command(tick, self.observation)
         frames = self.can.send_commands(tick, setpoints)

@@ -80,6 +80,11 @@ class Scenario(ABC):
     order = ("user", "policy", "world")
     topics = {"user": "user/observation", "policy": "policy/action", "world": "world/state"}
     hash_names = {"world": "robot"}  # see twin.observers.TrajectoryHash
+    # `twin replay --policy`: None where another policy's decisions may be compared with the recorded ones on
+    # the recorded observations (the policy is asked at the same ticks whatever it decides, and what it sees
+    # does not hold its own earlier decisions), else why not, in a line.
+    rescoring: ClassVar[str | None] = ("the scenario does not say that its policy is asked at fixed ticks and sees "
+                                       "nothing of its own earlier decisions")
 
     def __init__(self, config, fmu: Path, policy: str = "scripted") -> None:
         self.config, self.fmu, self.policy = config, Path(fmu), policy

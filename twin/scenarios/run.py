@@ -183,10 +183,7 @@ def _run(args: RunOptions, quiet: bool, observers: Sequence[Observer], written: 
             watchers.append(HtmlReplay(world, Path(args.html)))
         recorder = None
         if args.record:
-            from twin.recording import McapRecorder
-
-            recorder = McapRecorder(args.record, {"scenario": scenario.name,
-                                                  "config": json.dumps(asdict(scenario.config))})
+            recorder = _recorder(args, scenario, can, participants, world, hasher)
             watchers.append(recorder)
         master = Master(participants, scenario.connections(), clock, [*watchers, *observers], pacer)
         started = stepping = time.perf_counter()
@@ -225,6 +222,25 @@ def _run(args: RunOptions, quiet: bool, observers: Sequence[Observer], written: 
     if not quiet:
         print_summary(scenario, summary)
     return summary
+
+
+def _recorder(args: RunOptions, scenario, can: dict[str, Any], participants, world, hasher: TrajectoryHash):
+    """The MCAP recorder of a run (twin.recording): the outputs, and the taps that see more (the CAN bus, the
+    scene, and what the policy saw and decided where it runs in this process)."""
+    from twin.can.tap import CanTap
+    from twin.policy.participant import PolicyParticipant
+    from twin.policy.tap import PolicyTap
+    from twin.recording import McapRecorder
+    from twin.scenarios.schemas import recording_schemas
+    from twin.viz.tap import SceneTap
+
+    taps = [CanTap(scenario.name, can, scenario.controller.dbc), SceneTap(world)]
+    policy = next((p for p in participants if p.name == "policy"), None)
+    if isinstance(policy, PolicyParticipant):  # elsewhere (--policy-process) its observations stay there
+        schemas = recording_schemas(scenario.name)
+        taps.append(PolicyTap(policy, schemas["observation"], schemas["decision"]))
+    return McapRecorder(args.record, {"scenario": scenario.name, "config": json.dumps(asdict(scenario.config)),
+                                      "policy": args.policy}, taps, hasher)
 
 
 def _summary(master: Master, metrics, reports: dict, hasher: TrajectoryHash, wall: float,

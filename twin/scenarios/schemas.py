@@ -13,7 +13,7 @@ from typing import Any
 from twin import scenarios
 from twin.policy.external import description
 from twin.transport.protocol import VERSION
-from twin.transport.schema import MESSAGES, envelope_schemas, message_schema
+from twin.transport.schema import DRAFT, MESSAGES, envelope_schemas, message_schema
 
 
 def external_policy_schemas(scenario: str) -> dict[str, dict[str, Any]]:
@@ -45,3 +45,21 @@ def all_schemas(scenario_names: list[str] | None = None) -> dict[str, dict[str, 
         for kind, schema in external_policy_schemas(scenario).items():
             found[f"{scenario}/policy-{kind}.schema.json"] = schema
     return found
+
+
+def recording_schemas(scenario: str) -> dict[str, dict[str, Any]]:
+    """The JSON Schemas of a recording's /twin/policy/observation and /twin/policy/decision messages of
+    `scenario` (twin.policy.tap): what an external policy is sent and answers, with the tick they belong to."""
+    cls = scenarios.get(scenario)
+    controller = cls.controller(cls.configure(None))
+    tick = {"tick": {"type": "integer", "minimum": 0, "description": "the control tick"},
+            "time": {"type": "number", "minimum": 0, "description": "its simulated time, s"}}
+    made = {}
+    for kind, field, schema, what in (
+            ("observation", "observation", controller.external_inputs_schema(), "what the policy saw"),
+            ("decision", "decision", controller.external_decision_schema(), "what the policy decided")):
+        made[kind] = {"$schema": DRAFT, "$id": f"urn:twin:recording:{scenario}:{kind}",
+                      "title": f"{scenario}: {what} at a tick", "type": "object",
+                      "required": ["v", "type", "tick", "time", field],
+                      "properties": {"v": {"const": VERSION}, "type": {"const": kind}, **tick, field: schema}}
+    return made

@@ -100,6 +100,9 @@ class HallwayController(Controller):
         return {"type": "object", "required": ["sound", "motion"],
                 "properties": {"sound": index(SOUNDS), "motion": index(MOTIONS)}}
 
+    def external_outputs(self, decision):
+        return {"sound": int(decision["sound"]), "motion": int(decision["motion"])}
+
     def external_decision(self, outputs):
         sound, motion = decision_index(outputs, "sound", len(SOUNDS)), decision_index(outputs, "motion", len(MOTIONS))
         return {"sound": sound, "motion": motion}

@@ -28,6 +28,7 @@ class HallwayScenario(Scenario):
     controller = HallwayController
     observation = observation
     metrics_class = HallwayMetrics
+    rescoring = None  # a decision every tick, from what the robot perceives and its odometry
     env, env_id = HallwayEnv, "twin/Hallway-v0"
     task = HallwayTask
     flags = {"steps": "steps", "seed": "seed", "pedestrians": "pedestrians"}

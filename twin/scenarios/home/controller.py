@@ -158,5 +158,8 @@ class HomeController(Controller):
             "type": "integer", "minimum": 0, "maximum": len(ACTIONS) - 1,
             "description": "an index into the init config's actions"}}}
 
+    def external_outputs(self, decision):
+        return {"action": int(decision)}
+
     def external_decision(self, outputs):
         return decision_index(outputs, "action", len(ACTIONS))

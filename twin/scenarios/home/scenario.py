@@ -29,6 +29,8 @@ class HomeScenario(Scenario):
     controller = HomeController
     observation = observation
     metrics_class = HomeMetrics
+    rescoring = ("the robot decides only when its last action has ended and its observation holds the action "
+                 "under way, so another policy would be asked at other ticks and see other observations")
     env, env_id = HomeEnv, "twin/HomeAssistant-v0"
     task = HomeTask
     flags = {"steps": "steps", "seed": "seed", "sparsity": "sparsity"}

@@ -59,5 +59,8 @@ class ReachingController(Controller):
             "prefixItems": [{"type": "number", "minimum": -limit, "maximum": limit} for limit in TORQUE_LIMITS],
             "description": f"N.m for {', '.join(self.joints)}, within the drivers' limits"}}}
 
+    def external_outputs(self, decision):
+        return {"torque": np.asarray(decision, dtype=np.float64).tolist()}
+
     def external_decision(self, outputs):
         return np.asarray(decision_numbers(outputs, "torque", TORQUE_LIMITS))

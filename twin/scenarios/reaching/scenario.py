@@ -29,6 +29,7 @@ class ReachingScenario(Scenario):
     controller = ReachingController
     observation = observation
     metrics_class = ReachingMetrics
+    rescoring = None  # a decision every tick, from the target and the arm's state
     env, env_id = ReachingEnv, "twin/Reaching-v0"
     task = ReachingTask
     flags = {"steps": "steps", "seed": "seed", "p_right": "p_right"}
