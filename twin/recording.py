@@ -77,12 +77,65 @@ class Tap:
 _MESSAGE = struct.Struct("<BQHIQQ")  # an MCAP Message record's opcode, length, channel, sequence, log and publish time
 
 
+class _Pieces:
+    """mcap's RecordBuilder for a chunk, as a list of byte strings joined once when the chunk ends (the package's
+    writes each record into a growing BytesIO, and patches each length in place)."""
+
+    def __init__(self) -> None:
+        self.pieces: list[bytes] = []
+        self.count = 0
+        self._start = 0
+
+    def write(self, data) -> None:
+        self.pieces.append(bytes(data))
+        self.count += len(data)
+
+    def start_record(self, opcode) -> None:
+        self._start = len(self.pieces)
+        self.write(struct.pack("<BQ", opcode, 0))
+
+    def finish_record(self) -> None:
+        first = self.pieces[self._start]
+        length = sum(map(len, self.pieces[self._start + 1:]))
+        self.pieces[self._start] = first[:1] + struct.pack("<Q", length)
+
+    def write_prefixed_string(self, value: str) -> None:
+        data = value.encode()
+        self.write4(len(data))
+        self.write(data)
+
+    def write1(self, value: int) -> None:
+        self.write(struct.pack("<B", value))
+
+    def write2(self, value: int) -> None:
+        self.write(struct.pack("<H", value))
+
+    def write4(self, value: int) -> None:
+        self.write(struct.pack("<I", value))
+
+    def write8(self, value: int) -> None:
+        self.write(struct.pack("<Q", value))
+
+    def end(self) -> bytes:
+        data = b"".join(self.pieces)
+        self.pieces, self.count = [], 0
+        return data
+
+
 def _writer(file):
-    """An uncompressed MCAP writer (the mcap package's) whose add_message writes a message record in one go: the
-    same bytes and indexes as the package's own, a sixth of its time. Where the package's internals are not
-    the ones this knows (another version of it), the package's own add_message."""
+    """An uncompressed MCAP writer, the mcap package's, whose messages go into the chunk in one piece each and
+    whose message indexes are written in one go: the same file as the package's own writer makes, at a
+    fraction of its time a message. Where the package's internals are not the ones this knows (another
+    version of it), the package's own writer."""
     from mcap.records import MessageIndex
     from mcap.writer import CompressionType, Writer
+
+    class FastIndex(MessageIndex):
+        def write(self, stream) -> None:
+            flat = [number for record in self.records for number in record]
+            stream.start_record(0x07)
+            stream.write(struct.pack(f"<HI{len(flat)}Q", self.channel_id, 8 * len(flat), *flat))
+            stream.finish_record()
 
     class FastWriter(Writer):
         def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int = 0):
@@ -99,26 +152,28 @@ def _writer(file):
                 chunk.message_end_time = log_time
             index = chunk.message_indices.get(channel_id)
             if index is None:
-                index = chunk.message_indices[channel_id] = MessageIndex(channel_id=channel_id, records=[])
-            buffer = chunk.record_writer._buffer
-            index.records.append((log_time, buffer.tell()))
+                index = chunk.message_indices[channel_id] = FastIndex(channel_id=channel_id, records=[])
+            pieces = chunk.record_writer
+            index.records.append((log_time, pieces.count))
             chunk.num_messages += 1
-            buffer.write(_MESSAGE.pack(0x05, 22 + len(data), channel_id, sequence, log_time, publish_time))
-            buffer.write(data)
-            if buffer.tell() > self._Writer__chunk_size:
+            pieces.pieces.append(_MESSAGE.pack(0x05, 22 + len(data), channel_id, sequence, log_time, publish_time))
+            pieces.pieces.append(data)
+            pieces.count += 31 + len(data)
+            if pieces.count > self._Writer__chunk_size:
                 self._Writer__finalize_chunk()
 
     writer = FastWriter(file, compression=CompressionType.NONE)
     try:
         chunk = writer._Writer__chunk_builder
         known = all(hasattr(chunk, name) for name in ("num_messages", "message_indices", "message_start_time",
-                                                      "message_end_time")) \
-            and hasattr(chunk.record_writer, "_buffer") and hasattr(writer, "_Writer__statistics") \
-            and hasattr(writer, "_Writer__chunk_size") and hasattr(writer, "_Writer__finalize_chunk")
+                                                      "message_end_time", "record_writer")) \
+            and hasattr(writer, "_Writer__statistics") and hasattr(writer, "_Writer__chunk_size") \
+            and hasattr(writer, "_Writer__finalize_chunk")
     except AttributeError:
         known = False
     if not known:
-        writer.add_message = lambda *args, **kwargs: Writer.add_message(writer, *args, **kwargs)
+        return Writer(file, compression=CompressionType.NONE)
+    chunk.record_writer = _Pieces()
     return writer
 
 
@@ -173,21 +228,21 @@ class McapRecorder(Observer):
         self._record(master, tick)
 
     def _record(self, master: Master, tick: int) -> None:
-        time = master.time
-        self._put("/twin/clock", tick, f'{{"v":1,"type":"clock","tick":{tick},"time":{time!r},"step":{self._step!r}}}')
+        time, at, add, channels = master.time, tick * self._step_ns, self._add, self._channels
+        add(channels["/twin/clock"], at, f'{{"v":1,"type":"clock","tick":{tick},"time":{time!r},'
+                                         f'"step":{self._step!r}}}'.encode(), at)
         hasher = self.hasher
         texts = hasher.texts if hasher is not None and hasher.tick == tick else outputs_text(master.outputs)
-        at = tick * self._step_ns
         for name, text in texts.items():
             known = self._values.get(name)
             if known is None:
                 known = self._values[name] = (self._channel(f"/twin/{name}/outputs", "twin.values"),
                                               f'{{"v":1,"type":"values","participant":{json_text(name)},"tick":')
-            self._add(known[0], log_time=at, publish_time=at,
-                      data=f'{known[1]}{tick},"time":{time!r},"values":{text}}}'.encode())
+            add(known[0], at, f'{known[1]}{tick},"time":{time!r},"values":{text}}}'.encode(), at)
+        step_ns = self._step_ns
         for tap in self.taps:
             for topic, at_tick, message in tap.take(master, tick):
-                self._put(topic, at_tick, message)
+                add(channels[topic], at_tick * step_ns, message.encode(), at_tick * step_ns)
 
     def finish(self, summary: dict[str, Any] | None, tick: int) -> None:
         """Ends the file, with the summary if there is one (a run that failed early has none)."""

@@ -453,7 +453,8 @@ def _add_run_arguments(p: argparse.ArgumentParser, names: list[str]) -> None:
     p.add_argument("--html", default=None, help="write a self-contained Meshcat replay of the run to FILE")
     p.add_argument("--summary-json", default=None, help="write the run's summary as JSON to FILE")
     p.add_argument("--record", default=None, metavar="FILE.mcap",
-                   help="record every tick's clock and outputs, and the summary, to MCAP (twin replay reads it)")
+                   help="record every message of the run to MCAP: clock, outputs, CAN frames, the policy's "
+                        "observations and decisions, the scene, the summary (twin replay reads it)")
     p.add_argument("--zenoh-port", type=_port, default=None,
                    help="loopback TCP port the master listens on (default: a free one; 7447 with --policy external)")
     p.add_argument("--zenoh-config", type=_readable_file, default=None,

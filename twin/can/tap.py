@@ -7,11 +7,13 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import orjson
+
 from twin.can import database
 from twin.can.bus import open_bus
 from twin.can.codec import codec
 from twin.can.local_bus import LocalBus
-from twin.recording import Tap, fast_text, json_text
+from twin.recording import Tap, json_text
 
 FRAME_SCHEMA = {"type": "object", "required": ["id", "extended", "data", "message", "signals"], "properties": {
     "id": {"type": "integer", "minimum": 0, "description": "arbitration id"},
@@ -70,7 +72,7 @@ class CanTap(Tap):
                     raise KeyError(arbitration_id)
                 fast = codec(message)
                 decode = fast.decode if fast else (
-                    lambda data, m=message: m.decode(data, decode_choices=False, scaling=True))
+                    lambda data, m=message: m.decode(bytes(data), decode_choices=False, scaling=True))
                 known = (json_text(message.name), decode, message.length)
             except KeyError:
                 known = ("null", None, 0)
@@ -89,19 +91,20 @@ class CanTap(Tap):
         return frames
 
     def take(self, master, tick: int):
-        frames = []
+        texts, known, dumps = [], self._messages, orjson.dumps
         for frame in self._frames():
-            data = bytes(frame.data)
-            name, decode, length = self._message(frame.arbitration_id, frame.is_extended_id)
+            data, extended = frame.data, frame.is_extended_id
+            name, decode, length = known.get((frame.arbitration_id, extended)) or \
+                self._message(frame.arbitration_id, extended)
             signals = "{}"
             if decode is not None and len(data) == length and not frame.is_remote_frame:
                 try:
-                    signals = fast_text(decode(data))
+                    signals = dumps(decode(data)).decode()  # a DBC's values are finite numbers
                 except Exception:  # a frame the database cannot read: its bytes say what it was
                     signals = "{}"
-            frames.append(f'{{"id":{frame.arbitration_id},"extended":{"true" if frame.is_extended_id else "false"},'
-                          f'"data":"{data.hex()}","message":{name},"signals":{signals}}}')
-        return ((self.topic, tick, f'{self._head}{tick},"time":{master.time!r},"frames":[{",".join(frames)}]}}'),)
+            texts.append(f'{{"id":{frame.arbitration_id},"extended":{"true" if extended else "false"},'
+                         f'"data":"{data.hex()}","message":{name},"signals":{signals}}}')
+        return ((self.topic, tick, f'{self._head}{tick},"time":{master.time!r},"frames":[{",".join(texts)}]}}'),)
 
     def close(self) -> None:
         self._bus.shutdown()

@@ -53,7 +53,7 @@ class RunOptions:
     can_user_config: bool = False
     zenoh_config: str | None = None
     summary_json: str | None = None
-    record: str | None = None  # an MCAP file of every tick's clock and outputs, and the summary (twin.recording)
+    record: str | None = None  # an MCAP file of every message of the run (twin.recording)
     on_participant_loss: str = "stop"  # or "continue" on its safe outputs
     participant_grace: float = 60.0  # s a participant in another process may stay away before it is lost
     client_config: str | None = None  # where an external client's configuration goes (default: client_config())
