@@ -308,7 +308,7 @@ def _cmd_replay(args) -> int:
 
     check_output(args.summary_json, "--summary-json")
     check_output(args.html, "--html")
-    if args.policy:
+    if args.policy:  # the agreement goes to --summary-json in place of the summary
         scored = replay.rescore(args.recording, args.policy)
         if args.summary_json:
             write_summary(args.summary_json, scored)
@@ -316,6 +316,8 @@ def _cmd_replay(args) -> int:
         recorded = f" ({scored['recorded_policy']})" if scored.get("recorded_policy") else ""
         print(f"{args.recording}: --policy {args.policy} agrees with the recorded policy{recorded} on "
               f"{scored['agreement']:.3f} of its {scored['decisions']} decisions; by dimension: {dimensions}")
+        if args.html:
+            print(f"wrote the Meshcat replay ({replay.html(args.recording, args.html)} frames) to {args.html}")
         return 0
     summary = replay.check(args.recording)
     if args.summary_json:
