@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import json
 import struct
+import time as clock
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Iterable, Iterator
@@ -203,6 +204,8 @@ class McapRecorder(Observer):
                 self._channel(topic, name)
         self._step_ns = 0
         self._step = 0.0
+        self._started = self._ended = self._own = 0.0
+        self._ticks = 0
         self._values: dict[str, tuple[int, str]] = {}  # participant -> its channel, the start of its messages
         self._add = self._writer.add_message
 
@@ -223,9 +226,23 @@ class McapRecorder(Observer):
     def on_start(self, master: Master) -> None:
         self._step_ns, self._step = master.clock.step_ns, master.clock.step
         self._record(master, 0)
+        self._started, self._own, self._ticks = clock.thread_time(), 0.0, 0
 
     def on_tick(self, master: Master, tick: int) -> None:
+        started = clock.thread_time()
         self._record(master, tick)
+        self._ticks, self._ended = tick, clock.thread_time()
+        self._own += self._ended - started
+
+    def report(self) -> dict[str, Any]:
+        """What recording cost: the recorder's CPU time a tick, and its share of the CPU time of the thread that
+        stepped the run (from the first tick to the last: what the run would have saved without it, measured
+        within the run, so other load on the machine does not move it as it moves two runs' speeds)."""
+        if not self._ticks:
+            return {}
+        stepping = self._ended - self._started
+        return {"recorder_cpu_us_per_step": 1e6 * self._own / self._ticks,
+                "recorder_cpu_share": self._own / stepping if stepping > 0 else None}
 
     def _record(self, master: Master, tick: int) -> None:
         time, at, add, channels = master.time, tick * self._step_ns, self._add, self._channels

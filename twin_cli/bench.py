@@ -61,7 +61,9 @@ def bench(scenario: str, steps: int, seed: int = 0, train: list[str] | tuple = (
                                     quiet=True)["steps_per_second"]}
     with tempfile.TemporaryDirectory(prefix="twin-bench-") as folder:  # the baseline, recorded (twin.recording)
         recorded = RunOptions(scenario=scenario, steps=steps, seed=seed, record=str(Path(folder) / "run.mcap"))
-        rates[RECORDING] = run_scenario(recorded, quiet=True)["steps_per_second"]
+        summary = run_scenario(recorded, quiet=True)
+        rates[RECORDING] = summary["steps_per_second"]
+        cost = summary.get("recording", {})
     # Last of the co-simulations: its host processes may still be exiting while the next row runs.
     rates[DISTRIBUTED] = run_scenario(RunOptions(scenario=scenario, steps=steps, seed=seed, fmu_process=True,
                                                  policy_process=True), quiet=True)["steps_per_second"]
@@ -82,4 +84,8 @@ def bench(scenario: str, steps: int, seed: int = 0, train: list[str] | tuple = (
           f"control steps per second and the ratio to the {BASELINE}")
     for label, rate in rates.items():
         print(f"  {label:<{width}}  {rate:8.1f} steps/s  {rate / rates[BASELINE]:5.2f}")
+    if cost.get("recorder_cpu_share") is not None:  # the recorded row's ratio, without the machine's other load
+        print(f"  recording, within its run: the recorder took {cost['recorder_cpu_us_per_step']:.0f} µs of CPU a "
+              f"step, {100 * cost['recorder_cpu_share']:.1f} % of the stepping thread's (a ratio of "
+              f"{1 - cost['recorder_cpu_share']:.2f})")
     return rates

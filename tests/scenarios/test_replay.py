@@ -64,6 +64,7 @@ def test_every_message_is_valid_under_the_schema_on_its_channel(reaching):
     assert topics == TOPICS
     assert counts["/twin/policy/observation"] == counts["/twin/policy/decision"] == summary["policy_decisions"] == 60
     assert counts["/twin/clock"] == counts["/twin/can/reaching"] == 61 and counts["/twin/world/scene"] == 1
+    assert 0 < summary["recording"]["recorder_cpu_share"] < 1  # what recording cost, within the run
 
 
 def test_a_runs_trajectory_is_the_same_with_and_without_a_recording(tmp_path, reaching):

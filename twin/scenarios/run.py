@@ -212,6 +212,8 @@ def _run(args: RunOptions, quiet: bool, observers: Sequence[Observer], written: 
                            steps_per_second=master.tick / stepping if stepping > 0 and master.tick else None)
             if pacer is not None:
                 summary["late_ticks"] = pacer.late_ticks
+            if recorder is not None:
+                summary["recording"] = recorder.report()
             if args.summary_json:
                 write_summary(args.summary_json, summary)
                 written.append(True)
