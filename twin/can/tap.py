@@ -49,7 +49,7 @@ class CanTap(Tap):
 
     def __init__(self, bus: str, spec: dict[str, Any], dbc: str | Path) -> None:
         self.topic = f"/twin/can/{bus}"
-        self.channels = {self.topic: ("twin.can", schema(bus))}
+        self.channels = {self.topic: (f"twin.can.{bus}", schema(bus))}
         self.db = database.load(dbc)
         self._bus = open_bus(spec)
         self._heard: list | None = None
