@@ -333,10 +333,23 @@ def _cmd_protocol_schema(args) -> int:
 
 
 def _cmd_replay(args) -> int:
-    from twin.scenarios.replay import check
-    from twin.scenarios.run import write_summary
+    from twin.scenarios import replay
+    from twin.scenarios.run import check_output, write_summary
 
-    summary = check(args.recording)
+    check_output(args.summary_json, "--summary-json")
+    check_output(args.html, "--html")
+    if args.policy:  # the agreement goes to --summary-json in place of the summary
+        scored = replay.rescore(args.recording, args.policy)
+        if args.summary_json:
+            write_summary(args.summary_json, scored)
+        dimensions = ", ".join(f"{name} {d['agreement']:.3f}" for name, d in scored["per_dimension"].items())
+        recorded = f" ({scored['recorded_policy']})" if scored.get("recorded_policy") else ""
+        print(f"{args.recording}: --policy {args.policy} agrees with the recorded policy{recorded} on "
+              f"{scored['agreement']:.3f} of its {scored['decisions']} decisions; by dimension: {dimensions}")
+        if args.html:
+            print(f"wrote the Meshcat replay ({replay.html(args.recording, args.html)} frames) to {args.html}")
+        return 0
+    summary = replay.check(args.recording)
     if args.summary_json:
         write_summary(args.summary_json, summary)
     checked = summary["replay"]
@@ -347,6 +360,9 @@ def _cmd_replay(args) -> int:
     else:
         print(f"{args.recording}: {summary['steps']} steps replayed to trajectory {summary['trajectory_sha256']}; "
               f"{checked['note']}, so nothing to check it against")
+    if args.html:
+        frames = replay.html(args.recording, args.html)
+        print(f"wrote the Meshcat replay ({frames} frames) to {args.html}")
     return 0
 
 
@@ -547,7 +563,8 @@ def _add_run_arguments(p: argparse.ArgumentParser, names: list[str]) -> None:
     p.add_argument("--html", default=None, help="write a self-contained Meshcat replay of the run to FILE")
     p.add_argument("--summary-json", default=None, help="write the run's summary as JSON to FILE")
     p.add_argument("--record", default=None, metavar="FILE.mcap",
-                   help="record every tick's clock and outputs, and the summary, to MCAP (twin replay reads it)")
+                   help="record every message of the run to MCAP: clock, outputs, CAN frames, the policy's "
+                        "observations and decisions, the scene, the summary (twin replay reads it)")
     p.add_argument("--zenoh-port", type=_port, default=None,
                    help="loopback TCP port the master listens on (default: a free one; 7447 with --policy external)")
     p.add_argument("--zenoh-config", type=_readable_file, default=None,
@@ -790,7 +807,13 @@ def build_parser() -> argparse.ArgumentParser:
     replay = commands.add_parser("replay", help="rebuild a recorded run's summary from its MCAP recording "
                                                 "(twin run --record) and check its trajectory hash")
     replay.add_argument("recording", help="the FILE.mcap")
-    replay.add_argument("--summary-json", default=None, help="write the rebuilt summary as JSON to FILE")
+    replay.add_argument("--summary-json", default=None, help="write the rebuilt summary (with --policy: the "
+                                                              "agreement) as JSON to FILE")
+    replay.add_argument("--html", default=None, help="also write the run's self-contained Meshcat replay to FILE, "
+                                                     "from the recording alone")
+    replay.add_argument("--policy", default=None, metavar="DIR|scripted|random",
+                        help="re-score: how often this policy's decisions on the recorded observations agree with "
+                             "the recorded ones (reaching, hallway; docs/protocol.md)")
     replay.set_defaults(func=_cmd_replay)
 
     protocol = commands.add_parser("protocol", help="the Zenoh protocol's machine-readable definitions")

@@ -54,7 +54,7 @@ class RunOptions:
     can_user_config: bool = False
     zenoh_config: str | None = None
     summary_json: str | None = None
-    record: str | None = None  # an MCAP file of every tick's clock and outputs, and the summary (twin.recording)
+    record: str | None = None  # an MCAP file of every message of the run (twin.recording)
     on_participant_loss: str = "stop"  # or "continue" on its safe outputs
     participant_grace: float = 60.0  # s a participant in another process may stay away before it is lost
     client_config: str | None = None  # where an external client's configuration goes (default: client_config())
@@ -185,10 +185,7 @@ def _run(args: RunOptions, quiet: bool, observers: Sequence[Observer], written: 
             watchers.append(HtmlReplay(world, Path(args.html)))
         recorder = None
         if args.record:
-            from twin.recording import McapRecorder
-
-            recorder = McapRecorder(args.record, {"scenario": scenario.name,
-                                                  "config": json.dumps(asdict(scenario.config))})
+            recorder = _recorder(args, scenario, can, participants, world, hasher)
             watchers.append(recorder)
         master = Master(participants, scenario.connections(), clock, [*watchers, *observers], pacer)
         started = stepping = time.perf_counter()
@@ -217,6 +214,8 @@ def _run(args: RunOptions, quiet: bool, observers: Sequence[Observer], written: 
                            steps_per_second=master.tick / stepping if stepping > 0 and master.tick else None)
             if pacer is not None:
                 summary["late_ticks"] = pacer.late_ticks
+            if recorder is not None:
+                summary["recording"] = recorder.report()
             if args.summary_json:
                 write_summary(args.summary_json, summary)
                 written.append(True)
@@ -227,6 +226,25 @@ def _run(args: RunOptions, quiet: bool, observers: Sequence[Observer], written: 
     if not quiet:
         print_summary(scenario, summary)
     return summary
+
+
+def _recorder(args: RunOptions, scenario, can: dict[str, Any], participants, world, hasher: TrajectoryHash):
+    """The MCAP recorder of a run (twin.recording): the outputs, and the taps that see more (the CAN bus, the
+    scene, and what the policy saw and decided where it runs in this process)."""
+    from twin.can.tap import CanTap
+    from twin.policy.participant import PolicyParticipant
+    from twin.policy.tap import PolicyTap
+    from twin.recording import McapRecorder
+    from twin.scenarios.schemas import recording_schemas
+    from twin.viz.tap import SceneTap
+
+    taps = [CanTap(scenario.name, can, scenario.controller.dbc), SceneTap(world)]
+    policy = next((p for p in participants if p.name == "policy"), None)
+    if isinstance(policy, PolicyParticipant):  # elsewhere (--policy-process) its observations stay there
+        schemas = recording_schemas(scenario.name)
+        taps.append(PolicyTap(policy, schemas["observation"], schemas["decision"]))
+    return McapRecorder(args.record, {"scenario": scenario.name, "config": json.dumps(asdict(scenario.config)),
+                                      "policy": args.policy}, taps, hasher)
 
 
 def _summary(master: Master, metrics, reports: dict, hasher: TrajectoryHash, wall: float,
