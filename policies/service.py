@@ -55,6 +55,7 @@ from twin.policy.controller import Controller
 from twin.policy.core import Observation, Policy
 from twin.policy.factory import PolicyRequest
 from twin.transport import protocol
+from twin.transport.schema import message_schema
 from twin.transport.session import POLICY_SERVICE_ENDPOINT as DEFAULT_ENDPOINT
 from twin.transport.session import (
     Credentials,
@@ -70,21 +71,8 @@ log = logging.getLogger(__name__)
 MAX_PENDING = 1000  # observations a client keeps for the service while it is away
 
 
-_DRAFT = "https://json-schema.org/draft/2020-12/schema"
-QUERY_SCHEMA = {"$schema": _DRAFT, "$id": "urn:twin:policy-service:act", "type": "object",
-                "title": "act (twin -> policy service, query on twin/policy/<name>/act)",
-                "required": ["v", "type", "client", "seed", "tick", "first", "observations"],
-                "properties": {"v": {"const": protocol.VERSION}, "type": {"const": "act"}, "client": {"type": "string"},
-                               "seed": {"type": "integer"}, "tick": {"type": "integer", "minimum": 0},
-                               "first": {"type": "integer", "minimum": 0},
-                               "observations": {"type": "array", "minItems": 1,
-                                                "items": {"type": "array", "items": {"type": "number"}}}}}
-REPLY_SCHEMA = {"$schema": _DRAFT, "$id": "urn:twin:policy-service:action", "type": "object",
-                "title": "action (policy service -> twin, the reply to act)",
-                "required": ["v", "type", "tick", "action"],
-                "properties": {"v": {"const": protocol.VERSION}, "type": {"const": "action"},
-                               "tick": {"type": "integer", "minimum": 0},
-                               "action": {"type": "array", "items": {"type": "number"}}}}
+# What a recording attaches to the exchanges' channels: the protocol's own schemas (twin protocol schema).
+QUERY_SCHEMA, REPLY_SCHEMA = message_schema("act"), message_schema("action")
 
 
 def service_config(name: str) -> Path:

@@ -259,7 +259,12 @@ class McapRecorder(Observer):
         step_ns = self._step_ns
         for tap in self.taps:
             for topic, at_tick, message in tap.take(master, tick):
-                add(channels[topic], at_tick * step_ns, message.encode(), at_tick * step_ns)
+                channel = channels.get(topic)
+                if channel is None:  # a tap whose channels became known as the run started (twin.policy.tap)
+                    name, schema = tap.channels[topic]
+                    self._schema(name, schema)
+                    channel = self._channel(topic, name)
+                add(channel, at_tick * step_ns, message.encode(), at_tick * step_ns)
 
     def finish(self, summary: dict[str, Any] | None, tick: int) -> None:
         """Ends the file, with the summary if there is one (a run that failed early has none)."""

@@ -74,6 +74,28 @@ def test_a_runs_trajectory_is_the_same_with_and_without_a_recording(tmp_path, re
     assert json.loads(out.read_text())["trajectory_sha256"] == summary["trajectory_sha256"]
 
 
+@pytest.mark.parametrize("scenario, flags", [("reaching", ["--policy-process"]),
+                                            ("hallway", ["--policy-process", "--fmu-process"])])
+def test_a_policy_in_its_own_process_is_recorded_as_in_the_masters(tmp_path, scenario, flags):
+    """What the policy saw and decided is recorded in its host process and brought in its replies: every
+    message the same, byte for byte, as when it runs in the master's process, and the same trajectory."""
+    (tmp_path / "here").mkdir(), (tmp_path / "apart").mkdir()
+    here, here_summary = _record(tmp_path / "here", scenario, 80)
+    apart, apart_summary = _record(tmp_path / "apart", scenario, 80, *flags)
+    assert apart_summary["trajectory_sha256"] == here_summary["trajectory_sha256"]
+
+    def messages(recording):
+        kept = {}
+        for _, channel, message in _messages(recording):
+            kept.setdefault(channel.topic, []).append((message.log_time, message.data))
+        return kept
+
+    recorded_here, recorded_apart = messages(here), messages(apart)
+    for topic in ("/twin/policy/observation", "/twin/policy/decision", "/twin/policy/outputs"):
+        assert recorded_apart[topic] == recorded_here[topic], topic
+    assert len(recorded_apart["/twin/policy/observation"]) == 80
+
+
 def test_every_can_frame_is_recorded_with_the_signals_the_dbc_gives(reaching):
     recording, summary = reaching
     db = cantools.database.load_file(str(robots.path("arm.dbc")))

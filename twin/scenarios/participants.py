@@ -9,6 +9,8 @@ from twin.deploy import carried
 from twin.participant import Participant, ParticipantSpec
 from twin.policy.factory import PolicyRequest, make_policy
 from twin.policy.participant import PolicyParticipant
+from twin.policy.tap import TappedPolicy
+from twin.scenarios.schemas import recording_schemas
 
 
 def world(spec: ParticipantSpec, session=None) -> Participant:
@@ -25,5 +27,10 @@ def policy(spec: ParticipantSpec, session=None) -> Participant:
     config = scenario.config_from_json(c["scenario_config"])
     controller = scenario.controller(config)
     chosen = make_policy(c["policy"], PolicyRequest(scenario.name, config, controller, c.get("options", {}), session))
-    return carried(PolicyParticipant(spec.name, controller, chosen, c["can"], c.get("seed", 0), session,
-                                     c.get("can_timeout", 2.0)), spec)
+    inner = PolicyParticipant(spec.name, controller, chosen, c["can"], c.get("seed", 0), session,
+                              c.get("can_timeout", 2.0))
+    if not c.get("record"):
+        return carried(inner, spec)
+    # Recorded in another process: what it sees and decides goes to the master's recorder (twin.policy.tap).
+    schemas = recording_schemas(scenario.name)
+    return TappedPolicy(carried(inner, spec), inner, schemas["observation"], schemas["decision"])

@@ -21,6 +21,7 @@ from twin.fmu.probe import probe
 from twin.master import Master, Observer
 from twin.observers import Progress, TrajectoryHash
 from twin.pacing import Realtime
+from twin.participant import Participant, ParticipantSpec
 from twin.transport.publisher import ZenohPublisher
 from twin.transport.session import free_port
 
@@ -160,8 +161,7 @@ def _run(args: RunOptions, quiet: bool, observers: Sequence[Observer], written: 
                    "participant_grace": args.participant_grace, "on_participant_loss": args.on_participant_loss,
                    **{key: getattr(args, key) for key in ("service_endpoint", "service_config", "zenoh_config")
                       if getattr(args, key)}}
-        participants = [deployment.participant(spec, scenario.safe_outputs(spec.name))
-                        for spec in scenario.specs(can, options)]
+        participants = [_placed(deployment, spec, scenario, args) for spec in scenario.specs(can, options)]
         deployment.wait_until_ready()
         if external:
             joins = f"with the Zenoh configuration in {deployment.client_config}" if deployment.client_config \
@@ -228,21 +228,37 @@ def _run(args: RunOptions, quiet: bool, observers: Sequence[Observer], written: 
     return summary
 
 
+def _placed(deployment: Deployment, spec: ParticipantSpec, scenario, args: RunOptions) -> Participant:
+    """The participant where the deployment places it; a recorded policy in another process is tapped there
+    (twin.policy.tap), its messages taken out of its outputs here."""
+    tapped = args.record and spec.name == "policy" and spec.name in deployment.remote and args.policy != "external"
+    if tapped:
+        spec = ParticipantSpec(spec.kind, spec.name, {**spec.config, "record": True})
+    participant = deployment.participant(spec, scenario.safe_outputs(spec.name))
+    if tapped:
+        from twin.policy.tap import TapReceiver
+
+        participant = TapReceiver(participant)
+    return participant
+
+
 def _recorder(args: RunOptions, scenario, can: dict[str, Any], participants, world, hasher: TrajectoryHash):
     """The MCAP recorder of a run (twin.recording): the outputs, and the taps that see more (the CAN bus, the
-    scene, and what the policy saw and decided where it runs in this process)."""
+    scene, and what the policy saw and decided, here or in its own process)."""
     from twin.can.tap import CanTap
     from twin.policy.participant import PolicyParticipant
-    from twin.policy.tap import PolicyTap
+    from twin.policy.tap import PolicyTap, TapReceiver
     from twin.recording import McapRecorder
     from twin.scenarios.schemas import recording_schemas
     from twin.viz.tap import SceneTap
 
     taps = [CanTap(scenario.name, can, scenario.controller.dbc), SceneTap(world)]
     policy = next((p for p in participants if p.name == "policy"), None)
-    if isinstance(policy, PolicyParticipant):  # elsewhere (--policy-process) its observations stay there
+    if isinstance(policy, PolicyParticipant):
         schemas = recording_schemas(scenario.name)
         taps.append(PolicyTap(policy, schemas["observation"], schemas["decision"]))
+    elif isinstance(policy, TapReceiver):  # in another process, tapped there
+        taps.append(policy)
     return McapRecorder(args.record, {"scenario": scenario.name, "config": json.dumps(asdict(scenario.config)),
                                       "policy": args.policy}, taps, hasher)
 
