@@ -231,7 +231,7 @@ def _run(args: RunOptions, quiet: bool, observers: Sequence[Observer], written: 
 def _placed(deployment: Deployment, spec: ParticipantSpec, scenario, args: RunOptions) -> Participant:
     """The participant where the deployment places it; a recorded policy in another process is tapped there
     (twin.policy.tap), its messages taken out of its outputs here."""
-    tapped = args.record and spec.name == "policy" and spec.name in deployment.remote and args.policy != "external"
+    tapped = args.record and spec.name == "policy" and spec.name in deployment.remote
     if tapped:
         spec = ParticipantSpec(spec.kind, spec.name, {**spec.config, "record": True})
     participant = deployment.participant(spec, scenario.safe_outputs(spec.name))
