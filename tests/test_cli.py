@@ -60,8 +60,10 @@ def test_an_fmu_without_a_binary(tmp_path, user_fmu):
 
 
 def test_an_fmu_of_another_kind(oscillator_fmu):
+    # Refused by the reaching contract (twin fmu check), no longer by the first start value the FMU lacks.
     one_line_error(run_twin("run", "reaching", "--fmu", str(oscillator_fmu)),
-                   "Oscillator.fmu has no variable 'scenario'")
+                   "Oscillator.fmu does not fit the reaching contract, 19 problems: seed: missing (an Integer "
+                   "parameter); reaching.episode_steps: missing")
 
 
 def test_zenoh_port_in_use(port, user_fmu):

@@ -9,7 +9,7 @@ import pytest
 from tests.helpers import REPO
 
 DOCS = ["README.md", "docs/protocol.md", "docs/can.md", "docs/scenarios.md", "docs/deployment.md",
-        "docs/ros2.md"]
+        "docs/ros2.md", "docs/user-models.md"]
 
 
 @pytest.mark.parametrize("doc", DOCS)
@@ -27,6 +27,17 @@ def test_the_robots_page_is_what_the_urdfs_say():
 
     assert (REPO / "docs" / "robots.md").read_text() == robots_page(), \
         "docs/robots.md is stale: twin protocol model --out docs/robots.md"
+
+
+def test_the_user_models_page_is_what_the_scenarios_declare():
+    from twin import scenarios
+    from twin.fmu.contract import splice
+
+    text = (REPO / "docs" / "user-models.md").read_text()
+    expected = text
+    for name in ("reaching", "hallway", "home"):
+        expected = splice(expected, scenarios.get(name).contract())
+    assert text == expected, "docs/user-models.md is stale: twin fmu contract --docs docs/user-models.md"
 
 
 def test_the_hallway_camera_is_documented_as_the_code_has_it():

@@ -154,6 +154,46 @@ def _cmd_fmu_validate(args) -> int:
     return min(problems, 255)
 
 
+def _cmd_fmu_check(args) -> int:
+    from twin.fmu.contract import check, check_map, load_map
+    from twin.fmu.participant import read_fmu
+
+    contract = scenarios.get(args.scenario).contract()
+    mapping = load_map(args.map) if args.map else {}
+    path = Path(args.file)
+    description = read_fmu(path)
+    check_map(mapping, description, path.name, contract)
+    result = check(description, contract, mapping)
+    for problem in result.problems:
+        print(problem)
+    count = len(result.problems)
+    absent = f"; optional, not in it: {', '.join(result.absent_optional)}" if result.absent_optional else ""
+    print(f"{path}: {count} problem{'s' if count != 1 else ''} against the {args.scenario} contract{absent}",
+          file=sys.stderr)
+    return min(count, 255)
+
+
+def _cmd_fmu_contract(args) -> int:
+    from twin.fmu.contract import render_table, splice
+
+    if args.docs:
+        path = Path(args.docs)
+        text = path.read_text() if path.is_file() else ""
+        for name in [args.scenario] if args.scenario else scenarios.names():
+            if f"<!-- contract:{name} -->" in text or args.scenario:
+                text = splice(text, scenarios.get(name).contract())
+        path.write_text(text)
+        return 0
+    if not args.scenario:
+        raise TwinError("name a scenario (or --docs FILE)")
+    contract = scenarios.get(args.scenario).contract()
+    if args.json:
+        print(json.dumps(contract.to_json(), indent=2))
+    else:
+        print(render_table(contract))
+    return 0
+
+
 def _cmd_fmu_simulate(args) -> int:
     from twin.fmu.simulate import parse_start_values, simulate
 
@@ -540,7 +580,10 @@ def _add_run_arguments(p: argparse.ArgumentParser, names: list[str]) -> None:
     p.add_argument("--hosted", action="append", choices=["user", "policy"], default=None,
                    help="this participant is served by a host started elsewhere (twin host NAME, e.g. on another "
                         "machine through a router); needs --zenoh-config (repeat for both)")
-    p.add_argument("--fmu", default=None, help="user-behaviour FMU to use (default: the one built from fmus/)")
+    p.add_argument("--fmu", default=None, help="user-behaviour FMU to use (default: the one built from fmus/); it "
+                                               "must fit the scenario's contract (twin fmu check)")
+    p.add_argument("--map", dest="fmu_map", default=None, metavar="FILE.toml",
+                   help="with --fmu: rename its variables onto the contract's (see twin fmu check)")
     p.add_argument("--realtime", action="store_true", help="pace the run to the wall clock")
     p.add_argument("--speed", type=_positive_float, default=1.0, help="with --realtime: simulated s per wall s")
     p.add_argument("--viz", action="store_true", help="serve a live Meshcat view (printed URL)")
@@ -597,6 +640,20 @@ def build_parser() -> argparse.ArgumentParser:
                           help="count twin's warnings (a variable without a description or a Real without a unit) "
                                "as problems too")
     validate.set_defaults(func=_cmd_fmu_validate)
+    check = fmu_commands.add_parser("check", help="check an FMU against a scenario's contract; exits with the "
+                                                  "problem count")
+    check.add_argument("file", help="the user model, an FMI 2.0 co-simulation FMU")
+    check.add_argument("--scenario", required=True, choices=names, help="the scenario it is to play")
+    check.add_argument("--map", default=None, metavar="FILE.toml",
+                       help='rename the FMU\'s variables onto the contract\'s: [variables] "contract name" = '
+                            '"the FMU\'s name"')
+    check.set_defaults(func=_cmd_fmu_check)
+    contract = fmu_commands.add_parser("contract", help="what a scenario sets on and reads from its user model")
+    contract.add_argument("scenario", nargs="?", choices=names, help="the scenario (all of them with --docs)")
+    contract.add_argument("--json", action="store_true", help="as JSON, for other tools (default: Markdown tables)")
+    contract.add_argument("--docs", default=None, metavar="FILE.md",
+                          help="rewrite the <!-- contract:SCENARIO --> blocks of FILE (docs/user-models.md)")
+    contract.set_defaults(func=_cmd_fmu_contract)
     simulate = fmu_commands.add_parser("simulate", help="co-simulate one FMU through the master, write CSV")
     simulate.add_argument("file", help="FMI 2.0 co-simulation FMU")
     simulate.add_argument("--stop-time", type=_positive_float, default=None, help="end time in s (default: the FMU's)")

@@ -100,22 +100,32 @@ class FmuParticipant(Participant):
     path: the .fmu file.
     start: start values by variable name (parameters and inputs), applied before initialisation.
     outputs: output variables to report; default all outputs.
+    names: the twin's name -> the FMU's, for variables the FMU names otherwise (twin fmu check --map); every
+        other variable goes by the FMU's own name. Start values, inputs and outputs all use the twin's names.
+    optional: variables the FMU need not have; start values and inputs for those it lacks are dropped.
     """
 
     def __init__(self, name: str, path: str | Path, start: dict[str, Any] | None = None,
-                 outputs: list[str] | None = None) -> None:
+                 outputs: list[str] | None = None, names: dict[str, str] | None = None,
+                 optional: list[str] | None = None) -> None:
         self.name = name
         self.path = Path(path)
         self.description = read_fmu(self.path)
-        self.variables = {v.name: v for v in self.description.modelVariables}
-        self.start = dict(start or {})
+        fmu_names = {v.name for v in self.description.modelVariables}
+        renamed = {theirs: ours for ours, theirs in (names or {}).items()}
+        missing = [theirs for theirs in renamed if theirs not in fmu_names]
+        if missing:
+            raise TwinError(f"{self.path.name} has no variable {', '.join(map(repr, missing[:5]))} (named in the map)")
+        self.variables = {renamed.get(v.name, v.name): v for v in self.description.modelVariables
+                          if v.name in renamed or v.name not in (names or {})}
+        self._absent = {n for n in (optional or ()) if n not in self.variables}
+        self.start = {k: v for k, v in (start or {}).items() if k not in self._absent}
         for key in self.start:
             variable = self._variable(key, "start value for")
             if variable.causality not in ("parameter", "input"):
                 raise TwinError(f"{self.path.name}: '{key}' is an {variable.causality} and takes no start value")
-        wanted = outputs if outputs is not None else [v.name for v in self.description.modelVariables
-                                                       if v.causality == "output"]
-        self.output_names = [self._variable(n, "output").name for n in wanted]
+        wanted = outputs if outputs is not None else [n for n, v in self.variables.items() if v.causality == "output"]
+        self.output_names = [n for n in wanted if self._variable(n, "output")]
         self._outputs_by_type = self._group(self.output_names)
         self._slave: FMU2Slave | None = None
         self._unzipped: str | None = None
@@ -131,11 +141,11 @@ class FmuParticipant(Participant):
     @classmethod
     def from_spec(cls, spec: ParticipantSpec, session=None) -> "FmuParticipant":
         c = spec.config
-        return cls(spec.name, c["path"], c.get("start"), c.get("outputs"))
+        return cls(spec.name, c["path"], c.get("start"), c.get("outputs"), c.get("names"), c.get("optional"))
 
     @property
     def input_names(self) -> list[str]:
-        return [v.name for v in self.description.modelVariables if v.causality == "input"]
+        return [n for n, v in self.variables.items() if v.causality == "input"]
 
     def _variable(self, name: str, role: str):
         try:
@@ -192,6 +202,8 @@ class FmuParticipant(Participant):
             self._checked("fmi2DoStep", lambda m=missed: self._slave.doStep(clock.time(m), clock.step),
                           clock.time(missed))
             self.caught_up_steps += 1
+        if self._absent:
+            inputs = {k: v for k, v in inputs.items() if k not in self._absent}
         self._set(inputs, "input")
         self._checked("fmi2DoStep", lambda: self._slave.doStep(clock.time(tick), clock.step), clock.time(tick))
         self._next_tick = tick + 1

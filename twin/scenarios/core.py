@@ -30,6 +30,7 @@ from typing import Any, ClassVar
 
 from twin import config as configuration
 from twin.errors import TwinError
+from twin.fmu import contract as contracts
 from twin.fmu.build import fmu_sha256
 from twin.master import Connection, Observer
 from twin.participant import ParticipantSpec, Values
@@ -81,9 +82,40 @@ class Scenario(ABC):
     order = ("user", "policy", "world")
     topics = {"user": "user/observation", "policy": "policy/action", "world": "world/state"}
     hash_names = {"world": "robot"}  # see twin.observers.TrajectoryHash
+    # The user model's outputs the scenario reads besides those its connections() pass on: what its metrics,
+    # env, task and demonstrator read from master.outputs["user"]. With them the scenario's contract
+    # (contract()) is complete; None: not declared, the contract names only what the connections do.
+    user_reads: ClassVar[tuple[str, ...] | None] = None
+    # Variables the twin sets that a user model need not have (then they are not set): the profile selector
+    # of a model with several, and the behaviour step of one that steps at the communication step.
+    user_optional: ClassVar[tuple[str, ...]] = ("scenario", "control_period")
 
-    def __init__(self, config, fmu: Path, policy: str = "scripted") -> None:
+    def __init__(self, config, fmu: Path, policy: str = "scripted", names: dict[str, str] | None = None) -> None:
+        """names: a map from the contract's variable names to those of the FMU (twin fmu check --map)."""
         self.config, self.fmu, self.policy = config, Path(fmu), policy
+        self.names = dict(names or {})
+
+    @classmethod
+    def contract(cls, config=None) -> contracts.Contract:
+        """What this scenario sets on and reads from its user model (twin.fmu.contract), with `config`'s start
+        values (the defaults if None), from the names its connections, user_reads and fmu_start_values() use,
+        looked up in the model description of fmu_model in fmus/."""
+        scenario = cls(config or cls.config_class(), Path(f"{cls.fmu_model}.fmu"))
+        inputs, outputs, peers = [], [], {}
+        for c in scenario.connections():
+            (source, out), (target, inp) = Connection.parse(c.source), Connection.parse(c.target)
+            if target == "user":
+                inputs.append(inp)
+                peers.setdefault(inp, []).append(c.source)
+            if source == "user":
+                outputs.append(out)
+                peers.setdefault(out, []).append(c.target)
+        for name in cls.user_reads or ():
+            peers.setdefault(name, []).append("the scenario's metrics, env and task")
+        parameters = scenario.config.fmu_start_values()
+        optional = [name for name in cls.user_optional if name in parameters or name in inputs]
+        return contracts.build(cls.name, cls.fmu_model, parameters, inputs, [*outputs, *(cls.user_reads or ())],
+                               optional, complete=cls.user_reads is not None, peers=peers)
 
     @classmethod
     def configure(cls, path: str | Path | None = None, **flags):
@@ -121,9 +153,14 @@ class Scenario(ABC):
         """Participant specs in stepping order; `can` is the CAN bus spec both CAN nodes join;
         policy_options: the run's settings for the policy's factory (twin.policy.core.PolicyRequest)."""
         config = asdict(self.config)
+        user = {"path": str(self.fmu), "sha256": fmu_sha256(self.fmu), "start": self.config.fmu_start_values()}
+        contract = self.contract(self.config)
+        if contract.optional:
+            user["optional"] = contract.optional
+        if self.names:
+            user["names"] = dict(self.names)
         return [
-            ParticipantSpec("fmu", "user", {"path": str(self.fmu), "sha256": fmu_sha256(self.fmu),
-                                            "start": self.config.fmu_start_values()}),
+            ParticipantSpec("fmu", "user", user),
             ParticipantSpec("policy", "policy", {
                 "scenario": self.name, "policy": self.policy, "seed": self.config.seed, "can": can,
                 "can_timeout": self.config.can_timeout_s, "scenario_config": config,

@@ -17,6 +17,8 @@ from twin.clock import Clock
 from twin.deploy import Deployment, note
 from twin.errors import TwinError
 from twin.fmu.build import built_fmu, cache_dir
+from twin.fmu.contract import check, check_map, load_map
+from twin.fmu.participant import read_fmu
 from twin.fmu.probe import probe
 from twin.master import Master, Observer
 from twin.observers import Progress, TrajectoryHash
@@ -41,6 +43,7 @@ class RunOptions:
     policy_process: bool = False
     hosted: list[str] | None = None  # participants served by hosts started elsewhere (twin host)
     fmu: str | None = None
+    fmu_map: str | None = None  # --map: a TOML map from the contract's variable names to the --fmu's
     realtime: bool = False
     speed: float = 1.0
     viz: bool = False
@@ -88,9 +91,33 @@ def configure(args: RunOptions):
 
 
 def make_scenario(args: RunOptions):
-    """The scenario to run, its configuration and FMU."""
+    """The scenario to run, its configuration and FMU (and the map onto that FMU's names)."""
     cls, config = configure(args)
-    return cls(config, Path(args.fmu) if args.fmu else built_fmu(cls.fmu_model), args.policy)
+    if args.fmu_map and not args.fmu:
+        raise TwinError("--map renames the variables of the FMU given with --fmu; give --fmu too")
+    names = load_map(args.fmu_map) if args.fmu_map else None
+    return cls(config, Path(args.fmu) if args.fmu else built_fmu(cls.fmu_model), args.policy, names)
+
+
+def check_user_model(scenario, shown: int = 3) -> None:
+    """Refuses (one line) a user model that does not fit the scenario's contract, with its first problems."""
+    description = read_fmu(scenario.fmu)
+    contract = scenario.contract(scenario.config)
+    check_map(scenario.names, description, scenario.fmu.name, contract)
+    problems = check(description, contract, scenario.names).problems
+    if problems:
+        more = f"; and {len(problems) - shown} more" if len(problems) > shown else ""
+        raise TwinError(f"{scenario.fmu.name} does not fit the {scenario.name} contract, {len(problems)} "
+                        f"problem{'s' if len(problems) != 1 else ''}: {'; '.join(problems[:shown])}{more} "
+                        f"(twin fmu check {scenario.fmu} --scenario {scenario.name} lists them)")
+
+
+def probe_start(scenario) -> dict[str, Any]:
+    """The user model's start values under the FMU's own names, without the optional ones it lacks."""
+    names = {v.name for v in read_fmu(scenario.fmu).modelVariables}
+    start = {scenario.names.get(k, k): v for k, v in scenario.config.fmu_start_values().items()}
+    optional = {scenario.names.get(k, k) for k in scenario.contract(scenario.config).optional}
+    return {k: v for k, v in start.items() if k in names or k not in optional}
 
 
 def check_output(path: str | None, flag: str) -> None:
@@ -142,8 +169,10 @@ def write_summary(path: str, summary: dict[str, Any]) -> None:
 
 def _run(args: RunOptions, quiet: bool, observers: Sequence[Observer], written: list[bool]) -> dict[str, Any]:
     scenario = make_scenario(args)
-    if args.fmu and not args.fmu_process:  # an FMU from elsewhere: let it crash a child, not this process
-        probe(scenario.fmu, scenario.config.fmu_start_values())
+    if args.fmu:  # an FMU from elsewhere: it must fit the contract, and may crash a child, not this process
+        check_user_model(scenario)
+        if not args.fmu_process:
+            probe(scenario.fmu, probe_start(scenario))
     remote = {"user"} if args.fmu_process else set()
     if args.policy_process:
         remote.add("policy")

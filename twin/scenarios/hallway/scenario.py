@@ -31,6 +31,10 @@ class HallwayScenario(Scenario):
     env, env_id = HallwayEnv, "twin/Hallway-v0"
     task = HallwayTask
     flags = {"steps": "steps", "seed": "seed", "pedestrians": "pedestrians"}
+    # Read by the metrics (events, reward), the demonstrator (the actor's state, the sudden stop), the env's
+    # info and the task's ground truth (the event).
+    user_reads = ("hallway.person0.state", "hallway.sudden_stop", "hallway.event", "hallway.pedestrian_count",
+                  *(f"hallway.events_{what}_{e}" for e in EVENTS for what in ("presented", "handled")))
 
     @classmethod
     def ros2_mapping(cls):

@@ -32,6 +32,9 @@ class ReachingScenario(Scenario):
     env, env_id = ReachingEnv, "twin/Reaching-v0"
     task = ReachingTask
     flags = {"steps": "steps", "seed": "seed", "p_right": "p_right"}
+    # Read by the metrics (reward, touches, the centering measure), the env's info and the task's phase.
+    user_reads = tuple(f"reaching.{name}" for name in ("reward", "targets_presented", "targets_touched", "isi_end",
+                                                        "curriculum_phase"))
 
     def connections(self) -> list[Connection]:
         pairs = [

@@ -1,0 +1,88 @@
+"""A scenario's contract names every user-model output the scenario reads: with the user's outputs limited to
+the contract's, a run's summary (its metrics, the demonstrator's labels among them), the env's infos and
+rewards and the task's ground truth are what they are with all of the model's outputs."""
+
+from __future__ import annotations
+
+import pytest
+
+from twin import scenarios
+from twin.scenarios.core import Scenario
+from twin.scenarios.run import RunOptions, run_scenario
+
+# Figures of a run that are not the user model's doing (times), and the hash, over every output that crossed.
+UNCOMPARED = {"wall_time_s", "real_time_factor", "steps_per_second", "trajectory_sha256"}
+STEPS = {"reaching": 600, "hallway": 900, "home": 1200}
+
+
+@pytest.fixture
+def limited(monkeypatch):
+    """Every run's user participant reports only the contract's outputs."""
+    specs = Scenario.specs
+
+    def only_the_contract(self, *args, **kwargs):
+        result = specs(self, *args, **kwargs)
+        for spec in result:
+            if spec.name == "user":
+                spec.config["outputs"] = [v.name for v in self.contract(self.config).outputs]
+        return result
+
+    def apply():
+        monkeypatch.setattr(Scenario, "specs", only_the_contract)
+
+    return apply
+
+
+def _figures(summary):
+    return {k: v for k, v in summary.items() if k not in UNCOMPARED}
+
+
+@pytest.mark.parametrize("name", ["reaching", "hallway", "home"])
+def test_a_run_reads_only_the_contract(name, limited, user_fmu):
+    options = RunOptions(scenario=name, steps=STEPS[name])
+    full = run_scenario(options, quiet=True)
+    limited()
+    only = run_scenario(options, quiet=True)
+    assert only["status"] == "completed"
+    assert _figures(only) == _figures(full)
+
+
+def _episode(name, steps, seed=3):
+    cls = scenarios.get(name)
+    env = cls.env(config=cls.configure(steps=steps))
+    task = cls.make_task(env.config)
+    intents = [task.intents(target) for target in getattr(task, "targets", ("intent",))]
+    env.action_space.seed(seed)
+    trace = []
+    try:
+        _, info = env.reset(seed=seed)
+        trace.append(info)
+        done = False
+        while not done:
+            _, reward, terminated, truncated, info = env.step(env.action_space.sample())
+            user = env.master.outputs["user"]
+            trace.append((reward, info, [i.truth(user) for i in intents], len(user)))
+            done = terminated or truncated
+    finally:
+        env.close()
+    return trace
+
+
+@pytest.mark.parametrize("name", ["reaching", "hallway", "home"])
+def test_the_env_and_the_task_read_only_the_contract(name, limited, user_fmu):
+    full = _episode(name, 150)
+    limited()
+    only = _episode(name, 150)
+    outputs = len(scenarios.get(name).contract().outputs)
+    assert [step[-1] for step in only[1:]] == [outputs] * (len(only) - 1)  # only those crossed
+    assert [step[:-1] for step in only[1:]] == [step[:-1] for step in full[1:]]
+    assert only[0] == full[0]
+
+
+def test_a_plug_in_that_declares_nothing_has_a_partial_contract():
+    from tests.scenarios.tracking.scenario import TrackingScenario
+
+    contract = TrackingScenario.contract()
+    assert not contract.complete and contract.model == "Oscillator"
+    assert [v.name for v in contract.outputs] == ["x"] and {v.name for v in contract.parameters} == \
+        {"x0", "stiffness", "damping"}
