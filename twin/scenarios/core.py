@@ -155,6 +155,8 @@ class Scenario(ABC):
         config = asdict(self.config)
         user = {"path": str(self.fmu), "sha256": fmu_sha256(self.fmu), "start": self.config.fmu_start_values()}
         contract = self.contract(self.config)
+        if contract.complete:  # only what the scenario reads crosses; a plug-in that has not said gets everything
+            user["outputs"] = [v.name for v in contract.outputs]
         if contract.optional:
             user["optional"] = contract.optional
         if self.names:

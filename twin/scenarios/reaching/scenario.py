@@ -53,7 +53,7 @@ class ReachingScenario(Scenario):
 
     def safe_outputs(self, name):
         if name == "user":
-            return {"reaching.reward": 0.0, "reaching.reward_touch": 0.0, "reaching.penalty_motion": 0.0}
+            return {"reaching.reward": 0.0}  # of the rewards, the one that crosses (the contract's)
         return super().safe_outputs(name)
 
     def summary_lines(self, s):
