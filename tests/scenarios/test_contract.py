@@ -98,3 +98,13 @@ def test_a_plug_in_that_declares_nothing_has_a_partial_contract_and_gets_every_o
     assert "outputs" not in user.config
     assert [v.name for v in contract.outputs] == ["x"] and {v.name for v in contract.parameters} == \
         {"x0", "stiffness", "damping"}
+
+
+def test_a_plug_in_whose_model_fmus_does_not_keep_gets_every_output(oscillator_fmu):
+    from tests.scenarios.tracking.scenario import TrackingScenario
+
+    class Elsewhere(TrackingScenario):
+        fmu_model = "OscillatorFromElsewhere"
+
+    (user,) = [s for s in Elsewhere(Elsewhere.config_class(), oscillator_fmu).specs({}) if s.name == "user"]
+    assert "outputs" not in user.config and "optional" not in user.config

@@ -106,6 +106,11 @@ class Contract:
                 "outputs": [entry(v) for v in self.outputs]}
 
 
+def has_source(model: str) -> bool:
+    """Whether fmus/ keeps the model's sources, and so its model description to make a contract of."""
+    return (SOURCE_DIR / model / "modelDescription.xml").is_file()
+
+
 @functools.cache
 def source_description(model: str):
     """The model description of a user model kept as sources in fmus/ (e.g. UserBehaviour)."""

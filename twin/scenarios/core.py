@@ -154,10 +154,11 @@ class Scenario(ABC):
         policy_options: the run's settings for the policy's factory (twin.policy.core.PolicyRequest)."""
         config = asdict(self.config)
         user = {"path": str(self.fmu), "sha256": fmu_sha256(self.fmu), "start": self.config.fmu_start_values()}
-        contract = self.contract(self.config)
-        if contract.complete:  # only what the scenario reads crosses; a plug-in that has not said gets everything
-            user["outputs"] = [v.name for v in contract.outputs]
-        if contract.optional:
+        # A plug-in whose user model fmus/ does not keep has no contract: it gets every output, sets every value.
+        contract = self.contract(self.config) if contracts.has_source(self.fmu_model) else None
+        if contract and contract.complete:  # only what the scenario reads crosses; a plug-in that has not said
+            user["outputs"] = [v.name for v in contract.outputs]  # what it reads gets everything
+        if contract and contract.optional:
             user["optional"] = contract.optional
         if self.names:
             user["names"] = dict(self.names)

@@ -17,7 +17,7 @@ from twin.clock import Clock
 from twin.deploy import Deployment, note
 from twin.errors import TwinError
 from twin.fmu.build import built_fmu, cache_dir
-from twin.fmu.contract import check, check_map, load_map
+from twin.fmu.contract import check, check_map, has_source, load_map
 from twin.fmu.participant import read_fmu
 from twin.fmu.probe import probe
 from twin.master import Master, Observer
@@ -100,8 +100,11 @@ def make_scenario(args: RunOptions):
 
 
 def check_user_model(scenario, shown: int = 3) -> None:
-    """Refuses (one line) a user model that does not fit the scenario's contract, with its first problems."""
+    """Refuses (one line) a user model that does not fit the scenario's contract, with its first problems.
+    A scenario whose own user model fmus/ does not keep has no contract to check against."""
     description = read_fmu(scenario.fmu)
+    if not has_source(scenario.fmu_model):
+        return
     contract = scenario.contract(scenario.config)
     check_map(scenario.names, description, scenario.fmu.name, contract)
     problems = check(description, contract, scenario.names).problems
@@ -116,6 +119,8 @@ def probe_start(scenario) -> dict[str, Any]:
     """The user model's start values under the FMU's own names, without the optional ones it lacks."""
     names = {v.name for v in read_fmu(scenario.fmu).modelVariables}
     start = {scenario.names.get(k, k): v for k, v in scenario.config.fmu_start_values().items()}
+    if not has_source(scenario.fmu_model):
+        return start
     optional = {scenario.names.get(k, k) for k in scenario.contract(scenario.config).optional}
     return {k: v for k, v in start.items() if k in names or k not in optional}
 
