@@ -15,6 +15,9 @@ take them from one place:
     metrics        the observer that sums a run up and gives the per-tick reward
     env            the scenario's Gymnasium env (twin.scenarios.env.CoSimEnv), registered as env_id
     task           what a learner needs to know: state, masks, deviation, intents, hyperparameters
+    user_reads     the user model's outputs the scenario reads besides those its connections() pass on;
+                   with them and the start values, contract(): what it sets on and reads from the user model
+                   (twin.fmu.contract, docs/user-models.md), and the only user outputs that cross
 
 Participants, in Gauss-Seidel order: user (the UserBehaviour FMU), policy
 (a PolicyParticipant: the controller and a policy), world (the physics).
