@@ -15,6 +15,9 @@ take them from one place:
     metrics        the observer that sums a run up and gives the per-tick reward
     env            the scenario's Gymnasium env (twin.scenarios.env.CoSimEnv), registered as env_id
     task           what a learner needs to know: state, masks, deviation, intents, hyperparameters
+    user_reads     the user model's outputs the scenario reads besides those its connections() pass on;
+                   with them and the start values, contract(): what it sets on and reads from the user model
+                   (twin.fmu.contract, docs/user-models.md), and the only user outputs that cross
 
 Participants, in Gauss-Seidel order: user (the UserBehaviour FMU), policy
 (a PolicyParticipant: the controller and a policy), world (the physics).
@@ -30,6 +33,7 @@ from typing import Any, ClassVar
 
 from twin import config as configuration
 from twin.errors import TwinError
+from twin.fmu import contract as contracts
 from twin.fmu.build import fmu_sha256
 from twin.master import Connection, Observer
 from twin.participant import ParticipantSpec, Values
@@ -86,9 +90,40 @@ class Scenario(ABC):
     # does not hold its own earlier decisions), else why not, in a line.
     rescoring: ClassVar[str | None] = ("the scenario does not say that its policy is asked at fixed ticks and sees "
                                        "nothing of its own earlier decisions")
+    # The user model's outputs the scenario reads besides those its connections() pass on: what its metrics,
+    # env, task and demonstrator read from master.outputs["user"]. With them the scenario's contract
+    # (contract()) is complete; None: not declared, the contract names only what the connections do.
+    user_reads: ClassVar[tuple[str, ...] | None] = None
+    # Variables the twin sets that a user model need not have (then they are not set): the profile selector
+    # of a model with several, and the behaviour step of one that steps at the communication step.
+    user_optional: ClassVar[tuple[str, ...]] = ("scenario", "control_period")
 
-    def __init__(self, config, fmu: Path, policy: str = "scripted") -> None:
+    def __init__(self, config, fmu: Path, policy: str = "scripted", names: dict[str, str] | None = None) -> None:
+        """names: a map from the contract's variable names to those of the FMU (twin fmu check --map)."""
         self.config, self.fmu, self.policy = config, Path(fmu), policy
+        self.names = dict(names or {})
+
+    @classmethod
+    def contract(cls, config=None) -> contracts.Contract:
+        """What this scenario sets on and reads from its user model (twin.fmu.contract), with `config`'s start
+        values (the defaults if None), from the names its connections, user_reads and fmu_start_values() use,
+        looked up in the model description of fmu_model in fmus/."""
+        scenario = cls(config or cls.config_class(), Path(f"{cls.fmu_model}.fmu"))
+        inputs, outputs, peers = [], [], {}
+        for c in scenario.connections():
+            (source, out), (target, inp) = Connection.parse(c.source), Connection.parse(c.target)
+            if target == "user":
+                inputs.append(inp)
+                peers.setdefault(inp, []).append(c.source)
+            if source == "user":
+                outputs.append(out)
+                peers.setdefault(out, []).append(c.target)
+        for name in cls.user_reads or ():
+            peers.setdefault(name, []).append("the scenario's metrics, env and task")
+        parameters = scenario.config.fmu_start_values()
+        optional = [name for name in cls.user_optional if name in parameters or name in inputs]
+        return contracts.build(cls.name, cls.fmu_model, parameters, inputs, [*outputs, *(cls.user_reads or ())],
+                               optional, complete=cls.user_reads is not None, peers=peers)
 
     @classmethod
     def configure(cls, path: str | Path | None = None, **flags):
@@ -126,9 +161,17 @@ class Scenario(ABC):
         """Participant specs in stepping order; `can` is the CAN bus spec both CAN nodes join;
         policy_options: the run's settings for the policy's factory (twin.policy.core.PolicyRequest)."""
         config = asdict(self.config)
+        user = {"path": str(self.fmu), "sha256": fmu_sha256(self.fmu), "start": self.config.fmu_start_values()}
+        # A plug-in whose user model fmus/ does not keep has no contract: it gets every output, sets every value.
+        contract = self.contract(self.config) if contracts.has_source(self.fmu_model) else None
+        if contract and contract.complete:  # only what the scenario reads crosses; a plug-in that has not said
+            user["outputs"] = [v.name for v in contract.outputs]  # what it reads gets everything
+        if contract and contract.optional:
+            user["optional"] = contract.optional
+        if self.names:
+            user["names"] = dict(self.names)
         return [
-            ParticipantSpec("fmu", "user", {"path": str(self.fmu), "sha256": fmu_sha256(self.fmu),
-                                            "start": self.config.fmu_start_values()}),
+            ParticipantSpec("fmu", "user", user),
             ParticipantSpec("policy", "policy", {
                 "scenario": self.name, "policy": self.policy, "seed": self.config.seed, "can": can,
                 "can_timeout": self.config.can_timeout_s, "scenario_config": config,

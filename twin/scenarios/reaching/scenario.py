@@ -33,6 +33,9 @@ class ReachingScenario(Scenario):
     env, env_id = ReachingEnv, "twin/Reaching-v0"
     task = ReachingTask
     flags = {"steps": "steps", "seed": "seed", "p_right": "p_right"}
+    # Read by the metrics (reward, touches, the centering measure), the env's info and the task's phase.
+    user_reads = tuple(f"reaching.{name}" for name in ("reward", "targets_presented", "targets_touched", "isi_end",
+                                                        "curriculum_phase"))
 
     def connections(self) -> list[Connection]:
         pairs = [
@@ -51,7 +54,7 @@ class ReachingScenario(Scenario):
 
     def safe_outputs(self, name):
         if name == "user":
-            return {"reaching.reward": 0.0, "reaching.reward_touch": 0.0, "reaching.penalty_motion": 0.0}
+            return {"reaching.reward": 0.0}  # of the rewards, the one that crosses (the contract's)
         return super().safe_outputs(name)
 
     def summary_lines(self, s):
