@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import hashlib
 import json
+import logging
 import sys
 import time
 from pathlib import Path
@@ -13,6 +14,8 @@ from typing import Callable, Sequence
 from tqdm import tqdm
 
 from twin.master import Master, Observer
+
+log = logging.getLogger(__name__)
 
 _CANONICAL = json.JSONEncoder(sort_keys=True, separators=(",", ":"))  # json.dumps' own, with these settings
 
@@ -101,7 +104,9 @@ class Progress(Observer):
     """A progress bar over the ticks of a run, with the rolling real-time factor when a pacer reports one.
 
     Without a terminal there is no bar; a paced run then logs the rolling
-    real-time factor every `log_every_s` wall-clock seconds instead.
+    real-time factor every `log_every_s` wall-clock seconds instead, and with
+    `twin -v` (logging at INFO) every run logs its first step and then where it
+    is, every `log_every_s` seconds (a CI log, a supervisor watching a run).
     """
 
     def __init__(self, total: int, description: str, rtf: Callable[[], float | None] | None = None,
@@ -110,15 +115,19 @@ class Progress(Observer):
         self.enabled = sys.stderr.isatty() if enabled is None else enabled
         self.log_every_s = log_every_s
         self._bar = None
-        self._next_log = 0.0
+        self._next_log = self._next_step_log = 0.0
 
     def on_start(self, master: Master) -> None:
         self._bar = tqdm(total=self.total, desc=self.description, unit="step", disable=not self.enabled,
                          mininterval=0.5, dynamic_ncols=True, leave=False)
-        self._next_log = time.perf_counter() + self.log_every_s
+        self._next_log = self._next_step_log = time.perf_counter() + self.log_every_s
 
     def on_tick(self, master: Master, tick: int) -> None:
         self._bar.update(1)
+        if not self.enabled and (tick == 1 or time.perf_counter() >= self._next_step_log) \
+                and log.isEnabledFor(logging.INFO):
+            self._next_step_log = time.perf_counter() + self.log_every_s
+            log.info("%s: step %d of %d (t=%.1f s)", self.description, tick, self.total, master.time)
         if self.rtf and tick % 25 == 0:
             value = self.rtf()
             if value is None:

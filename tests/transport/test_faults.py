@@ -9,6 +9,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -33,11 +34,36 @@ def hosts_of(pid: int) -> dict[str, int]:
     return found
 
 
-def start(tmp_path, *flags) -> tuple[subprocess.Popen, Path]:
-    summary = tmp_path / "summary.json"
-    twin = subprocess.Popen([sys.executable, "-m", "twin_cli", "run", "reaching", "--summary-json", str(summary),
-                             *flags], cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    return twin, summary
+class _Twin:
+    """`twin -v run reaching FLAGS` in the background, its standard error read as it comes (so a test can wait
+    for the run to be stepping, however slowly a loaded machine initialises it)."""
+
+    def __init__(self, tmp_path, *flags) -> None:
+        self.summary = tmp_path / "summary.json"
+        self.process = subprocess.Popen([sys.executable, "-m", "twin_cli", "-v", "run", "reaching", "--summary-json",
+                                         str(self.summary), *flags], cwd=REPO, stdout=subprocess.DEVNULL,
+                                        stderr=subprocess.PIPE, text=True)
+        self.pid, self.lines = self.process.pid, []
+        self._reader = threading.Thread(target=lambda: self.lines.extend(self.process.stderr), daemon=True)
+        self._reader.start()
+
+    def wait_until_stepping(self, timeout: float = 120.0) -> None:
+        deadline = time.monotonic() + timeout
+        while not any("step 1 of" in line for line in self.lines):
+            assert time.monotonic() < deadline and self.process.poll() is None, "".join(self.lines)
+            time.sleep(0.05)
+
+    def communicate(self, timeout: float) -> str:
+        self.process.wait(timeout=timeout)
+        self._reader.join(timeout=10)
+        return "".join(self.lines)
+
+    @property
+    def returncode(self):
+        return self.process.returncode
+
+    def kill(self) -> None:
+        self.process.kill()
 
 
 def wait_for_hosts(twin, names, timeout=60.0) -> dict[str, int]:
@@ -57,12 +83,14 @@ PLACED = {"user": "--fmu-process", "policy": "--policy-process"}
 @pytest.mark.parametrize("loss, exit_code, status", [("stop", 3, "error"), ("continue", 0, "completed")])
 def test_a_killed_host_is_reported_and_stops_the_run_unless_told_to_continue(tmp_path, user_fmu, name, loss,
                                                                              exit_code, status):
-    twin, summary = start(tmp_path, PLACED[name], "--steps", "3000", "--on-participant-loss", loss)
+    twin = _Twin(tmp_path, PLACED[name], "--steps", "3000", "--on-participant-loss", loss)
+    summary = twin.summary
     try:
         host = wait_for_hosts(twin, [name])[name]
-        time.sleep(1.5)
+        twin.wait_until_stepping()
+        time.sleep(0.5)
         os.kill(host, signal.SIGKILL)
-        out, err = twin.communicate(timeout=120)
+        err = twin.communicate(timeout=120)
     finally:
         twin.kill()
     assert twin.returncode == exit_code, err
@@ -84,16 +112,18 @@ def test_a_stalled_host_catches_up_within_a_few_ticks(tmp_path, user_fmu, name, 
     master's router closes the session, and the host comes back on a new one. The 30 s run is paced to the
     wall clock (50 ticks/s), else it would end on safe outputs before the host is back."""
     paced = seconds > 10
-    twin, summary = start(tmp_path, PLACED[name], "--steps", "3000" if paced else "2500", "--step-timeout", "1",
-                          *(["--realtime"] if paced else []))
+    twin = _Twin(tmp_path, PLACED[name], "--steps", "3000" if paced else "2500", "--step-timeout", "1",
+                 *(["--realtime"] if paced else []))
+    summary = twin.summary
     try:
         host = wait_for_hosts(twin, [name])[name]
-        time.sleep(2.0)
+        twin.wait_until_stepping()
+        time.sleep(0.5)
         os.kill(host, signal.SIGSTOP)
         time.sleep(seconds)
         os.kill(host, signal.SIGCONT)
         continued = time.monotonic()
-        out, err = twin.communicate(timeout=300)
+        err = twin.communicate(timeout=300)
         after = time.monotonic() - continued
     finally:
         twin.kill()
