@@ -1,4 +1,5 @@
-"""Shared fixtures: FMUs built once per session into a private cache, free ports, the twin CLI."""
+"""Shared fixtures: FMUs built once per session into a private cache, free ports, the twin CLI; the slow tests
+handed out first."""
 
 from __future__ import annotations
 
@@ -10,6 +11,12 @@ import pytest
 # As the twin command does for every process of a run (twin_cli.main.set_threads): one torch thread here and
 # in every process a test starts, so actions computed in the test process match those of a twin it runs.
 os.environ["OMP_NUM_THREADS"] = "1"
+
+
+def pytest_collection_modifyitems(config, items):
+    """The slow tests first (in their own order): pytest-xdist hands tests out in this order, so the longest
+    start at once on both workers instead of one of them running a five-minute test at the end alone."""
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
 
 
 @pytest.fixture(scope="session", autouse=True)

@@ -79,13 +79,20 @@ class Gate:
 
 
 def write_private(path: Path, text: str) -> Path:
-    """Writes a file only its owner can read (created 0600, never readable by others in between)."""
+    """Writes a file only its owner can read (created 0600, never readable by others in between), whole or not
+    at all: it is written beside the path and renamed into place, so a client waiting for its configuration
+    never reads it half-written."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    descriptor = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
-    os.fchmod(descriptor, 0o600)  # an existing file too, before the secret goes in
-    with os.fdopen(descriptor, "w") as file:
-        file.write(text)
+    descriptor, partial = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
+    try:
+        os.fchmod(descriptor, 0o600)  # mkstemp's own mode, said again: the secret goes in only after
+        with os.fdopen(descriptor, "w") as file:
+            file.write(text)
+        os.replace(partial, path)
+    except BaseException:
+        Path(partial).unlink(missing_ok=True)
+        raise
     return path
 
 

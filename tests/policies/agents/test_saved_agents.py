@@ -13,12 +13,14 @@ from tests.helpers import REPO, run_summary, run_twin
 FIXTURES = REPO / "tests" / "fixtures" / "agents"
 
 
-# The reaching arm's trajectory is not the same bit for bit on every CPU: recorded on the machine the agent
-# was saved on (Intel, AVX-512) and on an AMD EPYC without AVX-512, where it differs from the first tick
-# its floating point does (home's does not). A change to what the agent does changes both.
-REACHING = {"5564d4761b91355a5a7fd43f9822437c2a7df40898b8c187231a7edeb67b76d6",
-            "e9a9b4d41d51b9336e946bfabd8cb41b735cff063918c8ab1963b7134ec7726d"}
-HOME = {"615f530cd43df320e989cffd44fdea5849148f22f924381a08d427fd5a571e04"}
+# The reaching arm's trajectory is not the same bit for bit on every CPU: it was recorded on the machine the
+# agent was saved on (Intel, AVX-512) and on an AMD EPYC without AVX-512, where it differs from the first tick
+# its floating point does (home's does not). A change to what the agent does changes both. Since only the
+# user model's outputs the scenario reads cross (issue 13), the hashes cover fewer outputs: re-recorded on the
+# AMD EPYC, where every figure of both runs is what it was before (e9a9b4d4… and 615f530c… then); the Intel
+# machine's is yet to be re-recorded.
+REACHING = {"783dd73b5c767a057c112bae439616d9200948a3d3732a8e9a468d80fc2665d6"}
+HOME = {"bed658a40b100cd38c23c39332500a230d0bcdaede0d0589d08edb977680195b"}
 
 
 @pytest.mark.parametrize("agent, scenario, steps, placement, sha256", [
