@@ -91,7 +91,10 @@ def _check_against_the_schemas(scenario, traced, published):
     from twin.scenarios.schemas import all_schemas
 
     schemas = all_schemas([scenario])
-    check = lambda name, message: jsonschema.validate(message, schemas[name])  # noqa: E731
+    # One validator a schema, made once: jsonschema.validate() checks the schema itself again at every call,
+    # which over a whole episode's thousands of messages is most of this test's time.
+    validators = {name: jsonschema.Draft202012Validator(schema) for name, schema in schemas.items()}
+    check = lambda name, message: validators[name].validate(message)  # noqa: E731
     kinds = collections.Counter()
     for entry in traced:
         operation = entry["key"].rsplit("/", 1)[-1]
