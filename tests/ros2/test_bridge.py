@@ -26,6 +26,15 @@ def _start(*args, **kwargs):
                             stderr=subprocess.PIPE, text=True, **kwargs)
 
 
+def _clean_up(node, *processes) -> None:
+    """Kills what is still running and closes the test node, whatever was started before a failure."""
+    for process in processes:
+        if process is not None:
+            process.kill()
+    if node is not None:
+        node.close()
+
+
 def _finish(*processes, timeout=120):
     outputs = []
     try:
@@ -61,11 +70,7 @@ def test_a_ros_node_drives_the_hallway_robot(tmp_path, port, user_fmu):
                       str(config), "--summary-json", str(summary), "--steps", str(STEPS))
         (twin_out, twin_err), (bridge_out, bridge_err) = _finish(twin, bridge)
     finally:
-        for process in (bridge, twin):
-            if process is not None:
-                process.kill()
-        if node is not None:
-            node.close()
+        _clean_up(node, bridge, twin)
     assert twin.returncode == 0, twin_err
     assert bridge.returncode == 0, bridge_err
     assert "Traceback" not in bridge_err
@@ -188,11 +193,7 @@ def test_through_a_router_as_rmw_zenoh_nodes_meet(tmp_path, port, user_fmu):
                           str(config), "--steps", "60")
             (_, twin_err), (_, bridge_err) = _finish(twin, bridge)
         finally:
-            for process in (bridge, twin):
-                if process is not None:
-                    process.kill()
-            if node is not None:
-                node.close()
+            _clean_up(node, bridge, twin)
     assert twin.returncode == 0, twin_err
     assert bridge.returncode == 0, bridge_err
     report = json.loads(bridged.read_text())

@@ -10,6 +10,7 @@ machine's C compiler, warnings as errors, and zips the result.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 import shutil
@@ -134,6 +135,13 @@ def _partial(path: Path) -> Path:
 
 def fmu_sha256(path: str | Path) -> str:
     """The FMU file's sha256: a host checks it has the master's FMU, not merely one of the same name."""
+    stat = Path(path).stat()
+    return _sha256(str(Path(path).resolve()), stat.st_mtime_ns, stat.st_size)
+
+
+@functools.lru_cache(maxsize=16)
+def _sha256(path: str, mtime_ns: int, size: int) -> str:
+    # Once per version of the file: an env builds the user's spec at every reset.
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 

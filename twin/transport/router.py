@@ -20,9 +20,9 @@ from twin.transport.session import configured_endpoints, configured_mode, read_c
 def open_router(listen: list[str] = (), config_file: str | None = None) -> zenoh.Session:
     """A router session listening on `listen` (or where config_file, a router configuration, says)."""
     if config_file is not None:
-        if configured_mode(config_file) != "router":
-            raise TwinError(f"{config_file} is not a router configuration (its mode is {configured_mode(config_file)}"
-                            f", not router)")
+        mode = configured_mode(config_file)
+        if mode != "router":
+            raise TwinError(f"{config_file} is not a router configuration (its mode is {mode}, not router)")
         config = read_config(config_file)
         listen = list(listen) or configured_endpoints(config_file)
     else:

@@ -121,22 +121,27 @@ def read_config(config_file: str | Path) -> zenoh.Config:
         raise TwinError(f"cannot read the Zenoh configuration {config_file}: {error}") from None
 
 
+def _mode(config: zenoh.Config) -> str:
+    return json.loads(config.get_json("mode")) or "peer"
+
+
 def configured_mode(config_file: str | Path) -> str:
     """The Zenoh mode a configuration file sets: "peer" (also Zenoh's default), "client" (through a router) or
     "router"."""
-    return json.loads(read_config(config_file).get_json("mode")) or "peer"
+    return _mode(read_config(config_file))
 
 
 def configured_endpoints(config_file: str | Path, which: str = "listen") -> list[str]:
     """The endpoints a Zenoh configuration file says to listen on (which="listen") or to connect to
     ("connect"); [] where it leaves Zenoh's default (for listening that would be every address: twin then
     listens on loopback, unless the file connects somewhere)."""
-    configured = read_config(config_file).get_json(f"{which}/endpoints")
+    config = read_config(config_file)
+    configured = config.get_json(f"{which}/endpoints")
     if configured == zenoh.Config().get_json(f"{which}/endpoints"):
         return []
     endpoints = json.loads(configured)
     if isinstance(endpoints, dict):  # per mode
-        endpoints = endpoints.get(configured_mode(config_file), [])
+        endpoints = endpoints.get(_mode(config), [])
     return [str(e) for e in endpoints]
 
 
