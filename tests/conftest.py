@@ -41,6 +41,28 @@ def oscillator_fmu(twin_cache) -> Path:
     return built_fmu("Oscillator")
 
 
+@pytest.fixture(scope="session")
+def user_fmu3(twin_cache) -> Path:
+    """UserBehaviour built as an FMI 3.0 FMU from the same C code."""
+    from twin.fmu.build import built_fmu
+
+    return built_fmu("UserBehaviour/fmi3")
+
+
+@pytest.fixture(scope="session")
+def types2_fmu(twin_cache) -> Path:
+    from twin.fmu.build import built_fmu
+
+    return built_fmu("Types2")
+
+
+@pytest.fixture(scope="session")
+def types3_fmu(twin_cache) -> Path:
+    from twin.fmu.build import built_fmu
+
+    return built_fmu("Types3")
+
+
 @pytest.fixture
 def port() -> int:
     from twin.transport.session import free_port

@@ -97,6 +97,8 @@ def _csv_value(value):
         return int(value)
     if isinstance(value, float):
         return repr(value)
+    if isinstance(value, bytes):
+        return value.hex()  # a Binary, as FMI 3.0 writes one
     return value
 
 

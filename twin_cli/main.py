@@ -648,7 +648,8 @@ def build_parser() -> argparse.ArgumentParser:
     fmu_commands = fmu.add_subparsers(dest="fmu_command", required=True, parser_class=_Parser)
     build = fmu_commands.add_parser("build", help="compile an FMU from fmus/ and print its path")
     build.add_argument("model", nargs="?", default="UserBehaviour",
-                       help="model folder in fmus/ (default UserBehaviour)")
+                       help="model folder in fmus/ (default UserBehaviour; UserBehaviour/fmi3 builds the same model "
+                            "as an FMI 3.0 FMU)")
     build.add_argument("--out", default=None, help="output folder (default: twin's cache)")
     build.set_defaults(func=_cmd_fmu_build)
     validate = fmu_commands.add_parser("validate", help="validate an FMU as FMPy does; exits with the problem count")
@@ -659,7 +660,7 @@ def build_parser() -> argparse.ArgumentParser:
     validate.set_defaults(func=_cmd_fmu_validate)
     check = fmu_commands.add_parser("check", help="check an FMU against a scenario's contract; exits with the "
                                                   "problem count")
-    check.add_argument("file", help="the user model, an FMI 2.0 co-simulation FMU")
+    check.add_argument("file", help="the user model, an FMI 2.0 or 3.0 co-simulation FMU")
     check.add_argument("--scenario", required=True, choices=names, help="the scenario it is to play")
     check.add_argument("--map", default=None, metavar="FILE.toml",
                        help='rename the FMU\'s variables onto the contract\'s: [variables] "contract name" = '
@@ -672,7 +673,7 @@ def build_parser() -> argparse.ArgumentParser:
                           help="rewrite the <!-- contract:SCENARIO --> blocks of FILE (docs/user-models.md)")
     contract.set_defaults(func=_cmd_fmu_contract)
     simulate = fmu_commands.add_parser("simulate", help="co-simulate one FMU through the master, write CSV")
-    simulate.add_argument("file", help="FMI 2.0 co-simulation FMU")
+    simulate.add_argument("file", help="FMI 2.0 or 3.0 co-simulation FMU")
     simulate.add_argument("--stop-time", type=_positive_float, default=None, help="end time in s (default: the FMU's)")
     simulate.add_argument("--step", type=_positive_float, default=None, help="communication step in s")
     simulate.add_argument("--start", action="append", default=[], metavar="NAME=VALUE", help="start value")

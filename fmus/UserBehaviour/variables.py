@@ -1,10 +1,12 @@
 """The variables of UserBehaviour.fmu, in one place.
 
-Running this file writes the three files that must agree with each other:
+Running this file writes the files that must agree with each other:
 modelDescription.xml (what FMI tools see), variables.c (the C variable table
-and start values) and buildDescription.xml (the sources to compile). They are
-committed, so the FMU's sources stand on their own; a test checks that they
-are what this file generates. Standard library only.
+and start values) and buildDescription.xml (the sources to compile), and the
+same model's FMI 3.0 descriptions in fmi3/ (built from the same C code with
+fmi3_cs.c: `twin fmu build UserBehaviour/fmi3`). They are committed, so the
+FMU's sources stand on their own; a test checks that they are what this file
+generates. Standard library only.
 
     python fmus/UserBehaviour/variables.py
 """
@@ -19,6 +21,9 @@ from xml.sax.saxutils import escape
 HERE = Path(__file__).resolve().parent
 GUID = "{3f6c2a9e-7d41-4b8e-9a35-1c2d7e4f8b60}"
 SOURCES = ["fmi2_cs.c", "rng.c", "variables.c", "model.c", "reaching.c", "hallway.c", "home.c"]
+SOURCES3 = ["fmi3_cs.c", *SOURCES[1:]]
+# The FMI 3.0 type of each FMI 2.0 one (an enumeration stays an Enumeration).
+FMI3_TYPES = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean"}
 
 ENUMERATIONS = {
     "Scenario": [("reaching", 1, "Target stimuli of the serial-reaction-time reaching task"),
@@ -331,6 +336,39 @@ def _start(var: Var) -> str:
     return str(int(var.start))
 
 
+_UNITS = [
+    "  <UnitDefinitions>",
+        '    <Unit name="s"><BaseUnit s="1"/></Unit>',
+        '    <Unit name="m"><BaseUnit m="1"/></Unit>',
+        '    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>',
+        '    <Unit name="rad"><BaseUnit rad="1"/></Unit>',
+        '    <Unit name="Hz"><BaseUnit s="-1"/></Unit>',
+        '    <Unit name="1/s"><BaseUnit s="-1"/></Unit>',
+        '    <Unit name="dB"/>',
+    "    <!-- Dimensionless: probabilities, weights, rewards, intensities, embeddings. -->",
+        '    <Unit name="1"/>',
+    "    <!-- One study unit of the Reacher study is 0.04 m: the targets at 9 su stand 0.36 m off the shoulder. -->",
+        '    <Unit name="su"><BaseUnit m="1" factor="0.04"/></Unit>',
+    "  </UnitDefinitions>",
+    "",
+]
+
+
+def _attributes(var: Var) -> str:
+    """unit, min, max and start, as both FMI versions write them."""
+    attributes = ""
+    unit = var.unit or ("1" if var.type == "Real" else None)  # a Real without a unit is a dimensionless one
+    if unit:
+        attributes += f' unit="{escape(unit)}"'
+    if var.minimum is not None:
+        attributes += f' min="{var.minimum:g}"'
+    if var.maximum is not None:
+        attributes += f' max="{var.maximum:g}"'
+    if var.start is not None:
+        attributes += f' start="{_start(var)}"'
+    return attributes
+
+
 def model_description(vs: list[Var]) -> str:
     lines = [
         '<?xml version="1.0" encoding="UTF-8"?>',
@@ -357,20 +395,7 @@ def model_description(vs: list[Var]) -> str:
         "    </SourceFiles>",
         "  </CoSimulation>",
         "",
-        "  <UnitDefinitions>",
-        '    <Unit name="s"><BaseUnit s="1"/></Unit>',
-        '    <Unit name="m"><BaseUnit m="1"/></Unit>',
-        '    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>',
-        '    <Unit name="rad"><BaseUnit rad="1"/></Unit>',
-        '    <Unit name="Hz"><BaseUnit s="-1"/></Unit>',
-        '    <Unit name="1/s"><BaseUnit s="-1"/></Unit>',
-        '    <Unit name="dB"/>',
-        "    <!-- Dimensionless: probabilities, weights, rewards, intensities, embeddings. -->",
-        '    <Unit name="1"/>',
-        "    <!-- One study unit of the Reacher study is 0.04 m: the targets at 9 su stand 0.36 m off the shoulder. -->",
-        '    <Unit name="su"><BaseUnit m="1" factor="0.04"/></Unit>',
-        "  </UnitDefinitions>",
-        "",
+        *_UNITS,
         "  <TypeDefinitions>",
     ]
     for name, items in ENUMERATIONS.items():
@@ -396,15 +421,7 @@ def model_description(vs: list[Var]) -> str:
             element, attributes = "Enumeration", f' declaredType="{var.type}"'
         else:
             element = var.type
-        unit = var.unit or ("1" if var.type == "Real" else None)  # a Real without a unit is a dimensionless one
-        if unit:
-            attributes += f' unit="{escape(unit)}"'
-        if var.minimum is not None:
-            attributes += f' min="{var.minimum:g}"'
-        if var.maximum is not None:
-            attributes += f' max="{var.maximum:g}"'
-        if var.start is not None:
-            attributes += f' start="{_start(var)}"'
+        attributes += _attributes(var)
         lines.append(f'    <!-- {vr + 1} --><ScalarVariable name="{escape(var.name)}" valueReference="{vr}" '
                      f'causality="{var.causality}" variability="{var.variability}" '
                      f'description="{escape(var.description, {chr(34): "&quot;"})}">')
@@ -417,11 +434,68 @@ def model_description(vs: list[Var]) -> str:
     return "\n".join(lines)
 
 
+def model_description3(vs: list[Var]) -> str:
+    """The FMI 3.0 model description of the same variables, value references and start values."""
+    lines = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        "<!-- Generated by variables.py; edit that file, not this one. -->",
+        "<fmiModelDescription",
+        '  fmiVersion="3.0"',
+        '  modelName="UserBehaviour"',
+        f'  instantiationToken="{GUID}"',
+        '  description="Simulated people for the twin\'s scenarios (FMI 3.0 build); the \'scenario\' parameter '
+        'selects the behaviour profile"',
+        '  generationTool="twin"',
+        '  variableNamingConvention="structured">',
+        "",
+        "  <CoSimulation",
+        '    modelIdentifier="UserBehaviour"',
+        '    canHandleVariableCommunicationStepSize="true"',
+        '    canGetAndSetFMUState="true"',
+        '    canSerializeFMUState="true"/>',
+        "",
+        *_UNITS,
+        "  <TypeDefinitions>",
+    ]
+    for name, items in ENUMERATIONS.items():
+        lines.append(f'    <EnumerationType name="{name}">')
+        for item, value, description in items:
+            lines.append(f'      <Item name="{escape(item)}" value="{value}" description="{escape(description)}"/>')
+        lines.append("    </EnumerationType>")
+    lines += [
+        "  </TypeDefinitions>",
+        "",
+        "  <LogCategories>",
+        '    <Category name="logStatusError" description="Calls made in the wrong state, bad arguments and model errors"/>',
+        "  </LogCategories>",
+        "",
+        '  <DefaultExperiment startTime="0" stopTime="80" stepSize="0.02"/>',
+        "",
+        "  <ModelVariables>",
+    ]
+    for vr, var in enumerate(vs):
+        if var.type in ENUMERATIONS:
+            element, declared = "Enumeration", f' declaredType="{var.type}"'
+        else:
+            element, declared = FMI3_TYPES[var.type], ""
+        lines.append(f'    <{element} name="{escape(var.name)}" valueReference="{vr}"{declared} '
+                     f'causality="{var.causality}" variability="{var.variability}" '
+                     f'description="{escape(var.description, {chr(34): "&quot;"})}"{_attributes(var)}/>')
+    lines.append(f'    <Float64 name="time" valueReference="{len(vs)}" causality="independent" '
+                 'variability="continuous" unit="s" description="Simulation time"/>')
+    outputs = [vr for vr, var in enumerate(vs) if var.causality == "output"]
+    lines += ["  </ModelVariables>", "", "  <ModelStructure>",
+              *[f'    <Output valueReference="{vr}"/>' for vr in outputs],
+              *[f'    <InitialUnknown valueReference="{vr}"/>' for vr in outputs],
+              "  </ModelStructure>", "</fmiModelDescription>", ""]
+    return "\n".join(lines)
+
+
 def variables_c(vs: list[Var]) -> str:
     causality = {"parameter": "CAUSALITY_PARAMETER", "input": "CAUSALITY_INPUT", "output": "CAUSALITY_OUTPUT"}
     macro = {"Real": "VAR_REAL", "Integer": "VAR_INTEGER", "Boolean": "VAR_BOOLEAN"}
-    table = "\n".join(f'    {macro[v.kind]}({vr}, "{v.name}", {causality[v.causality]}, {v.field}),'
-                      for vr, v in enumerate(vs))
+    table = "\n".join(f'    {"VAR_ENUMERATION" if v.type in ENUMERATIONS else macro[v.kind]}({vr}, "{v.name}", '
+                      f'{causality[v.causality]}, {v.field}),' for vr, v in enumerate(vs))
     starts = "\n".join(f"    m->{v.field} = {_c_value(v)};" for v in vs if v.start is not None)
     return f"""/* Generated by variables.py; edit that file, not this one. */
 #include "model.h"
@@ -448,12 +522,14 @@ def _c_value(var: Var) -> str:
     return str(int(var.start))
 
 
-def build_description() -> str:
-    files = "\n".join(f'      <SourceFile name="{s}"/>' for s in SOURCES)
+def build_description(fmi3: bool = False) -> str:
+    files = "\n".join(f'      <SourceFile name="{s}"/>' for s in (SOURCES3 if fmi3 else SOURCES))
+    if fmi3:  # model.h then maps the model's FMI 2.0 names onto FMI 3.0's glue
+        files += '\n      <PreprocessorDefinition name="TWIN_FMI3" value="1"/>'
     return f"""<?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated by variables.py; edit that file, not this one. -->
 <fmiBuildDescription fmiVersion="3.0">
-  <BuildConfiguration modelIdentifier="UserBehaviour" description="FMI 2.0 co-simulation binary">
+  <BuildConfiguration modelIdentifier="UserBehaviour" description="FMI {'3.0' if fmi3 else '2.0'} co-simulation binary">
     <SourceFileSet language="C99">
 {files}
     </SourceFileSet>
@@ -497,11 +573,13 @@ def generated() -> dict[str, str]:
     """File name (relative to this folder) -> the text this file generates."""
     vs = variables()
     return {"modelDescription.xml": model_description(vs), "variables.c": variables_c(vs),
-            "buildDescription.xml": build_description(), PYTHON_MODULE: python_module()}
+            "buildDescription.xml": build_description(), PYTHON_MODULE: python_module(),
+            "fmi3/modelDescription.xml": model_description3(vs), "fmi3/buildDescription.xml": build_description(True)}
 
 
 if __name__ == "__main__":
     for name, text in generated().items():
         path = (HERE / name).resolve()
+        path.parent.mkdir(exist_ok=True)
         path.write_text(text)
         print(f"wrote {path}")

@@ -81,7 +81,7 @@ static int allowed(const Instance *inst, const char *function, unsigned int stat
 }
 
 static const Variable *lookup(const Instance *inst, const char *function, fmi2ValueReference vr, VariableType type) {
-    static const char *TYPE_NAMES[] = {"Real", "Integer", "Boolean"};
+    static const char *TYPE_NAMES[] = {"Real", "Integer", "Boolean", "String"};
     const Variable *v;
     if (vr >= MODEL_VARIABLE_COUNT) {
         LOG_ERROR(inst, "%s: unknown value reference %u", function, vr);
@@ -260,11 +260,15 @@ fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
 
 fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2String value[]) {
     Instance *inst = (Instance *)c;
-    (void)value;
+    size_t i;
     if (!inst || !allowed(inst, "fmi2GetString", GETTABLE_STATES)) return fmi2Error;
-    if (nvr == 0) return fmi2OK;
-    LOG_ERROR(inst, "fmi2GetString: unknown value reference %u (this FMU has no String variables)", vr ? vr[0] : 0u);
-    return fmi2Error;
+    CHECK_ARRAYS(inst, "fmi2GetString", vr, nvr, value);
+    for (i = 0; i < nvr; i++) {
+        const Variable *v = lookup(inst, "fmi2GetString", vr[i], TYPE_STRING);
+        if (!v) return fmi2Error;
+        value[i] = (const char *)field(inst, v); /* valid until the next call on this instance, as FMI 2.0 allows */
+    }
+    return fmi2OK;
 }
 
 fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[]) {
@@ -312,11 +316,20 @@ fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
 
 fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[]) {
     Instance *inst = (Instance *)c;
-    (void)value;
+    size_t i;
     if (!inst || !allowed(inst, "fmi2SetString", SETTABLE_STATES)) return fmi2Error;
-    if (nvr == 0) return fmi2OK;
-    LOG_ERROR(inst, "fmi2SetString: unknown value reference %u (this FMU has no String variables)", vr ? vr[0] : 0u);
-    return fmi2Error;
+    CHECK_ARRAYS(inst, "fmi2SetString", vr, nvr, value);
+    for (i = 0; i < nvr; i++) {
+        const Variable *v = lookup(inst, "fmi2SetString", vr[i], TYPE_STRING);
+        if (!v || !settable(inst, "fmi2SetString", v)) return fmi2Error;
+        if (!value[i] || strlen(value[i]) >= v->capacity) {
+            LOG_ERROR(inst, "fmi2SetString: value for '%s' is null or longer than %u bytes", v->name,
+                      (unsigned int)v->capacity - 1);
+            return fmi2Error;
+        }
+        memcpy(field(inst, v), value[i], strlen(value[i]) + 1);
+    }
+    return fmi2OK;
 }
 
 /* ---------------------------------------------------------------- FMU state */

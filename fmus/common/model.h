@@ -9,6 +9,26 @@
 #ifndef TWIN_MODEL_H
 #define TWIN_MODEL_H
 
+#if defined(TWIN_FMI3)
+/* The same model built as an FMI 3.0 FMU (its build defines TWIN_FMI3): model.h's names over model3.h and
+ * fmi3_cs.c. Reals are Float64, Integers Int32, Enumerations Int64 and Booleans Boolean, the last two kept
+ * in the model's C ints. */
+#include "model3.h"
+
+typedef fmi3Status fmi2Status;
+#define fmi2OK fmi3OK
+#define fmi2Warning fmi3Warning
+#define fmi2Error fmi3Error
+
+#define VAR_REAL(vr, name, causality, field) VAR(vr, name, TYPE_FLOAT64, causality, field)
+#define VAR_INTEGER(vr, name, causality, field) VAR(vr, name, TYPE_INT32, causality, field)
+#define VAR_ENUMERATION(vr, name, causality, field) \
+    {vr, name, TYPE_INT64, causality, offsetof(ModelData, field), 1, STORED_AS_INT}
+#define VAR_BOOLEAN(vr, name, causality, field) \
+    {vr, name, TYPE_BOOLEAN, causality, offsetof(ModelData, field), 1, STORED_AS_INT}
+
+#else
+
 #include <stddef.h>
 
 #include "fmi2Functions.h"
@@ -16,7 +36,8 @@
 
 #define MODEL_MESSAGE_SIZE 512
 
-typedef enum { TYPE_REAL, TYPE_INTEGER, TYPE_BOOLEAN } VariableType;
+/* An Enumeration is accessed as an Integer (fmi2GetInteger), as FMI 2.0 says. */
+typedef enum { TYPE_REAL, TYPE_INTEGER, TYPE_BOOLEAN, TYPE_STRING } VariableType;
 
 /* Parameters are fixed once initialization ends; inputs are set by the
  * master between steps; outputs are read only. */
@@ -27,12 +48,16 @@ typedef struct {
     const char *name;
     VariableType type;
     VariableCausality causality;
-    size_t offset; /* of the value inside ModelData: double, or int for Integer/Boolean */
+    size_t offset;   /* of the value inside ModelData: double, int for Integer/Boolean, char[capacity] for String */
+    size_t capacity; /* String: bytes of its buffer, terminator included */
 } Variable;
 
-#define VAR_REAL(vr, name, causality, field) {vr, name, TYPE_REAL, causality, offsetof(ModelData, field)}
-#define VAR_INTEGER(vr, name, causality, field) {vr, name, TYPE_INTEGER, causality, offsetof(ModelData, field)}
-#define VAR_BOOLEAN(vr, name, causality, field) {vr, name, TYPE_BOOLEAN, causality, offsetof(ModelData, field)}
+#define VAR_REAL(vr, name, causality, field) {vr, name, TYPE_REAL, causality, offsetof(ModelData, field), 0}
+#define VAR_INTEGER(vr, name, causality, field) {vr, name, TYPE_INTEGER, causality, offsetof(ModelData, field), 0}
+#define VAR_BOOLEAN(vr, name, causality, field) {vr, name, TYPE_BOOLEAN, causality, offsetof(ModelData, field), 0}
+#define VAR_ENUMERATION(vr, name, causality, field) VAR_INTEGER(vr, name, causality, field)
+#define VAR_STRING(vr, name, causality, field) \
+    {vr, name, TYPE_STRING, causality, offsetof(ModelData, field), sizeof(((ModelData *)0)->field)}
 
 /* Value references are the table's indices: variables[vr].vr == vr. */
 extern const Variable MODEL_VARIABLES[];
@@ -47,5 +72,7 @@ fmi2Status model_initialize(ModelData *m, char *message);
 
 /* Advances the model over [time, time + h]. On error write a reason to message. */
 fmi2Status model_do_step(ModelData *m, double time, double h, char *message);
+
+#endif /* TWIN_FMI3 */
 
 #endif

@@ -86,6 +86,8 @@ BREAKAGES = [
      "reaching.target_x: type is Integer, the contract's is Real"),
     ('<Real unit="su" start="0.0"/>', '<Real unit="m" start="0.0"/>',
      "reaching.hand_x: unit is m, the contract's is su"),
+    ('<Real unit="1" min="0" max="1" start="0.5"/>', '<Real unit="1" min="0" max="0.9" start="0.5"/>',
+     "reaching.p_right: range is 0..0.9, narrower than the contract's 0..1, which the twin may set"),
 ]
 
 

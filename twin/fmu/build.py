@@ -2,7 +2,9 @@
 
 A model folder holds ``model.c``, ``config.h``, ``modelDescription.xml`` and
 ``buildDescription.xml``; the FMI glue shared by all models is in
-``fmus/common`` and the FMI headers in ``fmus/include``. Building assembles a
+``fmus/common`` (``fmi2_cs.c`` + ``model.h`` for FMI 2.0, ``fmi3_cs.c`` +
+``model3.h`` for FMI 3.0) and the FMI 2.0 headers in ``fmus/include`` (the FMI
+3.0 headers are FMPy's, which its CMake project puts on the include path). Building assembles a
 source FMU (every source goes into ``sources/``, so any FMI tool can compile it
 again), compiles ``binaries/linux64`` with fmpy's CMake project and the
 machine's C compiler, warnings as errors, and zips the result.
@@ -13,6 +15,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -28,7 +31,9 @@ from fmus import SOURCE_DIR
 from twin.errors import TwinError
 
 DEFAULT_MODEL = "UserBehaviour"
-_SHARED_DIRS = ("common", "include")
+# The shared files of no use to a model of the other FMI version (an FMI 3.0 build keeps model.h, which maps
+# a model written for FMI 2.0's glue onto FMI 3.0's).
+_OTHER_VERSION = {"2.0": {"fmi3_cs.c", "model3.h"}, "3.0": {"fmi2_cs.c"}}
 # -Wall -Wextra -Wpedantic come from fmpy's FMI_ALL_WARNINGS switch.
 _CMAKE_OPTIONS = {
     "CMAKE_C_FLAGS:STRING": "-Werror",
@@ -38,8 +43,14 @@ _CMAKE_OPTIONS = {
 
 
 def models() -> list[str]:
-    """Names of the models that have sources in fmus/."""
-    return sorted(d.name for d in SOURCE_DIR.iterdir() if (d / "modelDescription.xml").is_file())
+    """Names of the models that have sources in fmus/, and of their builds for another FMI version: a
+    model's subfolder with its own model and build descriptions (UserBehaviour/fmi3) over the model's code."""
+    found = []
+    for d in SOURCE_DIR.iterdir():
+        if (d / "modelDescription.xml").is_file():
+            found.append(d.name)
+            found += [f"{d.name}/{v.name}" for v in d.iterdir() if (v / "modelDescription.xml").is_file()]
+    return sorted(found)
 
 
 def cache_dir() -> Path:
@@ -51,19 +62,39 @@ def cache_dir() -> Path:
 
 
 def _model_dir(model: str) -> Path:
+    """Where the model's descriptions are."""
     directory = SOURCE_DIR / model
-    if not (directory / "modelDescription.xml").is_file():
+    if model not in models():
         raise TwinError(f"no FMU sources named '{model}' (known: {', '.join(models())})")
     return directory
 
 
+def _code_dir(model: str) -> Path:
+    """Where the model's C code is: its folder, or for a variant (UserBehaviour/fmi3) its model's."""
+    return _model_dir(model.split("/")[0])
+
+
+def fmu_name(model: str) -> str:
+    """The built file's name: UserBehaviour.fmu, UserBehaviour-fmi3.fmu."""
+    return model.replace("/", "-") + ".fmu"
+
+
+def fmi_version(model: str) -> str:
+    """The FMI version the model's description declares: "2.0" or "3.0"."""
+    match = re.search(r'fmiVersion\s*=\s*"([^"]+)"', (_model_dir(model) / "modelDescription.xml").read_text())
+    if not match or match.group(1) not in _OTHER_VERSION:
+        raise TwinError(f"fmus/{model}/modelDescription.xml declares no FMI version twin builds (2.0 or 3.0)")
+    return match.group(1)
+
+
 def _sources(model: str) -> list[Path]:
     """Every file that goes into sources/, the build description first."""
-    directory = _model_dir(model)
-    files = [directory / "buildDescription.xml"]
-    files += sorted(p for p in directory.iterdir() if p.suffix in (".c", ".h"))
-    for shared in _SHARED_DIRS:
-        files += sorted(p for p in (SOURCE_DIR / shared).iterdir() if p.suffix in (".c", ".h"))
+    files = [_model_dir(model) / "buildDescription.xml"]
+    files += sorted(p for p in _code_dir(model).iterdir() if p.suffix in (".c", ".h"))
+    other = _OTHER_VERSION[fmi_version(model)]
+    files += sorted(p for p in (SOURCE_DIR / "common").iterdir() if p.suffix in (".c", ".h") and p.name not in other)
+    if fmi_version(model) == "2.0":
+        files += sorted(p for p in (SOURCE_DIR / "include").iterdir() if p.suffix == ".h")
     return files
 
 
@@ -96,10 +127,10 @@ def _run(command: list[str], what: str) -> None:
 
 
 def build_fmu(model: str = DEFAULT_MODEL, out_dir: Path | None = None) -> Path:
-    """Compiles the model into ``<out_dir>/<model>.fmu`` and returns its path."""
+    """Compiles the model into ``<out_dir>/<fmu_name(model)>`` and returns its path."""
     out_dir = Path(out_dir) if out_dir else cache_dir() / "fmus"
     out_dir.mkdir(parents=True, exist_ok=True)
-    target = out_dir / f"{model}.fmu"
+    target = out_dir / fmu_name(model)
     with tempfile.TemporaryDirectory(prefix="twin-fmu-") as tmp:
         unzipped, build = Path(tmp) / "fmu", Path(tmp) / "build"
         (unzipped / "sources").mkdir(parents=True)
@@ -151,9 +182,9 @@ def _stamp(fmu: Path) -> Path:
 
 def built_fmu(model: str = DEFAULT_MODEL) -> Path:
     """The model's FMU in the cache, rebuilt first when its sources have changed."""
-    target = cache_dir() / "fmus" / f"{model}.fmu"
+    target = cache_dir() / "fmus" / fmu_name(model)
     stamp = _stamp(target)
     if target.is_file() and stamp.is_file() and stamp.read_text() == source_hash(model):
         return target
-    print(f"twin: building {model}.fmu ...", file=sys.stderr)
+    print(f"twin: building {fmu_name(model)} ...", file=sys.stderr)
     return build_fmu(model)

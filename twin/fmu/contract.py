@@ -30,7 +30,12 @@ WHEN = {
     "input": "set every step, before fmi2DoStep",
     "output": "read after fmi2ExitInitializationMode and after every fmi2DoStep",
 }
-_KINDS = {"Enumeration": "Integer"}  # exchanged as integers: an Integer serves where an Enumeration is asked for
+# The FMU types (FMI 2.0 and 3.0) that serve where the contract asks for each type. Integers of any width
+# serve (a value outside the FMU's type is refused when it is set), as an Integer serves for an Enumeration:
+# both are exchanged as integers.
+_INTEGERS = {"Integer", "Enumeration", *(f"{sign}Int{bits}" for sign in ("", "U") for bits in (8, 16, 32, 64))}
+SERVES = {"Real": {"Real", "Float64", "Float32"}, "Integer": _INTEGERS, "Enumeration": _INTEGERS,
+          "Boolean": {"Boolean"}}
 DIMENSIONLESS = "1"
 
 
@@ -243,15 +248,40 @@ def check(description, contract: Contract, mapping: dict[str, str] | None = None
             continue
         if have.causality != want.causality:
             result.problems.append(f"{shown}: causality is {have.causality}, the contract's is {want.causality}")
-        kind = _KINDS.get(have.type, have.type)
-        if kind != _KINDS.get(want.type, want.type):
+        if have.type not in SERVES[want.type]:
             result.problems.append(f"{shown}: type is {have.type}, the contract's is {want.type}")
-        elif want.type == "Real":
+            continue
+        if getattr(have, "shape", None):
+            result.problems.append(f"{shown}: is an array of {'x'.join(map(str, have.shape))}, the contract's "
+                                   "is a scalar")
+        if want.type == "Real":
             unit = unit_of(have)
             expected = want.unit or DIMENSIONLESS
             if (unit or DIMENSIONLESS) != expected:
                 result.problems.append(f"{shown}: unit is {unit or 'none'}, the contract's is {expected}")
+        problem = _range_problem(want, have)
+        if problem:
+            result.problems.append(f"{shown}: {problem}")
     return result
+
+
+def _range_problem(want: Variable, have) -> str | None:
+    """What the twin sets must be inside the FMU's declared range; what the FMU returns inside the contract's
+    (checked where both declare a bound)."""
+    low, high = _number(have.min), _number(have.max)
+    if want.causality == "output":
+        outside = (want.min is not None and low is not None and low < want.min) or \
+                  (want.max is not None and high is not None and high > want.max)
+        return (f"range is {_bounds(low, high)}, wider than the contract's {_bounds(want.min, want.max)}"
+                if outside else None)
+    outside = (low is not None and want.min is not None and low > want.min) or \
+              (high is not None and want.max is not None and high < want.max)
+    return (f"range is {_bounds(low, high)}, narrower than the contract's {_bounds(want.min, want.max)}, which the "
+            "twin may set" if outside else None)
+
+
+def _bounds(low, high) -> str:
+    return f"{'' if low is None else f'{low:g}'}..{'' if high is None else f'{high:g}'}"
 
 
 # ---------------------------------------------------------------------- as text

@@ -24,7 +24,7 @@ from typing import Any
 from twin.clock import Clock
 from twin.errors import TwinError
 
-# FMPy's method names -> the FMI 2.0 functions they call
+# FMPy's method names -> the FMI 2.0 functions they call (its fmi2*/fmi3* wrappers name themselves)
 _CALLS = {"instantiate": "fmi2Instantiate", "setupExperiment": "fmi2SetupExperiment",
           "enterInitializationMode": "fmi2EnterInitializationMode",
           "exitInitializationMode": "fmi2ExitInitializationMode", "doStep": "fmi2DoStep",
@@ -35,7 +35,11 @@ _CALLS = {"instantiate": "fmi2Instantiate", "setupExperiment": "fmi2SetupExperim
 
 def crash_site(stderr: str) -> str:
     """Where a faulthandler traceback died: 'in fmi2DoStep', or 'while loading the binary' before any call."""
-    for method in reversed(re.findall(r'File ".*fmpy[^"]*", line \d+ in (\w+)', stderr)):
+    methods = re.findall(r'File ".*fmpy[^"]*", line \d+ in (\w+)', stderr)  # the innermost first
+    for method in methods:
+        if method.startswith(("fmi2", "fmi3")) and method[4:5].isupper():
+            return f"in {method}"
+    for method in reversed(methods):
         if method in _CALLS:
             return f"in {_CALLS[method]}"
     return "while loading the binary"
