@@ -46,6 +46,7 @@ def test_it_fits_the_home_contract_and_fmpys_validation(person):
     assert validate.returncode == 0, validate.stdout + validate.stderr
 
 
+@pytest.mark.slow
 def test_it_plays_a_home_episode_as_a_person_would(person, tmp_path):
     """Not the C person's trajectory (it is a fitted model with its own random draws), but a person: it asks
     for tasks, its feedback reaches the robot at about moderate sparsity's rate (the recordings': 1 - 0.6 of

@@ -48,6 +48,7 @@ def test_it_fits_the_reaching_contract_and_fmpys_validation(person):
     assert "ReachingPerson.fmu: 0 problems, 0 warnings" in validate.stdout + validate.stderr
 
 
+@pytest.mark.slow
 def test_it_plays_the_c_models_episode_bit_for_bit(person, user_fmu, tmp_path):
     """The same seed draws the same targets (the C model's xoshiro256** and seeding, ported), and the scoring
     is the same arithmetic: the run's trajectory hash, which covers every output of every participant each

@@ -21,6 +21,7 @@ pytest.importorskip("pythonfmu")
 PAGE = REPO / "docs" / "user-models.md"
 
 
+@pytest.mark.slow
 def test_the_pages_model_builds_fits_and_plays(tmp_path):
     text = PAGE.read_text()
     blocks = [b for b in re.findall(r"```python\n(.*?)```", text, re.S) if "class MyPerson(Fmi2Slave)" in b]
@@ -60,6 +61,7 @@ def _variant(tmp_path: Path, name: str, units: bool) -> Path:
     return build(folder / "reaching_person.py", folder)
 
 
+@pytest.mark.slow
 def test_what_the_page_says_of_pythonfmus_quirks(tmp_path):
     raw = _variant(tmp_path, "raw", units=False)
     validate_raw = run_twin("fmu", "validate", str(raw))
