@@ -117,7 +117,9 @@ class Fmi2(Binding):
                               modelIdentifier=description.coSimulation.modelIdentifier, instanceName=instance)
 
     def instantiate(self, slave) -> None:
-        slave.instantiate(callbacks=self._callbacks)
+        # Some FMUs (pythonfmu's) log nothing, not even the reason of an error, unless instantiated with logging
+        # on; and pythonfmu files its errors under no category it declares, so logging is not narrowed.
+        slave.instantiate(callbacks=self._callbacks, loggingOn=True)
 
     def setup(self, slave) -> None:
         slave.setupExperiment(startTime=0.0)

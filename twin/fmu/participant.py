@@ -47,7 +47,8 @@ def _log(environment, instance, status, category, message) -> None:
     if buffer is None:  # an FMU instantiated by someone else: log as FMPy does
         printLogMessage(environment, instance, status, category, message)
         return
-    buffer.append(f"[{_STATUS.get(status, status)}] {message.decode('utf-8', 'replace') if message else ''}")
+    text = " ".join(message.decode("utf-8", "replace").split()) if message else ""  # one line, as errors are
+    buffer.append(f"[{_STATUS.get(status, status)}] {text}")
     del buffer[:-20]
 
 
@@ -303,7 +304,7 @@ class FmuParticipant(Participant):
 
     def _log3(self, status: int, message: bytes) -> None:
         """An FMI 3.0 instance's log callback (FMI 2.0's come through _log, by instance name)."""
-        text = message.decode("utf-8", "replace") if message else ""
+        text = " ".join(message.decode("utf-8", "replace").split()) if message else ""
         self._messages.append(f"[{_STATUS.get(status, status)}] {text}")
         del self._messages[:-20]
 

@@ -70,6 +70,8 @@ def test_bad_parameters_end_in_one_line(person, tmp_path):
                       "--out", str(tmp_path / "x.csv"))
     assert result.returncode == 1
     assert len(result.stderr.strip().splitlines()) == 1 and "Traceback" not in result.stderr
+    # with the model's own reason: twin instantiates it with logging on, which pythonfmu needs to log at all
+    assert "ValueError('scenario 2 is not a profile of this model (1 reaching)')" in result.stderr
 
 
 # ---------------------------------------------------------------------- the curriculum's statistics
