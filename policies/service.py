@@ -193,6 +193,8 @@ class PolicyServer:
             self._seen[client] = max(seen, first + len(vectors))
             observations.append(context.observation())
         actions = act(self.model, observations)
+        for (_, client, seed, _, _, _), action in zip(batch, actions):
+            self._context(client, seed)[0].acted(action)
         self.batches += 1
         for (query, _, _, tick, _, _), action in zip(batch, actions):
             query.reply(query.key_expr, protocol.encode("action", tick=tick, action=np.ravel(action).tolist()),

@@ -57,7 +57,7 @@ def write(tmp_path, name, edit):
      "field 'feedback.sparsity' must be one of 'light', 'moderate', 'heavy'"),
     ("home", lambda t: t.replace("[0.999, 0.0005, 0.0005]", "[0.9, 0.0005, 0.0005]", 1),
      "field 'person.intent_transition' row 0 must sum to 1"),
-    ("home", lambda t: t.replace("reward_success = 1.0", "reward_success = true"),
+    ("home", lambda t: t.replace("reward_success = 10.0", "reward_success = true"),
      "field 'reward.reward_success' must be a number"),
     ("reaching", lambda t: t.replace("p_right = 0.5", "p_right = 1.5"), "field 'targets.p_right' must be at most 1"),
     ("reaching", lambda t: t.replace('scenario = "reaching"', 'scenario = "home"'), "configures the home scenario"),

@@ -75,6 +75,14 @@ def _positive_float(text: str) -> float:
     return value
 
 
+def _unit_interval(text: str) -> float:
+    """A number in (0, 1]."""
+    value = _probability(text)
+    if value == 0.0:
+        raise argparse.ArgumentTypeError("must be within (0, 1], got 0")
+    return value
+
+
 def _probability(text: str) -> float:
     try:
         value = float(text)
@@ -273,7 +281,8 @@ def _cmd_train(args) -> int:
             config=args.config, belief=args.belief,
             belief_episodes=args.belief_episodes, safe_kl=args.safe_kl, demo_episodes=args.demo_episodes,
             warm_start=args.warm_start, masking=not args.no_masking, entropy_schedule=not args.constant_entropy,
-            consistency_discount=None if args.constant_discount else args.gamma_min,
+            consistency_discount=None if args.constant_discount else args.gamma_min, soft_update=args.soft_update,
+            history=args.history, action_embedding=args.action_embedding,
             eval_every=args.eval_every, eval_episodes=args.eval_episodes, checkpoint_every=args.checkpoint_every))
     from policies.agents.store import AgentInfo
 
@@ -286,10 +295,17 @@ def _cmd_train(args) -> int:
 def _cmd_eval(args) -> int:
     from policies.agents.evaluate import evaluate, table, write
 
-    result = evaluate(Path(args.folder), args.episodes, args.seed, args.policy)
+    if not args.folder and not (args.scenario and args.policy):
+        raise TwinError("give an agent's folder, or --scenario and --policy")
+    if args.folder and (args.scenario or args.config):
+        raise TwinError("an agent's folder brings its scenario and configuration; drop --scenario and --config")
+    overrides = {"sparsity": args.sparsity} if args.sparsity else None
+    result = evaluate(Path(args.folder) if args.folder else None, args.episodes, args.seed, args.policy,
+                      overrides=overrides, scenario=args.scenario, config=args.config)
     print(table(result))
-    out = Path(args.json) if args.json else Path(args.folder) / ("eval.json" if not args.policy else
-                                                                  f"eval-{Path(args.policy).name}.json")
+    name = f"eval-{Path(args.policy).name}.json" if args.policy else "eval.json"
+    out = Path(args.json) if args.json else (Path(args.folder) / name if args.folder else
+                                             Path(f"eval-{args.scenario}-{Path(args.policy).name}.json"))
     write(result, out)
     print(f"  wrote {out}")
     return 0
@@ -751,6 +767,14 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--constant-discount", action="store_true", help="PPO: a constant discount, not modulated by "
                                                                         "the belief's consistency")
     train.add_argument("--gamma-min", type=_probability, default=0.9, help="PPO: the discount at zero consistency")
+    train.add_argument("--history", type=_non_negative_int, default=0, metavar="STATES",
+                       help="encode the last STATES states with a GRU into the agent's features (the study's "
+                            "interaction history, section 3.1: 10); 0: none")
+    train.add_argument("--action-embedding", action="store_true",
+                       help="give the agent its previous decision, embedded by a learnt W_a (eq. 1; discrete actions)")
+    train.add_argument("--soft-update", type=_unit_interval, default=None, metavar="TAU",
+                       help="PPO: train an online copy and move the acting network TAU of the way to it after each "
+                            "update (the study's soft update, section 3.5; 1 is plain PPO)")
     train.add_argument("--eval-every", type=_non_negative_int, default=0, help="steps between evaluations (default: "
                                                                               "a tenth of the run)")
     train.add_argument("--eval-episodes", type=_positive_int, default=2, help="episodes per evaluation")
@@ -759,12 +783,18 @@ def build_parser() -> argparse.ArgumentParser:
     train.set_defaults(func=_cmd_train)
 
     evaluate = commands.add_parser("eval", help="a trained agent's scenario metrics over episodes, as a table and JSON")
-    evaluate.add_argument("folder", help="the agent's folder (twin train --out)")
+    evaluate.add_argument("folder", nargs="?", default=None, help="the agent's folder (twin train --out)")
+    evaluate.add_argument("--scenario", choices=names, default=None,
+                          help="without a folder: evaluate --policy in this scenario")
+    evaluate.add_argument("--config", default=None, help="without a folder: the scenario configuration file")
+    evaluate.add_argument("--sparsity", choices=["light", "moderate", "heavy"], default=None,
+                          help="home: the feedback sparsity (default: the configuration's)")
     evaluate.add_argument("--episodes", type=_positive_int, default=5)
     evaluate.add_argument("--seed", type=_non_negative_int, default=1000, help="seed of the first episode")
     evaluate.add_argument("--policy", type=_policy, default=None,
                           help="run this policy in the agent's place, for comparison (e.g. random)")
-    evaluate.add_argument("--json", default=None, help="file for the JSON (default DIR/eval.json)")
+    evaluate.add_argument("--json", default=None, help="file for the JSON (default DIR/eval.json, or "
+                                                       "eval-SCENARIO-POLICY.json without a folder)")
     evaluate.set_defaults(func=_cmd_eval)
 
     policy = commands.add_parser("policy", help="serve trained agents over Zenoh")

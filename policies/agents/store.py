@@ -23,7 +23,7 @@ from typing import Any
 
 import torch
 
-from policies.agents.common.context import AgentContext
+from policies.agents.common.context import AgentContext, View
 from policies.agents.common.safety import SafePolicy
 from policies.agents.common.view import make_context
 from policies.agents.ppo.ppo import IntentPPO
@@ -57,6 +57,10 @@ class AgentInfo:
     # Config changes in force for the first part of training: {"until": fraction, "overrides": {field: value}}
     curriculum: dict[str, Any] | None = None
     state_version: int = STATE_VERSION  # agents saved before the field existed had version 1
+    intent_in_state: bool = True  # False: a --no-intent agent whose state has the intent removed (see View)
+    history: int = 0  # states in the GRU-encoded interaction history (see View), 0: none
+    previous_action: bool = False  # the previous decision embedded (eq. 1; see View)
+    soft_update: float | None = None  # PPO: τ of the soft update (section 3.5), None: none
 
     def save(self, folder: Path) -> None:
         (Path(folder) / AGENT_FILE).write_text(json.dumps(self.__dict__, indent=2) + "\n")
@@ -83,7 +87,12 @@ def belief_file(folder: Path, info: AgentInfo) -> Path | None:
 
 def agent_context(folder: Path, info: AgentInfo, config, belief=None) -> AgentContext:
     """The context the trained agent in `folder` decides in; belief: its belief model if already loaded."""
-    return make_context(info.scenario, config, belief or belief_file(folder, info), info.kl_weight, info.masking)
+    return make_context(info.scenario, config, belief or belief_file(folder, info), info.kl_weight, view_of(info))
+
+
+def view_of(info: AgentInfo) -> View:
+    """How the agent saw its scenario in training."""
+    return View(info.masking, info.intent_in_state, info.history, info.previous_action)
 
 
 def is_agent(folder) -> bool:

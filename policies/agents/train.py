@@ -23,6 +23,7 @@ from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 from tqdm import tqdm
 
+from policies.agents.common.context import View
 from policies.agents.common.demonstrations import demonstrations
 from policies.agents.common.entropy import EntropySchedule, default_target
 from policies.agents.common.features import IntentFeatures
@@ -69,6 +70,10 @@ class TrainOptions:
     masking: bool = True
     entropy_schedule: bool = True  # PPO: eq. (17)
     consistency_discount: float | None = 0.9  # PPO with a belief: γ_min; None: constant γ
+    soft_update: float | None = None  # PPO: τ of the soft update of the acting network (section 3.5); None: none
+    intent_in_state: bool | None = None  # None: as `intent` (View); a resumed agent's own otherwise
+    history: int = 0  # the GRU-encoded interaction history's length (View; the study: 10), 0: none
+    action_embedding: bool = False  # the previous decision embedded, eq. (1) (View.previous_action)
     eval_every: int = 0  # steps between evaluations (0: ten in the run)
     eval_episodes: int = 2  # episodes per evaluation (0: no evaluations)
     net: list[int] | None = None  # hidden layer sizes of the policy and value networks (None: the task's)
@@ -212,10 +217,15 @@ def _config_at(config, curriculum: dict[str, Any] | None, done: int, total: int)
 
 def _env_factory(options: TrainOptions, config, belief: Path | None, rank: int, monitor: Path | None):
     def make():
-        env = agent_env(options.scenario, config, belief, options.safe_kl, options.masking)
+        env = agent_env(options.scenario, config, belief, options.safe_kl, _view(options))
         env.reset(seed=options.seed + 1000 * rank)
         return Monitor(env, str(monitor / f"env{rank}") if monitor else None)
     return make
+
+
+def _view(options: TrainOptions) -> View:
+    intent_in_state = options.intent if options.intent_in_state is None else options.intent_in_state
+    return View(options.masking, intent_in_state, options.history, options.action_embedding)
 
 
 def vector_env(options: TrainOptions, config, belief: Path | None, monitor: Path | None, count: int):
@@ -258,6 +268,8 @@ def _check_algorithm(options: TrainOptions, task) -> None:
                         f"(use {' or '.join(task.algorithms)})")
     if options.safe_kl is not None and options.algo != "ppo":
         raise TwinError("--safe-kl is a PPO mechanism (eq. 8); SAC regulates its policy by its entropy")
+    if options.soft_update is not None and options.algo != "ppo":
+        raise TwinError("--soft-update is this PPO's mechanism (section 3.5); SAC's target networks have their own tau")
     if options.algo != "sac" and (options.train_freq, options.gradient_steps) != (None, None):
         raise TwinError("--train-freq and --gradient-steps are SAC settings; PPO updates once per rollout")
 
@@ -293,7 +305,7 @@ def train(options: TrainOptions) -> Path:
     safe = demos = None
     if options.safe_kl is not None or options.warm_start:
         demos = demonstrations(options.scenario, config, options.demo_episodes, options.seed, params["gamma"],
-                               belief, options.safe_kl, options.masking)
+                               belief, options.safe_kl, _view(options))
     if options.safe_kl is not None:
         safe = fit_safe_policy(demos.observations["state"], demos.actions, task.action_space, seed=options.seed)
         save_safe_policy(safe, out)
@@ -301,7 +313,10 @@ def train(options: TrainOptions) -> Path:
                      kl_weight=options.safe_kl, warm_start=options.warm_start, masking=options.masking,
                      entropy_schedule=options.algo == "ppo" and options.entropy_schedule,
                      consistency_discount=options.consistency_discount if options.algo == "ppo" and options.intent
-                     else None, hyperparameters=params, curriculum=options.curriculum)
+                     else None, hyperparameters=params, curriculum=options.curriculum,
+                     intent_in_state=_view(options).intent_in_state, history=options.history,
+                     previous_action=options.action_embedding,
+                     soft_update=options.soft_update if options.algo == "ppo" else None)
     env = vector_env(options, _config_at(config, options.curriculum, 0, options.steps), belief, out / "monitor",
                      options.envs)
     try:
@@ -325,7 +340,8 @@ def _model(options: TrainOptions, task, env, params: dict[str, Any], info: Agent
     if options.algo == "ppo":
         schedule = EntropySchedule(default_target(task.action_space)) if info.entropy_schedule else None
         return algorithm("ppo")(env=env, entropy_schedule=schedule, safe_policy=safe,
-                                consistency_discount=info.consistency_discount, **kwargs)
+                                consistency_discount=info.consistency_discount, soft_update=info.soft_update,
+                                **kwargs)
     return algorithm("sac")(env=env, **kwargs)
 
 
@@ -375,7 +391,9 @@ def resume(folder: Path, steps: int | None = None, progress: bool = True, eval_e
     config = scenarios.get(info.scenario).configure(folder / "config.toml")
     options = TrainOptions(info.scenario, info.algo, info.intent, target, info.seed, str(folder), info.envs,
                            safe_kl=info.kl_weight, masking=info.masking, progress=progress,
-                           eval_episodes=eval_episodes, curriculum=info.curriculum)
+                           eval_episodes=eval_episodes, curriculum=info.curriculum,
+                           intent_in_state=info.intent_in_state, history=info.history,
+                           action_embedding=info.previous_action, soft_update=info.soft_update)
     belief = belief_file(folder, info)
     env = vector_env(options, _config_at(config, info.curriculum, info.steps, target), belief,
                      folder / "monitor" / f"resume{info.steps}", info.envs)

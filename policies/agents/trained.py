@@ -45,4 +45,6 @@ class TrainedPolicy(Policy):
         self.context.observe(observation)
 
     def act(self, observation: Observation):
-        return self.controller.from_action(act(self.model, [self.context.observation()])[0])
+        action = act(self.model, [self.context.observation()])[0]
+        self.context.acted(action)
+        return self.controller.from_action(action)

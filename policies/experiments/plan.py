@@ -103,6 +103,13 @@ def _discount(value, where):
     return _fraction()(value, where)
 
 
+def _tau_or_off(value, where):
+    """The soft update's tau in (0, 1], or false for none."""
+    if value is False:
+        return None
+    return _fraction(low_open=True)(value, where)
+
+
 def _net(value, where):
     if not isinstance(value, list) or not value:
         raise PlanError(f"{where} must be a list of layer sizes, e.g. [512, 512, 512], got {value!r}")
@@ -112,9 +119,10 @@ def _net(value, where):
 # The `twin train` options a plan may set or sweep, with their checks (policies.agents.train.TrainOptions).
 TRAIN_OPTIONS: dict[str, Callable] = {
     "intent": _bool, "warm_start": _bool, "masking": _bool, "entropy_schedule": _bool,
-    "consistency_discount": _discount, "safe_kl": _positive_or_off, "net": _net,
+    "consistency_discount": _discount, "safe_kl": _positive_or_off, "soft_update": _tau_or_off, "net": _net,
     "train_freq": _whole(1), "gradient_steps": _whole(1, allow=(-1,)),
-    "belief_episodes": _whole(1, 1000), "demo_episodes": _whole(1, 1000), "eval_episodes": _whole(0, 1000),
+    "history": _whole(0, 100), "action_embedding": _bool, "belief_episodes": _whole(1, 1000),
+    "demo_episodes": _whole(1, 1000), "eval_episodes": _whole(0, 1000),
 }
 
 

@@ -12,7 +12,9 @@ the last request it understood and carries it out step by step:
 
 A request counts as done once its last action finished; the same request
 heard again within 6 s is the person finishing the sentence, not a new ask.
-Success feedback, when it comes, confirms it.
+Success feedback, when it comes, confirms it. Asked while an action runs
+(interruptible runs), it lets the action run on unless it has understood a
+new request, which it turns to at once.
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ import numpy as np
 
 from twin.policy.core import Observation, Policy
 from twin.scenarios.home import observation as o
-from twin.scenarios.home.actions import index
+from twin.scenarios.home.actions import CONTINUE, K, index
 from twin.scenarios.home.flat import HomeMap
 from twin.scenarios.user_behaviour import OBJECTS, ROOMS, TOPICS, Intent
 
@@ -33,6 +35,7 @@ class HomeBaseline(Policy):
 
     def __init__(self, config) -> None:
         self.dt = config.control_step
+        self.interruptible = config.decision_period > 0
         self.map = HomeMap()
         self.user_room = self.map.room_of(*self.map.user)
         self.reset(0)
@@ -44,6 +47,7 @@ class HomeBaseline(Policy):
         self._silent_for = 0.0
         self._done: tuple[tuple[int, int], float] | None = None
         self._clock = 0.0
+        self._serving: tuple[int, int] | None = None  # the request the running action serves
 
     def _listen(self, v: np.ndarray) -> None:
         if v[o.SEMANTIC_MISSING] > 0.5:
@@ -74,6 +78,10 @@ class HomeBaseline(Policy):
         self._listen(v)
         if v[o.FEEDBACK][o.FEEDBACK_SUCCESS] > 0.5:  # success feedback: whatever it was, it is done
             self.request = None
+        running = int(np.argmax(v[o.ACTION])) != K["none"]
+        if self.interruptible and running and self.request in (None, self._serving):
+            return CONTINUE
+        self._serving = self.request
         return self._plan(o.room(v), o.holding(v))
 
     def _plan(self, room: int, holding: int) -> int:

@@ -3,6 +3,7 @@
 import pytest
 
 from tests.helpers import run_summary
+from twin import config as configuration
 from twin.scenarios.home.config import HomeConfig
 from twin.scenarios.home.flat import HomeMap
 from twin.scenarios.home.reward import EmotionReading, face_positivity, fuse, reward
@@ -83,7 +84,9 @@ def test_emotion_is_smoothed_over_the_window():
 def test_reward_is_eq_2_on_the_steps_feedback_arrives():
     c = HomeConfig()
     u = observed(speech=0.9, success=True, load=0.2, idle=True)
-    assert reward(c, u, 0.8) == pytest.approx(1.0 * 1 + 0.3 * 0.8 - 0.5 * 0.2 - 0.1 * 1)
+    assert reward(c, u, 0.8) == pytest.approx(10.0 * 1 + 0.1 * (0.8 - 0.5) - 0.5 * 0.2 - 0.1 * 1)
+    printed = configuration.replace(c, reward_success=1.0, reward_emotion=0.3, emotion_baseline=0.0)
+    assert reward(printed, u, 0.8) == pytest.approx(1.0 * 1 + 0.3 * 0.8 - 0.5 * 0.2 - 0.1 * 1)  # as printed
     assert reward(c, observed(speech=0.9, present=False, success=True), 0.8) == 0.0
 
 

@@ -72,6 +72,11 @@ class Task(ABC):
     def intents(self, target: str = "intent") -> Intents:
         """What the intent belief tracks (target: one of `targets`)."""
 
+    def without_intent(self, state: np.ndarray) -> np.ndarray:
+        """The state with whatever in it encodes the intent removed: what an agent without intent (--no-intent)
+        sees. Default: nothing in the state encodes it."""
+        return state
+
     def action_mask(self, vector: np.ndarray) -> np.ndarray | None:
         """1 for allowed, 0 for unsafe actions (per dimension, concatenated); None: nothing is masked."""
         return None

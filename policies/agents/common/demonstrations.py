@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
+from policies.agents.common.context import DEFAULT_VIEW, View
 from policies.agents.common.view import agent_env
 from policies.scripted import baseline
 from twin.errors import TwinError
@@ -52,10 +53,10 @@ def discounted_returns(rewards: np.ndarray, gamma: float) -> np.ndarray:
 
 
 def demonstrations(scenario: str, config, episodes: int, seed: int, gamma: float, belief: Path | None = None,
-                   kl_weight: float | None = None, masking: bool = True) -> Demonstrations:
+                   kl_weight: float | None = None, view: View = DEFAULT_VIEW) -> Demonstrations:
     """The scripted policy's safe steps over `episodes` episodes on run seeds seed + 50000 + i (belief,
-    kl_weight, masking: see agent_env); returns discounted by `gamma`."""
-    env = agent_env(scenario, config, belief, kl_weight, masking)
+    kl_weight, view: see agent_env); returns discounted by `gamma`."""
+    env = agent_env(scenario, config, belief, kl_weight, view)
     scripted = baseline(scenario, config)
     kept = []
     try:

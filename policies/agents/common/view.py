@@ -7,18 +7,19 @@ from pathlib import Path
 
 import gymnasium
 
-from policies.agents.common.context import AgentContext
+from policies.agents.common.context import DEFAULT_VIEW, AgentContext, View
 from policies.agents.common.safety import DeviationSignal
 from policies.belief.model import IntentBelief
 from twin import scenarios
 
 
 def make_context(scenario: str, config, belief: Path | IntentBelief | None, kl_weight: float | None,
-                 masking: bool = True) -> AgentContext:
-    """belief: a belief model or its file (None: no intent). kl_weight: λ_δ of eq. (9) (None: no KL penalty)."""
+                 view: View = DEFAULT_VIEW) -> AgentContext:
+    """belief: a belief model or its file (None: no intent). kl_weight: λ_δ of eq. (9) (None: no KL penalty).
+    view: see View."""
     model = IntentBelief.load(belief, config) if isinstance(belief, (str, Path)) else belief
     deviation = DeviationSignal(kl_weight) if kl_weight is not None else None
-    return AgentContext(scenarios.get(scenario).make_task(config), model, deviation, masking)
+    return AgentContext(scenarios.get(scenario).make_task(config), model, deviation, view)
 
 
 class AgentView(gymnasium.Wrapper):
@@ -40,12 +41,13 @@ class AgentView(gymnasium.Wrapper):
         return self.context.observation(), info
 
     def step(self, action):
+        self.context.acted(action)
         _, reward, terminated, truncated, info = self.env.step(action)
         return self.context.observation(), reward, terminated, truncated, info
 
 
 def agent_env(scenario: str, config, belief: Path | None = None, kl_weight: float | None = None,
-              masking: bool = True, fmu=None) -> AgentView:
-    """The scenario's env (run with `config`) as an agent with this belief, KL weight and masking sees it."""
+              view: View = DEFAULT_VIEW, fmu=None) -> AgentView:
+    """The scenario's env (run with `config`) as an agent with this belief, KL weight and view sees it."""
     return AgentView(scenarios.get(scenario).env(config=config, fmu=fmu),
-                     make_context(scenario, config, belief, kl_weight, masking))
+                     make_context(scenario, config, belief, kl_weight, view))

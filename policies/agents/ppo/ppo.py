@@ -6,18 +6,23 @@
   eq. (15) before each update;
 - safe_policy: the KL penalty α_t · KL[π_θ ‖ π_safe] of eq. (8), α_t from the observation's kl_weight
   (eq. 9, policies.agents.common.safety);
-- consistency_discount: γ_min of the consistency-modulated discount (policies.agents.common.discount).
+- consistency_discount: γ_min of the consistency-modulated discount (policies.agents.common.discount);
+- soft_update: τ of the soft update of section 3.5: the gradient steps train an online copy (the learner),
+  whose parameters then move the acting network (the one that collects rollouts, is saved and serves)
+  by θ_act ← τ θ_learner + (1 − τ) θ_act after each update. τ = 1 is plain PPO.
 
 Everything else is PPO as Stable-Baselines3 implements it (Schulman et al. 2017).
 """
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 import torch as th
 from gymnasium import spaces
 from stable_baselines3 import PPO
-from stable_baselines3.common.utils import explained_variance
+from stable_baselines3.common.utils import explained_variance, polyak_update
 from torch.nn import functional as F
 
 from policies.agents.common.discount import ConsistencyRolloutBuffer
@@ -30,11 +35,17 @@ class IntentPPO(PPO):
     """env, policy_kwargs and the PPO hyperparameters as in Stable-Baselines3; the policy is MaskedPolicy.
 
     entropy_schedule: eq. (17) in place of a constant ent_coef. safe_policy: π_safe for eq. (8).
-    consistency_discount: γ_min; needs the observation's "consistency" (a belief).
+    consistency_discount: γ_min; needs the observation's "consistency" (a belief). soft_update: τ in (0, 1]
+    (None: none), see the module's docstring.
     """
 
     def __init__(self, policy=MaskedPolicy, env=None, entropy_schedule: EntropySchedule | None = None,
-                 safe_policy: SafePolicy | None = None, consistency_discount: float | None = None, **kwargs) -> None:
+                 safe_policy: SafePolicy | None = None, consistency_discount: float | None = None,
+                 soft_update: float | None = None, **kwargs) -> None:
+        if soft_update is not None and not 0.0 < soft_update <= 1.0:
+            raise ValueError(f"the soft update's tau must be in (0, 1], got {soft_update}")
+        self.soft_update = soft_update
+        self.learner = None  # the online network of the soft update, made from the acting one at its first update
         if consistency_discount is not None:
             kwargs["rollout_buffer_class"] = ConsistencyRolloutBuffer
             kwargs["rollout_buffer_kwargs"] = {"gamma_min": consistency_discount}
@@ -44,7 +55,8 @@ class IntentPPO(PPO):
         self.consistency_discount = consistency_discount
 
     def _excluded_save_params(self) -> list[str]:
-        return [*super()._excluded_save_params(), "safe_policy"]  # saved on its own (see agents.store)
+        # safe_policy is saved on its own (see agents.store); a resumed run's learner starts from the acting network
+        return [*super()._excluded_save_params(), "safe_policy", "learner"]
 
     @th.no_grad()
     def rollout_entropy(self) -> float:
@@ -61,7 +73,17 @@ class IntentPPO(PPO):
             self.ent_coef = self.entropy_schedule.update(entropy)
             self.logger.record("train/policy_entropy", entropy)
         self.logger.record("train/ent_coef", self.ent_coef)
-        self._train()
+        if self.soft_update is None:
+            self._train()
+            return
+        if self.learner is None:
+            self.learner = copy.deepcopy(self.policy)
+        acting, self.policy = self.policy, self.learner
+        try:
+            self._train()
+        finally:
+            self.policy = acting
+        polyak_update(self.learner.parameters(), self.policy.parameters(), self.soft_update)
 
     def _train(self) -> None:
         """Stable-Baselines3's PPO.train with the KL penalty of eq. (8) added to the loss."""

@@ -312,3 +312,133 @@ def test_warm_start_leaves_out_demonstrated_actions_the_mask_forbids():
     assert loss < 1.0
     predicted, _ = model.predict({"state": state[64:], "action_mask": mask[64:]}, deterministic=True)
     assert (predicted == actions[64:]).mean() > 0.9
+
+
+def test_an_agent_without_intent_sees_no_intent_axes_in_the_home_state():
+    """--no-intent: the semantic embedding's intent axes are gone from the state, the target slots stay."""
+    import gymnasium
+
+    from policies.agents.common.context import AgentContext, View
+    from twin.policy.core import Observation
+    from twin.scenarios.home import observation as o
+    from twin.scenarios.home.actions import ACTIONS
+    from twin.scenarios.home.config import HomeConfig
+    from twin.scenarios.home.task import HomeTask
+
+    vector = np.zeros(o.SIZE)
+    vector[o.SEMANTIC.start:o.SEMANTIC.stop] = np.arange(1, 10)  # intent axes 1 2 3, target slots 4..8, social 9
+    task = HomeTask(HomeConfig(), gymnasium.spaces.Discrete(len(ACTIONS)))
+    seen = {}
+    for intent in (True, False):
+        context = AgentContext(task, view=View(intent_in_state=intent))
+        context.observe(Observation(0, vector, [], []))
+        seen[intent] = context.observation()["state"][o.SEMANTIC]
+    assert list(seen[True]) == list(range(1, 10))
+    assert list(seen[False]) == [0, 0, 0, 4, 5, 6, 7, 8, 9]
+
+
+# --- soft update (section 3.5) ----------------------------------------------------------------------------
+
+@pytest.mark.parametrize("tau", [1.0, 0.25])
+def test_the_soft_update_moves_the_acting_network_tau_of_the_way_to_the_learner(tau):
+    from policies.agents.ppo.ppo import IntentPPO
+
+    model = IntentPPO(env=_Env(gymnasium.spaces.Discrete(5)), n_steps=32, batch_size=32, n_epochs=2, seed=0,
+                      device="cpu", soft_update=tau)
+    before = [p.detach().clone() for p in model.policy.parameters()]
+    model.learn(32)
+    learner, acting = list(model.learner.parameters()), list(model.policy.parameters())
+    assert model.learner is not model.policy
+    for old, trained, moved in zip(before, learner, acting):
+        torch.testing.assert_close(moved, tau * trained + (1 - tau) * old)  # θ_act ← τ θ + (1 − τ) θ_act
+    assert any(not torch.equal(old, trained) for old, trained in zip(before, learner))
+
+
+def test_a_soft_update_outside_zero_to_one_is_refused():
+    from policies.agents.ppo.ppo import IntentPPO
+
+    with pytest.raises(ValueError, match=r"tau must be in \(0, 1\]"):
+        IntentPPO(env=_Env(gymnasium.spaces.Discrete(5)), n_steps=32, batch_size=32, soft_update=0.0)
+
+
+# --- the interaction history (section 3.1) ----------------------------------------------------------------
+
+def test_the_history_is_the_last_states_oldest_first_zeros_before_the_first():
+    from policies.agents.common.context import AgentContext, View
+    from twin.policy.core import Observation
+    from twin.scenarios.home import observation as o
+    from twin.scenarios.home.actions import ACTIONS
+    from twin.scenarios.home.config import HomeConfig
+    from twin.scenarios.home.task import HomeTask
+
+    context = AgentContext(HomeTask(HomeConfig(), gymnasium.spaces.Discrete(len(ACTIONS))), view=View(history=3))
+    assert context.space["history"].shape == (3, o.SIZE)
+    context.reset(0)
+    for tick in range(4):
+        vector = np.full(o.SIZE, float(tick + 1))
+        context.observe(Observation(tick, vector, [], []))
+        window = context.observation()["history"]
+        if tick == 0:
+            assert np.all(window[:2] == 0) and np.all(window[2] == 1.0)
+    assert [row[0] for row in window] == [2.0, 3.0, 4.0]  # the last three, oldest first
+    context.reset(1)
+    context.observe(Observation(0, np.full(o.SIZE, 9.0), [], []))
+    assert np.all(context.observation()["history"][:2] == 0)  # a new episode forgets the last one's
+
+
+def test_the_history_summary_is_the_grus_last_hidden_state():
+    space = gymnasium.spaces.Dict({"state": Box(-np.inf, np.inf, (4,), np.float32),
+                                   "history": Box(-np.inf, np.inf, (5, 4), np.float32)})
+    features = IntentFeatures(space, history_units=3)
+    assert features.features_dim == 4 + 3
+    state, history = torch.randn(2, 4), torch.randn(2, 5, 4)
+    out = features({"state": state, "history": history})
+    torch.testing.assert_close(out[:, :4], state)
+    gru, h = features.encoder, torch.zeros(2, 3)
+    for t in range(5):  # the GRU recurrence by hand: r, z, n gates as torch.nn.GRU defines them
+        x = history[:, t]
+        gates_x = x @ gru.weight_ih_l0.T + gru.bias_ih_l0
+        gates_h = h @ gru.weight_hh_l0.T + gru.bias_hh_l0
+        r = torch.sigmoid(gates_x[:, :3] + gates_h[:, :3])
+        z = torch.sigmoid(gates_x[:, 3:6] + gates_h[:, 3:6])
+        n = torch.tanh(gates_x[:, 6:] + r * gates_h[:, 6:])
+        h = (1 - z) * n + z * h
+    torch.testing.assert_close(out[:, 4:], h)
+
+
+# --- the action embedding, eq. (1) -------------------------------------------------------------------------
+
+def test_the_previous_decision_is_a_one_hot_per_dimension_and_its_embedding_is_w_a_times_it():
+    from policies.agents.common.context import AgentContext, View
+    from twin.policy.core import Observation
+    from twin.scenarios.home.config import HomeConfig
+    from twin.scenarios.home.task import HomeTask
+
+    # a home state with hallway-like decisions, MultiDiscrete([7, 5]) (sound x motion); nothing masked
+    task = HomeTask(HomeConfig(), gymnasium.spaces.MultiDiscrete([7, 5]))
+    context = AgentContext(task, view=View(masking=False, previous_action=True))
+    context.reset(0)
+    vector = np.zeros(task.state_size)
+    context.observe(Observation(0, vector, [], []))
+    assert np.all(context.observation()["previous_action"] == 0)  # nothing decided yet
+    context.acted(np.array([3, 1]))
+    expected = np.zeros(12)
+    expected[[3, 7 + 1]] = 1.0
+    assert np.array_equal(context.observation()["previous_action"], expected)
+    space = gymnasium.spaces.Dict({"state": Box(-np.inf, np.inf, (2,), np.float32),
+                                   "previous_action": Box(0, 1, (12,), np.float32)})
+    features = IntentFeatures(space, action_units=4)
+    one_hot = torch.as_tensor(expected, dtype=torch.float32)[None]
+    out = features({"state": torch.zeros(1, 2), "previous_action": one_hot})
+    torch.testing.assert_close(out[0, 2:], features.action_embedding.weight @ one_hot[0])  # ψ(a) = W_a one_hot(a)
+
+
+def test_the_action_embedding_is_refused_for_continuous_actions():
+    from policies.agents.common.context import AgentContext, View
+    from twin.errors import TwinError
+    from twin.scenarios.reaching.config import ReachingConfig
+    from twin.scenarios.reaching.task import ReachingTask
+
+    task = ReachingTask(ReachingConfig(), gymnasium.spaces.Box(-1, 1, (4,), np.float32))
+    with pytest.raises(TwinError, match="the action embedding \\(eq. 1\\) is for discrete actions"):
+        AgentContext(task, view=View(previous_action=True))

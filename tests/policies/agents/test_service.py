@@ -173,6 +173,7 @@ def test_no_service_is_a_clear_error(tmp_path, placement):
     (["run", "hallway", "--policy", "service:two words"], "a service name is"),
     (["policy", "serve", "/nonexistent"], "is not a trained agent"),
     (["eval", "/nonexistent"], "is not a trained agent"),
+    (["eval", "--policy", "scripted"], "give an agent's folder, or --scenario and --policy"),
 ])
 def test_bad_policy_arguments_are_one_line_errors(args, message):
     result = run_twin(*args)

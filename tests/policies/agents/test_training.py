@@ -82,8 +82,28 @@ def test_a_run_resumes_where_it_stopped(tmp_path, user_fmu):
     assert again.returncode == 1 and "has trained 256 steps already" in again.stderr
 
 
+def test_a_home_agent_with_the_studys_mechanisms_and_interruptible_actions_trains_resumes_and_runs(
+        tmp_path, user_fmu):
+    config = tmp_path / "home.toml"
+    text = run_twin("config", "show", "home", check=True).stdout
+    config.write_text(text.replace("decision_period = 0.0", "decision_period = 1.0"))
+    folder = tmp_path / "home"
+    run_twin("train", "home", "--no-intent", "--steps", "128", "--envs", "1", "--eval-every", "1000000",
+             "--history", "10", "--soft-update", "0.5", "--action-embedding", "--config", str(config),
+             "--out", str(folder), check=True)
+    info = json.loads((folder / "agent.json").read_text())
+    assert (info["history"], info["soft_update"], info["intent_in_state"], info["previous_action"]) == \
+        (10, 0.5, False, True)
+    run_twin("train", "--resume", str(folder), "--steps", "256", check=True)
+    assert json.loads((folder / "agent.json").read_text())["steps"] == 256
+    mean = evaluation(folder, 1)
+    assert mean["steps"] == 3000 and mean["policy_timeouts"] == 0
+
+
 @pytest.mark.parametrize("args, message", [
     (["home", "--algo", "sac"], "--algo sac does not fit the home scenario's discrete actions"),
+    (["reaching", "--algo", "sac", "--soft-update", "0.5"], "--soft-update is this PPO's mechanism"),
+    (["home", "--soft-update", "0"], "must be within (0, 1], got 0"),
     (["hallway", "--algo", "sac", "--safe-kl", "1"], "--algo sac does not fit"),
     (["reaching", "--algo", "sac", "--safe-kl", "1"], "--safe-kl is a PPO mechanism"),
     (["--resume", "/nonexistent"], "is not a trained agent"),
@@ -103,3 +123,19 @@ def test_a_used_output_folder_is_refused(tmp_path):
     (tmp_path / "out" / "notes.txt").write_text("mine")
     result = run_twin("train", "hallway", "--out", str(tmp_path / "out"))
     assert result.returncode == 1 and "exists and is not empty" in result.stderr and "--resume" in result.stderr
+
+
+def test_eval_runs_any_policy_in_a_scenario_with_intervals(tmp_path):
+    out = tmp_path / "scripted.json"
+    result = run_twin("eval", "--scenario", "home", "--policy", "scripted", "--episodes", "2", "--sparsity", "heavy",
+                      "--json", str(out), check=True, timeout=600)
+    assert "home policy scripted: mean over 2 episodes" in result.stdout
+    data = json.loads(out.read_text())
+    assert data["agent"] is None and data["overrides"] == {"sparsity": "heavy"} and len(data["runs"]) == 2
+    assert all(run["sparsity"] == "heavy" for run in data["runs"])
+    returns = [run["episode_return"] for run in data["runs"]]
+    assert data["mean"]["episode_return"] == pytest.approx(sum(returns) / 2)
+    half = data["ci95"]["episode_return"]  # t(0.975, 1) * sd / sqrt(2)
+    assert half == pytest.approx(12.7062 * abs(returns[0] - returns[1]) / 2 ** 0.5 / 2 ** 0.5, rel=1e-4)
+    terms = data["runs"][0]["return_terms"]
+    assert sum(terms.values()) == pytest.approx(data["runs"][0]["episode_return"])

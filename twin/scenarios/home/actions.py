@@ -3,7 +3,9 @@
 Each action is (kind, argument); kinds are the FMU's ActionKind numbers.
 An action runs until it finishes: speech and gestures take their time to
 say or do, a drive until it arrives, a pick or a place until the object is
-in or out of the gripper.
+in or out of the gripper. In an interruptible run (HomeConfig.decision_period
+> 0) the policy is asked again while an action runs and may answer CONTINUE,
+one more decision after the 21 actions, to let it run on.
 """
 
 from __future__ import annotations
@@ -22,11 +24,14 @@ ACTIONS: tuple[tuple[int, int], ...] = (
     *((K["pick"], o) for o in range(len(OBJECTS))),
     (K["place"], -1),
 )
+CONTINUE = len(ACTIONS)  # interruptible runs only: let the running action run on
 DURATION_S = {K["wait"]: 1.0, K["answer"]: 2.0, K["acknowledge"]: 1.0, K["clarify"]: 2.0, K["chat"]: 2.0,
               K["nod"]: 1.0, K["wave"]: 1.0, K["point"]: 1.0}
 
 
 def name(action: int) -> str:
+    if action == CONTINUE:
+        return "continue"
     kind, arg = ACTIONS[action]
     label = {K["answer"]: TOPICS, K["navigate"]: ROOMS, K["pick"]: OBJECTS}.get(kind)
     return f"{KINDS[kind]}({label[arg]})" if label else KINDS[kind]

@@ -51,16 +51,25 @@ class HomeConfig:
                                             "P(a step's feedback is lost) at light, moderate, heavy sparsity",
                                             minimum=0.0, maximum=1.0, shape=(3,))
 
-    reward_success: float = setting(1.0, "reward", "lambda_1 of eq. (2): weight of task success")
-    reward_emotion: float = setting(0.3, "reward", "lambda_2: weight of the emotional positivity score")
+    # lambda_1 and lambda_2 (with f_emo centred) make completing tasks the largest part of what tells a good
+    # policy's return from a poor one (docs/results/home.md, "The reward").
+    reward_success: float = setting(10.0, "reward", "lambda_1 of eq. (2): weight of task success")
+    reward_emotion: float = setting(0.1, "reward", "lambda_2: weight of the emotional positivity score")
     reward_load: float = setting(0.5, "reward", "lambda_3: weight of the person's load change")
     reward_idle: float = setting(0.1, "reward", "lambda_4: weight of the idleness indicator")
+    emotion_baseline: float = setting(0.5, "reward", "f_emo's neutral value, subtracted before weighting: a "
+                                      "person neither pleased nor displeased adds nothing (0: eq. (2) as printed)",
+                                      minimum=0.0, maximum=1.0)
     emotion_weights: list[float] = setting([0.5, 0.3, 0.2], "reward",
                                            "speech : face : semantic weights of the emotional positivity fusion",
                                            minimum=0.0, shape=(3,))
     emotion_window: int = setting(4, "reward", "frames the fused emotion score is smoothed over (3-5)",
                                   minimum=1, maximum=10)
 
+    decision_period: float = setting(
+        0.0, "robot", "s between the policy's decisions while an action runs, which it may change or let run on "
+        "(the decision 'continue'); it is also asked when the person starts to speak. 0: only when the action "
+        "is done, and no 'continue'", minimum=0.0, maximum=60.0)
     cruise_speed: float = setting(0.5, "robot", "navigation speed, m/s", minimum=0.05, maximum=1.0)
     reach: float = setting(1.0, "robot", "an object within this distance of the robot's centre can be picked up, m",
                            minimum=0.1)

@@ -1,7 +1,12 @@
 """Home assistant: the policy picks one of the discrete actions when the robot is free; the controller
 carries it out to the end: speech (after walking up to the person, when in their room) and gestures for
 their duration, drives along a planned path (A* on the flat's occupancy grid, pure pursuit on the wheels
-over CAN), picks and places after driving up to the object or the person."""
+over CAN), picks and places after driving up to the object or the person.
+
+Interruptible runs (decision_period > 0): while an action runs, the policy is asked again every
+decision_period seconds and on new evidence (the person starts to speak). It answers CONTINUE (or the
+running action again) to let it run on, or another action, which replaces it at once: a drive stops where
+it is, speech breaks off; the person's model judges only actions that finish."""
 
 from __future__ import annotations
 
@@ -16,7 +21,7 @@ from twin.policy.core import Observation
 from twin.robots.mobile import CAN_JOINTS, wheel_speeds
 from twin.robots.navigation import follow
 from twin.scenarios.home import observation
-from twin.scenarios.home.actions import ACTIONS, DURATION_S, K, name
+from twin.scenarios.home.actions import ACTIONS, CONTINUE, DURATION_S, K, name
 from twin.scenarios.home.flat import HomeMap, OccupancyGrid
 from twin.scenarios.home.reward import EmotionReading
 
@@ -33,7 +38,11 @@ class HomeController(Controller):
         self.map = HomeMap()
         self.grid = OccupancyGrid(self.map)  # under a millisecond to build
         self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (observation.SIZE,), np.float64)
-        self.decision_space = gymnasium.spaces.Discrete(len(ACTIONS))
+        self.interruptible = config.decision_period > 0
+        # Decisions every this many ticks while an action runs (at least every tick).
+        self.period_ticks = max(1, round(config.decision_period / config.control_step)) if self.interruptible else 0
+        self.decisions = len(ACTIONS) + int(self.interruptible)  # a Python int: it goes into JSON schemas
+        self.decision_space = gymnasium.spaces.Discrete(self.decisions)
         self.action_space = self.decision_space
         self.reset(0)
 
@@ -43,19 +52,32 @@ class HomeController(Controller):
         self.emotion = EmotionReading(self.config.emotion_window, self.config.emotion_weights)
         self._state: dict = {}
         self._started = False
+        self._since_decision = 0  # ticks the running action has run since the policy was last asked
+        self._heard = False  # the person started to speak this tick
+        self._was_speaking = False
 
     def needs_decision(self) -> bool:
-        return self.action is None
+        if self.action is None:
+            return True
+        return self.interruptible and (self._since_decision >= self.period_ticks or self._heard)
 
     def observe(self, tick, inputs, positions, velocities) -> Observation:
         self._inputs = inputs
+        speaking = not inputs["home.semantic_missing"]
+        self._heard, self._was_speaking = speaking and not self._was_speaking, speaking
         vector = observation.observe(inputs, self.emotion.update(inputs), self.kind)
         return Observation(tick, vector, positions, velocities)
 
     def decide(self, decision) -> None:
-        self.action = int(decision)
-        if not 0 <= self.action < len(ACTIONS):
-            raise TwinError(f"home action {self.action} is not one of 0-{len(ACTIONS) - 1}")
+        decision = int(decision)
+        if not 0 <= decision < self.decisions:
+            raise TwinError(f"home action {decision} is not one of 0-{self.decisions - 1}")
+        self._since_decision, self._heard = 0, False
+        if decision == CONTINUE or decision == self.action:
+            if self.action is not None:
+                return  # the running action runs on
+            decision = ACTIONS.index((K["wait"], -1))  # nothing to continue: wait
+        self.action = decision
         self.kind, self.arg = ACTIONS[self.action]
         self._state = {"elapsed": 0.0, "path": None, "phase": "go"}
         self._started = True
@@ -68,6 +90,7 @@ class HomeController(Controller):
                    "action_arg": self.arg, "action_done": done, "action_started": self._started,
                    "pick": pick, "place": place}
         self._started = False
+        self._since_decision += 1
         if done:
             self.action, self.kind, self.arg = None, K["none"], -1
         return list(wheels), outputs
@@ -148,18 +171,22 @@ class HomeController(Controller):
 
     @property
     def safe_action(self):
+        """Wait; in an interruptible run with an action running, let it run on (a policy service that does not
+        answer should not break off a delivery)."""
+        if self.interruptible and self.action is not None:
+            return CONTINUE
         return ACTIONS.index((K["wait"], -1))
 
     def external_description(self):
-        return {"actions": [name(a) for a in range(len(ACTIONS))]}
+        return {"actions": [name(a) for a in range(self.decisions)]}
 
     def external_decision_schema(self):
         return {"type": "object", "required": ["action"], "properties": {"action": {
-            "type": "integer", "minimum": 0, "maximum": len(ACTIONS) - 1,
+            "type": "integer", "minimum": 0, "maximum": self.decisions - 1,
             "description": "an index into the init config's actions"}}}
 
     def external_outputs(self, decision):
         return {"action": int(decision)}
 
     def external_decision(self, outputs):
-        return decision_index(outputs, "action", len(ACTIONS))
+        return decision_index(outputs, "action", self.decisions)

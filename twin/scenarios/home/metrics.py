@@ -8,7 +8,7 @@ from statistics import fmean
 from twin.master import Master
 from twin.scenarios.core import Metrics
 from twin.scenarios.home.actions import FITS
-from twin.scenarios.home.reward import EmotionReading, reward
+from twin.scenarios.home.reward import TERMS, EmotionReading, terms, weights
 from twin.scenarios.user_behaviour import TASKS
 
 
@@ -21,6 +21,7 @@ class HomeMetrics(Metrics):
         self.emotion = EmotionReading(config.emotion_window, config.emotion_weights)
         self.feedback_steps = self.steps = 0
         self.latencies: list[float] = []
+        self.terms = [0.0] * len(TERMS)  # eq. (2)'s signals summed over the episode, unweighted
         self._changes = 0
         self._changed_at: float | None = None
 
@@ -28,8 +29,9 @@ class HomeMetrics(Metrics):
         self._changes = master.outputs["user"]["home.intent_changes"]
 
     def step_reward(self, master: Master) -> float:
-        user = master.outputs["user"]
-        return reward(self.config, user, self.emotion.update(user))
+        signals = terms(self.config, master.outputs["user"], self.emotion.update(master.outputs["user"]))
+        self.terms = [total + s for total, s in zip(self.terms, signals)]
+        return sum(w * s for w, s in zip(weights(self.config), signals))
 
     def on_tick(self, master: Master, tick: int) -> None:
         user, policy = master.outputs["user"], master.outputs["policy"]
@@ -49,6 +51,8 @@ class HomeMetrics(Metrics):
         completed = {t: user[f"home.tasks_completed_{t}"] for t in TASKS}
         return {
             "episode_return": self.episode_return,
+            # what each of eq. (2)'s terms added to the return (lambda times the summed signal)
+            "return_terms": {name: w * total for name, w, total in zip(TERMS, weights(self.config), self.terms)},
             "sparsity": self.config.sparsity,
             "tasks_requested": requested,
             "tasks_completed": completed,

@@ -1,6 +1,12 @@
 """The home-assistant study's reward, eq. (2), and its emotional positivity score.
 
-    r_t = lambda_1 1_succ(t) + lambda_2 f_emo(t) - lambda_3 dLoad(t) - lambda_4 1_idle(t)
+    r_t = lambda_1 1_succ(t) + lambda_2 (f_emo(t) - b) - lambda_3 dLoad(t) - lambda_4 1_idle(t)
+
+b is the emotion baseline (HomeConfig.emotion_baseline): with b = 0, eq. (2)
+as printed, where a neutral person's f_emo of 0.5 on every feedback step adds
+about 180 to an episode whatever the robot does; with b = 0.5, the study's
+"removing the individual neutral baseline", only a change of the person's
+mood counts.
 
 f_emo is the robot's reading of the person's emotion: the speech-emotion
 classifier's confidence, a face positivity from the action units
@@ -52,10 +58,27 @@ class EmotionReading:
         return sum(self.frames) / len(self.frames) if self.frames else 0.5
 
 
+TERMS = ("success", "emotion", "load", "idle")
+
+
+def terms(config, user, emotion: float) -> tuple[float, float, float, float]:
+    """Eq. (2)'s four signals for one step, unweighted: 1_succ, f_emo - b, dLoad, 1_idle; zero on the steps
+    the feedback did not reach the robot."""
+    if not user["home.feedback_present"]:
+        return 0.0, 0.0, 0.0, 0.0
+    return (float(user["home.feedback_success"]), emotion - config.emotion_baseline,
+            float(user["home.feedback_load_change"]), float(user["home.feedback_idle"]))
+
+
+def weights(config) -> tuple[float, float, float, float]:
+    """The signs and lambdas eq. (2) weights TERMS by."""
+    return config.reward_success, config.reward_emotion, -config.reward_load, -config.reward_idle
+
+
 def reward(config, user, emotion: float) -> float:
     """Eq. (2) for one step, from the FMU's sparse feedback and the robot's emotion reading."""
     if not user["home.feedback_present"]:
         return 0.0
-    return (config.reward_success * float(user["home.feedback_success"]) + config.reward_emotion * emotion
-            - config.reward_load * user["home.feedback_load_change"]
-            - config.reward_idle * float(user["home.feedback_idle"]))
+    success, mood, load, idle = terms(config, user, emotion)
+    return (config.reward_success * success + config.reward_emotion * mood
+            - config.reward_load * load - config.reward_idle * idle)

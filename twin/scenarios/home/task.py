@@ -8,7 +8,7 @@ import numpy as np
 from twin.errors import TwinError
 from twin.participant import Values
 from twin.scenarios.home import observation as o
-from twin.scenarios.home.actions import ACTIONS, K
+from twin.scenarios.home.actions import ACTIONS, CONTINUE, K
 from twin.scenarios.home.reward import face_positivity
 from twin.scenarios.task import Intents, Task, modality
 from twin.scenarios.user_behaviour import CATEGORIES, INTENTS, OBJECT_ROOMS
@@ -32,10 +32,20 @@ class HomeTask(Task):
     def intents(self, target: str = "intent") -> Intents:
         return HomeIntents(target)
 
+    def without_intent(self, state):
+        """The semantic embedding's intent axes zeroed: they one-hot-encode what the person asks for (the target
+        slots, shared by the three intents, stay)."""
+        state = state.copy()
+        state[o.SEMANTIC.start + o.EMBEDDING_INTENTS.start:o.SEMANTIC.start + o.EMBEDDING_INTENTS.stop] = 0.0
+        return state
+
     def action_mask(self, vector):
-        """Picking with full hands or outside the object's room, placing with empty hands: unsafe."""
+        """Picking with full hands or outside the object's room, placing with empty hands: unsafe. Continuing
+        (interruptible runs) with no action running: meaningless."""
         room, holding = o.room(vector), o.holding(vector)
-        mask = np.ones(len(ACTIONS), dtype=np.float32)
+        mask = np.ones(self.action_space.n, dtype=np.float32)
+        if len(mask) > CONTINUE:
+            mask[CONTINUE] = float(np.argmax(vector[o.ACTION]) != K["none"])
         for i, (kind, arg) in enumerate(ACTIONS):
             if kind == K["pick"] and (holding >= 0 or OBJECT_ROOMS[arg] != room):
                 mask[i] = 0.0
