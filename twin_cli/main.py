@@ -282,7 +282,8 @@ def _cmd_train(args) -> int:
             belief_episodes=args.belief_episodes, safe_kl=args.safe_kl, demo_episodes=args.demo_episodes,
             warm_start=args.warm_start, masking=not args.no_masking, entropy_schedule=not args.constant_entropy,
             consistency_discount=None if args.constant_discount else args.gamma_min, soft_update=args.soft_update,
-            history=args.history, action_embedding=args.action_embedding,
+            history=args.history, action_embedding=args.action_embedding, long_term=args.long_term,
+            automaton=args.automaton, automaton_every=args.automaton_every,
             eval_every=args.eval_every, eval_episodes=args.eval_episodes, checkpoint_every=args.checkpoint_every))
     from policies.agents.store import AgentInfo
 
@@ -770,6 +771,14 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--history", type=_non_negative_int, default=0, metavar="STATES",
                        help="encode the last STATES states with a GRU into the agent's features (the study's "
                             "interaction history, section 3.1: 10); 0: none")
+    train.add_argument("--long-term", type=_non_negative_int, default=0, metavar="SEGMENTS",
+                       help="PPO: the multi-timescale value V_short + W_r e_long + b_r, e_long a BiGRU with attention "
+                            "over the last SEGMENTS sub-trajectories of 10 states (eqs. 10-13); 0: none")
+    train.add_argument("--automaton", action="store_true",
+                       help="PPO, one discrete decision: a counterexample automaton learnt from the policy's failures "
+                            "masks the transitions that fail and shapes the reward (section 3.4)")
+    train.add_argument("--automaton-every", type=_positive_int, default=50, metavar="UPDATES",
+                       help="policy updates between the automaton's rebuilds (default 50, the study's)")
     train.add_argument("--action-embedding", action="store_true",
                        help="give the agent its previous decision, embedded by a learnt W_a (eq. 1; discrete actions)")
     train.add_argument("--soft-update", type=_unit_interval, default=None, metavar="TAU",

@@ -23,6 +23,7 @@ from typing import Any
 
 import torch
 
+from policies.agents.common.automaton import CounterexampleAutomaton
 from policies.agents.common.context import AgentContext, View
 from policies.agents.common.safety import SafePolicy
 from policies.agents.common.view import make_context
@@ -32,6 +33,7 @@ from twin.errors import TwinError
 
 AGENT_FILE = "agent.json"
 BELIEF_FILE = "belief.pt"
+AUTOMATON_FILE = "automaton.json"
 STOP_FILE = "stop"  # written into a training run's folder to end it early (train.StopFile)
 # What the agent's state means: bumped whenever a Task's state (scaling, layout) changes, so that an agent
 # trained on other inputs is refused instead of acting on numbers it never saw.
@@ -60,6 +62,9 @@ class AgentInfo:
     intent_in_state: bool = True  # False: a --no-intent agent whose state has the intent removed (see View)
     history: int = 0  # states in the GRU-encoded interaction history (see View), 0: none
     previous_action: bool = False  # the previous decision embedded (eq. 1; see View)
+    long_term: int = 0  # sub-trajectories the multi-timescale value attends over (eqs. 10-13; see View), 0: none
+    automaton: bool = False  # a counterexample automaton (section 3.4) masks its illegal transitions
+    automaton_every: int = 0  # policy updates between the automaton's rebuilds in training
     soft_update: float | None = None  # PPO: τ of the soft update (section 3.5), None: none
 
     def save(self, folder: Path) -> None:
@@ -87,12 +92,14 @@ def belief_file(folder: Path, info: AgentInfo) -> Path | None:
 
 def agent_context(folder: Path, info: AgentInfo, config, belief=None) -> AgentContext:
     """The context the trained agent in `folder` decides in; belief: its belief model if already loaded."""
-    return make_context(info.scenario, config, belief or belief_file(folder, info), info.kl_weight, view_of(info))
+    automaton = CounterexampleAutomaton.load(Path(folder) / AUTOMATON_FILE) if info.automaton else None
+    return make_context(info.scenario, config, belief or belief_file(folder, info), info.kl_weight, view_of(info),
+                        automaton)
 
 
 def view_of(info: AgentInfo) -> View:
     """How the agent saw its scenario in training."""
-    return View(info.masking, info.intent_in_state, info.history, info.previous_action)
+    return View(info.masking, info.intent_in_state, info.history, info.previous_action, info.long_term)
 
 
 def is_agent(folder) -> bool:

@@ -17,20 +17,24 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
+import gymnasium
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback, EvalCallback
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 from tqdm import tqdm
 
+from policies.agents.common.automaton import CounterexampleAutomaton
 from policies.agents.common.context import View
 from policies.agents.common.demonstrations import demonstrations
 from policies.agents.common.entropy import EntropySchedule, default_target
 from policies.agents.common.features import IntentFeatures
+from policies.agents.common.long_term import MultiTimescalePolicy
 from policies.agents.common.safety import fit_safe_policy
 from policies.agents.common.view import agent_env
 from policies.agents.common.warm_start import warm_start
 from policies.agents.store import (
+    AUTOMATON_FILE,
     BELIEF_FILE,
     STOP_FILE,
     AgentInfo,
@@ -74,6 +78,9 @@ class TrainOptions:
     intent_in_state: bool | None = None  # None: as `intent` (View); a resumed agent's own otherwise
     history: int = 0  # the GRU-encoded interaction history's length (View; the study: 10), 0: none
     action_embedding: bool = False  # the previous decision embedded, eq. (1) (View.previous_action)
+    long_term: int = 0  # PPO: sub-trajectories of the multi-timescale value, eqs. (10)-(13) (View), 0: none
+    automaton: bool = False  # PPO, one discrete decision: the counterexample automaton (section 3.4)
+    automaton_every: int = 50  # policy updates between its rebuilds (the study: 50)
     eval_every: int = 0  # steps between evaluations (0: ten in the run)
     eval_episodes: int = 2  # episodes per evaluation (0: no evaluations)
     net: list[int] | None = None  # hidden layer sizes of the policy and value networks (None: the task's)
@@ -132,6 +139,29 @@ class Curriculum(BaseCallback):
 
     def _on_step(self) -> bool:
         self._set()
+        return True
+
+
+class AutomatonSchedule(BaseCallback):
+    """Alternates the counterexample automaton's structure with the policy: rebuilt from its window of
+    samples every `every` policy updates, frozen once `freeze_at` steps are done (the last fifth of the run:
+    "after the strategy is stable, the automaton structure is frozen")."""
+
+    def __init__(self, automaton: CounterexampleAutomaton, every: int, freeze_at: int) -> None:
+        super().__init__()
+        self.automaton, self.every, self.freeze_at = automaton, every, freeze_at
+        self.updates = 0
+
+    def _on_rollout_end(self) -> None:
+        self.updates += 1
+        if self.updates % self.every == 0:
+            self.automaton.rebuild()  # (a frozen one stays as it is)
+            self.logger.record("automaton/states", len(self.automaton.centres))
+            self.logger.record("automaton/samples", len(self.automaton.samples))
+        if self.num_timesteps >= self.freeze_at:
+            self.automaton.frozen = True
+
+    def _on_step(self) -> bool:
         return True
 
 
@@ -215,9 +245,10 @@ def _config_at(config, curriculum: dict[str, Any] | None, done: int, total: int)
     return config
 
 
-def _env_factory(options: TrainOptions, config, belief: Path | None, rank: int, monitor: Path | None):
+def _env_factory(options: TrainOptions, config, belief: Path | None, rank: int, monitor: Path | None,
+                 automaton: CounterexampleAutomaton | None = None):
     def make():
-        env = agent_env(options.scenario, config, belief, options.safe_kl, _view(options))
+        env = agent_env(options.scenario, config, belief, options.safe_kl, _view(options), automaton=automaton)
         env.reset(seed=options.seed + 1000 * rank)
         return Monitor(env, str(monitor / f"env{rank}") if monitor else None)
     return make
@@ -225,12 +256,14 @@ def _env_factory(options: TrainOptions, config, belief: Path | None, rank: int, 
 
 def _view(options: TrainOptions) -> View:
     intent_in_state = options.intent if options.intent_in_state is None else options.intent_in_state
-    return View(options.masking, intent_in_state, options.history, options.action_embedding)
+    return View(options.masking, intent_in_state, options.history, options.action_embedding, options.long_term)
 
 
-def vector_env(options: TrainOptions, config, belief: Path | None, monitor: Path | None, count: int):
-    """`count` environments: in worker processes (SubprocVecEnv) with options.processes, else in this one."""
-    factories = [_env_factory(options, config, belief, rank, monitor) for rank in range(count)]
+def vector_env(options: TrainOptions, config, belief: Path | None, monitor: Path | None, count: int,
+               automaton: CounterexampleAutomaton | None = None):
+    """`count` environments: in worker processes (SubprocVecEnv) with options.processes, else in this one;
+    automaton: one they all share (in this process)."""
+    factories = [_env_factory(options, config, belief, rank, monitor, automaton) for rank in range(count)]
     if count > 1 and options.processes:
         return SubprocVecEnv(factories, start_method="spawn")
     return DummyVecEnv(factories)
@@ -268,6 +301,17 @@ def _check_algorithm(options: TrainOptions, task) -> None:
                         f"(use {' or '.join(task.algorithms)})")
     if options.safe_kl is not None and options.algo != "ppo":
         raise TwinError("--safe-kl is a PPO mechanism (eq. 8); SAC regulates its policy by its entropy")
+    if options.automaton:
+        if options.algo != "ppo":
+            raise TwinError("--automaton shapes PPO's rewards and masks its actions; SAC's actions are continuous")
+        if not isinstance(task.action_space, gymnasium.spaces.Discrete):
+            raise TwinError(f"--automaton judges one discrete decision a step; the {options.scenario} scenario's "
+                            f"actions are {type(task.action_space).__name__}")
+        if options.processes:
+            raise TwinError("--automaton learns from every environment's decisions in one process; drop "
+                            "--env-processes")
+    if options.long_term and options.algo != "ppo":
+        raise TwinError("--long-term is this PPO's value (eqs. 10-13); SAC's critics take no trajectories")
     if options.soft_update is not None and options.algo != "ppo":
         raise TwinError("--soft-update is this PPO's mechanism (section 3.5); SAC's target networks have their own tau")
     if options.algo != "sac" and (options.train_freq, options.gradient_steps) != (None, None):
@@ -315,17 +359,19 @@ def train(options: TrainOptions) -> Path:
                      consistency_discount=options.consistency_discount if options.algo == "ppo" and options.intent
                      else None, hyperparameters=params, curriculum=options.curriculum,
                      intent_in_state=_view(options).intent_in_state, history=options.history,
-                     previous_action=options.action_embedding,
+                     previous_action=options.action_embedding, long_term=options.long_term,
+                     automaton=options.automaton, automaton_every=options.automaton_every if options.automaton else 0,
                      soft_update=options.soft_update if options.algo == "ppo" else None)
+    automaton = CounterexampleAutomaton(int(task.action_space.n), seed=options.seed) if options.automaton else None
     env = vector_env(options, _config_at(config, options.curriculum, 0, options.steps), belief, out / "monitor",
-                     options.envs)
+                     options.envs, automaton)
     try:
         model = _model(options, task, env, params, info, safe, out / "tb")
         if options.warm_start:
             warm_start(model, demos.observations, demos.actions, demos.returns, seed=options.seed)
             if options.algo == "sac":  # its critics learn from the demonstrated touches too
                 demos.seed_replay_buffer(model.replay_buffer)
-        _learn(model, info, options, config, belief, out, options.steps)
+        _learn(model, info, options, config, belief, out, options.steps, automaton=automaton)
     finally:
         env.close()
     return out
@@ -339,6 +385,8 @@ def _model(options: TrainOptions, task, env, params: dict[str, Any], info: Agent
     kwargs["policy_kwargs"] = {**params["policy_kwargs"], "features_extractor_class": IntentFeatures}
     if options.algo == "ppo":
         schedule = EntropySchedule(default_target(task.action_space)) if info.entropy_schedule else None
+        if info.long_term:
+            kwargs["policy"] = MultiTimescalePolicy
         return algorithm("ppo")(env=env, entropy_schedule=schedule, safe_policy=safe,
                                 consistency_discount=info.consistency_discount, soft_update=info.soft_update,
                                 **kwargs)
@@ -393,22 +441,29 @@ def resume(folder: Path, steps: int | None = None, progress: bool = True, eval_e
                            safe_kl=info.kl_weight, masking=info.masking, progress=progress,
                            eval_episodes=eval_episodes, curriculum=info.curriculum,
                            intent_in_state=info.intent_in_state, history=info.history,
-                           action_embedding=info.previous_action, soft_update=info.soft_update)
+                           action_embedding=info.previous_action, long_term=info.long_term,
+                           automaton=info.automaton, automaton_every=info.automaton_every or 50,
+                           soft_update=info.soft_update)
     belief = belief_file(folder, info)
+    automaton = None
+    if info.automaton:  # its structure goes on; its window of samples starts again
+        automaton = CounterexampleAutomaton.load(folder / AUTOMATON_FILE)
+        automaton.frozen = False
     env = vector_env(options, _config_at(config, info.curriculum, info.steps, target), belief,
-                     folder / "monitor" / f"resume{info.steps}", info.envs)
+                     folder / "monitor" / f"resume{info.steps}", info.envs, automaton)
     try:
         model = load_model(folder, info, env)
         model.tensorboard_log = str(folder / "tb")
         info.target_steps = target
-        _learn(model, info, options, config, belief, folder, target - model.num_timesteps, resumed=True)
+        _learn(model, info, options, config, belief, folder, target - model.num_timesteps, resumed=True,
+               automaton=automaton)
     finally:
         env.close()
     return folder
 
 
 def _learn(model, info: AgentInfo, options: TrainOptions, config, belief, out: Path, steps: int,
-           resumed: bool = False) -> None:
+           resumed: bool = False, automaton: CounterexampleAutomaton | None = None) -> None:
     every = max(1, options.eval_every or info.target_steps // 10)
     checkpoints = max(1, options.checkpoint_every or info.target_steps // 5)
     callbacks = [CheckpointCallback(max(1, checkpoints // info.envs), str(out / "checkpoints"), name_prefix="model"),
@@ -416,6 +471,8 @@ def _learn(model, info: AgentInfo, options: TrainOptions, config, belief, out: P
                  StopFile(out / STOP_FILE)]
     if info.curriculum:
         callbacks.append(Curriculum(info.curriculum, config, info.target_steps))
+    if automaton is not None:
+        callbacks.append(AutomatonSchedule(automaton, info.automaton_every, int(0.8 * info.target_steps)))
     eval_env = None
     if options.eval_episodes:
         (out / "eval").mkdir(exist_ok=True)
@@ -434,6 +491,8 @@ def _learn(model, info: AgentInfo, options: TrainOptions, config, belief, out: P
         info.wall_time_s += time.perf_counter() - started
         info.steps = int(model.num_timesteps)
         model.save(out / "model.zip")
+        if automaton is not None:
+            automaton.save(out / AUTOMATON_FILE)
         info.save(out)
         plot_learning_curve(out)
 

@@ -28,13 +28,18 @@ evaluation and the analysis; validated with errors that name the field, expanded
     [conditions]               # swept: every combination of these lists is a condition
     p_right = [0.0, 0.5, 1.0]  # a configuration field or a train option
 
+    [variants]                 # named sets of train options, each crossed with the conditions: ablations
+    full = {}
+    no-intent = {intent = false}
+
     [evaluation]
     final_fraction = 0.1       # the measures of the last tenth of training are a run's final ones
 
     [analysis]
     kind = "centering"         # what to work out and plot (ANALYSES)
 
-A run is one (algorithm, condition, seed); its name, e.g. `sac-p_right=0.3-seed4`, is its folder.
+A run is one (algorithm, variant, condition, seed); its name, e.g. `sac-p_right=0.3-seed4` or
+`ppo-no-intent-sparsity=heavy-seed1`, is its folder.
 """
 
 from __future__ import annotations
@@ -121,7 +126,8 @@ TRAIN_OPTIONS: dict[str, Callable] = {
     "intent": _bool, "warm_start": _bool, "masking": _bool, "entropy_schedule": _bool,
     "consistency_discount": _discount, "safe_kl": _positive_or_off, "soft_update": _tau_or_off, "net": _net,
     "train_freq": _whole(1), "gradient_steps": _whole(1, allow=(-1,)),
-    "history": _whole(0, 100), "action_embedding": _bool, "belief_episodes": _whole(1, 1000),
+    "history": _whole(0, 100), "action_embedding": _bool, "long_term": _whole(0, 100),
+    "automaton": _bool, "automaton_every": _whole(1, 100_000), "belief_episodes": _whole(1, 1000),
     "demo_episodes": _whole(1, 1000), "eval_episodes": _whole(0, 1000),
 }
 
@@ -162,6 +168,7 @@ class Plan:
     final_fraction: float
     analysis: str
     source: str = ""
+    variants: dict[str, dict[str, Any]] = dataclasses.field(default_factory=dict)  # name -> train options
 
     def runs(self) -> list[Run]:
         """Every (algorithm, condition, seed), in the order they are scheduled."""
@@ -169,15 +176,22 @@ class Plan:
         combos = list(itertools.product(*(self.conditions[n] for n in names))) or [()]
         config_fields = {f.name for f in configuration.fields(scenarios.get(self.scenario).config_class)}
         runs = []
+        variants = list(self.variants.items()) or [(None, {})]
         for algo in self.algorithms:
-            for combo in combos:
-                condition = tuple(zip(names, combo))
-                config = {**self.config, **{k: v for k, v in condition if k in config_fields}}
-                shared = {k: v for k, v in self.train.items() if k not in self.algorithms}
-                train = {**shared, **self.train.get(algo, {}), **{k: v for k, v in condition if k not in config_fields}}
-                label = "-".join([algo] + [f"{k}={_show(v)}" for k, v in condition])
-                for seed in self.seeds:
-                    runs.append(Run(f"{label}-seed{seed}", algo, seed, self.budget[algo], condition, config, train))
+            for variant, options in variants:
+                for combo in combos:
+                    condition = tuple(zip(names, combo))
+                    config = {**self.config, **{k: v for k, v in condition if k in config_fields}}
+                    shared = {k: v for k, v in self.train.items() if k not in self.algorithms}
+                    train = {**shared, **self.train.get(algo, {}), **options,
+                             **{k: v for k, v in condition if k not in config_fields}}
+                    label = "-".join([algo] + ([variant] if variant else [])
+                                     + [f"{k}={_show(v)}" for k, v in condition])
+                    if variant:
+                        condition = (("variant", variant), *condition)
+                    for seed in self.seeds:
+                        runs.append(Run(f"{label}-seed{seed}", algo, seed, self.budget[algo], condition, config,
+                                        train))
         return runs
 
     def fingerprint(self) -> str:
@@ -185,6 +199,8 @@ class Plan:
         deviations and the comments (a folder of runs belongs to one fingerprint)."""
         data = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
                 if f.name not in ("name", "description", "deviations", "source")}
+        if not self.variants:  # a plan without variants keeps the fingerprint it had before there were any
+            del data["variants"]
         return hashlib.sha256(json.dumps(data, sort_keys=True, default=list).encode()).hexdigest()
 
 
@@ -196,7 +212,8 @@ def _show(value) -> str:
     return str(value)
 
 
-SECTIONS = {"experiment", "budget", "config", "train", "curriculum", "conditions", "evaluation", "analysis"}
+SECTIONS = {"experiment", "budget", "config", "train", "curriculum", "conditions", "variants", "evaluation",
+            "analysis"}
 EXPERIMENT_FIELDS = {"name", "scenario", "description", "deviations", "algorithms", "seeds", "envs", "cpus_per_run"}
 
 
@@ -345,6 +362,21 @@ def from_mapping(data: dict[str, Any], source: str = "plan", text: str = "") -> 
             raise PlanError(f"{where} holds a value twice")
         conditions[key] = checked
 
+    variants: dict[str, dict[str, Any]] = {}
+    for variant, options in _table(data, "variants", source).items():
+        where = f"{source}: field 'variants.{variant}'"
+        if not isinstance(options, dict):
+            raise PlanError(f"{where} must be a table of train options, e.g. {{intent = false}}, got {options!r}")
+        if not variant or "/" in variant or "=" in variant:
+            raise PlanError(f"{where}: a variant's name goes into folder names; it must not be empty or hold / or =")
+        variants[variant] = {}
+        for option, value in options.items():
+            if option not in TRAIN_OPTIONS:
+                raise _unknown(where, option, TRAIN_OPTIONS)
+            if option in conditions:
+                raise PlanError(f"{where} sets '{option}', which [conditions] sweeps")
+            variants[variant][option] = TRAIN_OPTIONS[option](value, f"{where}.{option}")
+
     for option in ("train_freq", "gradient_steps"):
         if option in conditions and set(algorithms) != {"sac"}:
             raise PlanError(f"{source}: field 'conditions.{option}' is a SAC setting; this plan also trains "
@@ -367,4 +399,4 @@ def from_mapping(data: dict[str, Any], source: str = "plan", text: str = "") -> 
     return Plan(name, scenario, str(experiment.get("description", "")), tuple(deviations), tuple(algorithms),
                 tuple(seeds),
                 {a: int(budget[a]) for a in algorithms}, envs, float(cpus), fixed_config, fixed_train, curriculum,
-                conditions, final, kind, text)
+                conditions, final, kind, text, variants)

@@ -77,6 +77,11 @@ class Task(ABC):
         sees. Default: nothing in the state encodes it."""
         return state
 
+    def confidence(self, vector: np.ndarray) -> float:
+        """How much of the person the observation holds, 0-1 (the share of their modalities present): the
+        counterexample automaton drops samples below 0.5 (Table 1). Default: all of it."""
+        return 1.0
+
     def action_mask(self, vector: np.ndarray) -> np.ndarray | None:
         """1 for allowed, 0 for unsafe actions (per dimension, concatenated); None: nothing is masked."""
         return None

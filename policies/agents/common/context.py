@@ -14,6 +14,8 @@ from dataclasses import dataclass
 import gymnasium
 import numpy as np
 
+from policies.agents.common.automaton import CounterexampleAutomaton
+from policies.agents.common.long_term import SEGMENT
 from policies.agents.common.safety import DeviationSignal
 from policies.belief.model import IntentBelief
 from twin.errors import TwinError
@@ -33,12 +35,15 @@ class View:
     the episode's first), for a GRU encoder (policies.agents.common.features); 0: none. The study: 10.
     previous_action: the agent's previous decision as a one-hot (per dimension, concatenated; zeros before
     the first), which the features embed as ψ(a) = W_a · one_hot(a) (eq. 1); discrete actions only.
+    long_term: the last `long_term` sub-trajectories of the episode (SEGMENT states each, oldest first, all
+    zeros until seen), for the multi-timescale value (policies.agents.common.long_term); 0: none.
     """
 
     masking: bool = True
     intent_in_state: bool = True
     history: int = 0
     previous_action: bool = False
+    long_term: int = 0
 
 
 DEFAULT_VIEW = View()
@@ -53,6 +58,8 @@ def observation_space(task: Task, belief: IntentBelief | None, deviation: bool,
         if not task.mask_size:
             raise TwinError("the action embedding (eq. 1) is for discrete actions; this scenario's are continuous")
         spaces["previous_action"] = Box(0.0, 1.0, (task.mask_size,), np.float32)
+    if view.long_term:
+        spaces["trajectories"] = Box(-np.inf, np.inf, (view.long_term, SEGMENT, task.state_size), np.float32)
     if belief is not None:
         spaces["belief"] = Box(0.0, 1.0, (len(belief.names),), np.float32)
         spaces["consistency"] = Box(0.0, 1.0, (1,), np.float32)
@@ -65,16 +72,21 @@ def observation_space(task: Task, belief: IntentBelief | None, deviation: bool,
 
 class AgentContext:
     """task: the scenario's Task. belief: the intent belief (None: --no-intent). deviation: the KL weight
-    signal of eqs. 7-9 (None: no KL penalty). view: see View."""
+    signal of eqs. 7-9 (None: no KL penalty). view: see View. automaton: the counterexample automaton
+    (section 3.4; None: none), whose illegal transitions the action mask adds."""
 
     def __init__(self, task: Task, belief: IntentBelief | None = None, deviation: DeviationSignal | None = None,
-                 view: View = DEFAULT_VIEW) -> None:
+                 view: View = DEFAULT_VIEW, automaton: CounterexampleAutomaton | None = None) -> None:
         self.task, self.belief, self.deviation, self.view = task, belief, deviation, view
+        self.automaton = automaton
+        self.worst_deviation = np.zeros(3)  # Table 1's triggers since the last decision, each at its largest
         self.space = observation_space(task, belief, deviation is not None, view)
         self._vector: np.ndarray | None = None
         self._previous: np.ndarray | None = None
         self._history: collections.deque = collections.deque(maxlen=view.history)
         self._previous_action = np.zeros(task.mask_size, np.float32)
+        self._segment: list[np.ndarray] = []  # the sub-trajectory being filled
+        self._segments: collections.deque = collections.deque(maxlen=view.long_term)
 
     def reset(self, seed: int) -> None:
         if self.belief is not None:
@@ -82,8 +94,11 @@ class AgentContext:
         if self.deviation is not None:
             self.deviation.reset()
         self._vector = self._previous = None
+        self.worst_deviation = np.zeros(3)
         self._history.clear()
         self._previous_action[:] = 0.0
+        self._segment = []
+        self._segments.clear()
 
     def acted(self, action) -> None:
         """The decision the agent took (in its action space), for the next observation's previous_action."""
@@ -99,22 +114,35 @@ class AgentContext:
         vector = np.asarray(observation.vector, dtype=np.float64)
         self._previous, self._vector = self._vector, vector
         if self.view.history:
-            self._history.append(self._state())
+            self._history.append(self.state())
+        if self.view.long_term:
+            self._segment.append(self.state())
+            if len(self._segment) == SEGMENT:
+                self._segments.append(np.stack(self._segment))
+                self._segment = []
         if self.belief is not None:
             self.belief.update(vector)
-        if self.deviation is not None:
+        if self.deviation is not None or self.automaton is not None:
             indicators = self.task.deviation(vector, self._previous)
             if indicators is not None:
+                self.worst_deviation = np.maximum(self.worst_deviation, indicators)
+            if indicators is not None and self.deviation is not None:
                 consistency = self.belief.consistency() if self.belief is not None else 1.0
                 self.deviation.update(indicators, consistency)
 
-    def _state(self) -> np.ndarray:
+    @property
+    def vector(self) -> np.ndarray | None:
+        """The observation vector now."""
+        return self._vector
+
+    def state(self) -> np.ndarray:
+        """The agent's state now."""
         state = self.task.state(self._vector)
         return state if self.view.intent_in_state else self.task.without_intent(state)
 
     def observation(self) -> dict[str, np.ndarray]:
         """The agent's observation now."""
-        obs = {"state": self._state()}
+        obs = {"state": self.state()}
         if self.view.history:
             window = np.zeros((self.view.history, self.task.state_size), np.float32)
             if self._history:
@@ -122,12 +150,22 @@ class AgentContext:
             obs["history"] = window
         if self.view.previous_action:
             obs["previous_action"] = self._previous_action.copy()
+        if self.view.long_term:
+            trajectories = np.zeros((self.view.long_term, SEGMENT, self.task.state_size), np.float32)
+            if self._segments:
+                trajectories[-len(self._segments):] = np.stack(self._segments)
+            obs["trajectories"] = trajectories
         if self.belief is not None:
             obs["belief"] = self.belief.probabilities().astype(np.float32)
             obs["consistency"] = np.array([self.belief.consistency()], dtype=np.float32)
         if "action_mask" in self.space.spaces:
             mask = self.task.action_mask(self._vector) if self.view.masking else None
-            obs["action_mask"] = np.ones(self.task.mask_size, np.float32) if mask is None else mask
+            mask = np.ones(self.task.mask_size, np.float32) if mask is None else mask
+            if self.automaton is not None and self.view.masking:
+                mask = mask * self.automaton.mask(obs["state"])
+                if not mask.any():  # the automaton never leaves the robot without a safe choice
+                    mask = self.task.action_mask(self._vector)
+            obs["action_mask"] = mask
         if self.deviation is not None:
             obs["kl_weight"] = np.array([self.deviation.alpha], dtype=np.float32)
         return obs

@@ -442,3 +442,152 @@ def test_the_action_embedding_is_refused_for_continuous_actions():
     task = ReachingTask(ReachingConfig(), gymnasium.spaces.Box(-1, 1, (4,), np.float32))
     with pytest.raises(TwinError, match="the action embedding \\(eq. 1\\) is for discrete actions"):
         AgentContext(task, view=View(previous_action=True))
+
+
+# --- the multi-timescale value, eqs. (10)-(13) -------------------------------------------------------------
+
+def test_the_long_term_embedding_is_eqs_10_to_12_and_ignores_unseen_segments():
+    from policies.agents.common.long_term import LongTermValue
+
+    torch.manual_seed(0)
+    value = LongTermValue(state_size=3, units=2)
+    trajectories = torch.randn(2, 4, 10, 3)
+    trajectories[1, :2] = 0.0  # the second sample has seen only its last two segments
+    e_long, alpha = value.embedding(trajectories)
+    # eq. (10) by torch's own GRU, each segment alone; h_i = [forward last; backward last]
+    h = torch.stack([torch.cat(list(value.bigru(trajectories[b, i][None])[1][:, 0]), dim=0)
+                     for b in range(2) for i in range(4)]).reshape(2, 4, 4)
+    scores = (torch.tanh(h @ value.W_h.weight.T) @ value.w.weight.T).squeeze(-1)  # w^T tanh(W_h h_i)
+    expected = torch.softmax(scores[0], dim=0)
+    torch.testing.assert_close(alpha[0], expected)  # eq. (11)
+    torch.testing.assert_close(alpha[1, :2], torch.zeros(2))
+    torch.testing.assert_close(alpha[1, 2:], torch.softmax(scores[1, 2:], dim=0))
+    torch.testing.assert_close(e_long, (alpha.unsqueeze(-1) * h).sum(1))  # eq. (12)
+    nothing, weights = value.embedding(torch.zeros(1, 4, 10, 3))
+    assert torch.all(nothing == 0) and torch.all(weights == 0)
+
+
+def test_the_value_is_v_short_plus_w_r_e_long_plus_b_r():
+    from policies.agents.common.long_term import MultiTimescalePolicy
+    from policies.agents.ppo.ppo import IntentPPO
+
+    class WithTrajectories(_Env):
+        def __init__(self):
+            super().__init__(gymnasium.spaces.Discrete(5))
+            self.observation_space = gymnasium.spaces.Dict({**self.observation_space.spaces,
+                                                            "trajectories": Box(-1, 1, (3, 10, 6), np.float32)})
+
+    model = IntentPPO(MultiTimescalePolicy, WithTrajectories(), n_steps=32, batch_size=32, device="cpu",
+                      policy_kwargs={"long_term_units": 4})
+    policy = model.policy
+    obs = {"state": torch.randn(5, 6), "action_mask": torch.ones(5, 5), "trajectories": torch.randn(5, 3, 10, 6)}
+    features = policy.extract_features(obs, policy.vf_features_extractor)
+    v_short = policy.value_net(policy.mlp_extractor.forward_critic(features))
+    e_long, _ = policy.long_term.embedding(obs["trajectories"])
+    expected = v_short + e_long @ policy.long_term.readout.weight.T + policy.long_term.readout.bias  # eq. (13)
+    torch.testing.assert_close(policy.predict_values(obs), expected)
+    values, _, _ = policy.evaluate_actions(obs, torch.zeros(5, dtype=torch.long))
+    torch.testing.assert_close(values, expected)
+    assert any(p is policy.long_term.readout.weight for group in policy.optimizer.param_groups
+               for p in group["params"])  # it learns
+
+
+def test_the_context_keeps_the_last_segments_of_ten_states():
+    from policies.agents.common.context import AgentContext, View
+    from twin.policy.core import Observation
+    from twin.scenarios.home import observation as o
+    from twin.scenarios.home.actions import ACTIONS
+    from twin.scenarios.home.config import HomeConfig
+    from twin.scenarios.home.task import HomeTask
+
+    context = AgentContext(HomeTask(HomeConfig(), gymnasium.spaces.Discrete(len(ACTIONS))), view=View(long_term=2))
+    context.reset(0)
+    for tick in range(35):  # three whole segments and five states of a fourth
+        context.observe(Observation(tick, np.full(o.SIZE, float(tick)), [], []))
+    trajectories = context.observation()["trajectories"]
+    assert trajectories.shape == (2, 10, o.SIZE)
+    assert [row[0] for row in trajectories[0]] == list(range(10, 20))
+    assert [row[0] for row in trajectories[1]] == list(range(20, 30))
+
+
+# --- the counterexample automaton, section 3.4 ---------------------------------------------------------------
+
+def _samples(automaton, centre, actions, fails, rng, n=10):
+    from policies.agents.common.automaton import Sample
+
+    for action, fail in zip(actions, fails):
+        for _ in range(n):
+            state = centre + 0.01 * rng.standard_normal(len(centre))
+            automaton.record(Sample(state, action, state, fail, 1.0))
+
+
+def test_table_1s_triggers_make_a_counterexample():
+    from policies.agents.common.automaton import CounterexampleAutomaton
+
+    a = CounterexampleAutomaton(4)
+    assert a.is_failure(np.array([0.0, 0.0, 1.0]), 0.0, 1)  # an explicit interruption
+    assert a.is_failure(np.array([0.3, 0.0, 0.0]), 1.0, 1)  # an emotional fluctuation beyond 0.2
+    assert not a.is_failure(np.array([0.1, 0.1, 0.0]), 0.0, 4)
+    assert a.is_failure(np.zeros(3), 0.0, 5)  # stagnation: five of the same with nothing gained
+    assert not a.is_failure(np.zeros(3), 1.0, 5)
+
+
+def test_the_automaton_masks_the_failing_transition_of_a_faulty_state_and_shapes_its_reward():
+    from policies.agents.common.automaton import CounterexampleAutomaton, Sample
+
+    rng = np.random.default_rng(0)
+    a = CounterexampleAutomaton(4, states=4, min_support=5)
+    here, there = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
+    _samples(a, here, [0, 1], [True, False], rng)  # here, action 0 always fails
+    _samples(a, there, [2, 3], [False, False], rng)
+    a.record(Sample(here, 3, here, True, 0.3))  # too little of the person seen: removed
+    assert len(a.samples) == 40
+    a.rebuild()
+    assert len(a.centres) == 2  # k-means' four centres on two clusters merge into two states
+    assert list(a.mask(here)) == [0.0, 1.0, 1.0, 1.0] and list(a.mask(there)) == [1.0] * 4
+    assert a.shaping(here, 0) == pytest.approx(-1.0) and a.shaping(here, 1) == 0.0
+    assert a.failure_rate(here)[3] == 0.0  # never tried here: unknown, not failing
+
+
+def test_a_state_acting_like_the_window_is_not_a_fault_and_sparse_cells_are_not_judged():
+    from policies.agents.common.automaton import CounterexampleAutomaton
+
+    rng = np.random.default_rng(1)
+    alike = CounterexampleAutomaton(2, states=1, min_support=5)
+    _samples(alike, np.array([1.0, 0.0]), [0, 1], [True, False], rng)  # one state: its actions are the mean's
+    alike.rebuild()
+    assert list(alike.mask(np.array([1.0, 0.0]))) == [1.0, 1.0]  # KL 0 < 0.02: not an actual fault
+    sparse = CounterexampleAutomaton(4, states=2, min_support=5)
+    _samples(sparse, np.array([1.0, 0.0]), [0, 1], [True, False], rng, n=4)
+    _samples(sparse, np.array([0.0, 1.0]), [2], [False], rng, n=8)
+    sparse.rebuild()
+    assert list(sparse.mask(np.array([1.0, 0.0]))) == [1.0] * 4  # 4 observations of a cell: too few
+
+
+def test_the_merge_criterion_is_the_studys_three_conditions():
+    from policies.agents.common.automaton import CounterexampleAutomaton
+
+    a = CounterexampleAutomaton(3, epsilon=0.05, rho=0.2, eta=0.5, min_support=5)
+    s, p = np.array([1.0, 0.0]), np.array([0.5, 0.5])
+    assert a.mergeable(s, s * 2, p, p, {0, 1}, {0, 1}, 3, 3)
+    assert not a.mergeable(s, np.array([0.7, 0.7]), p, p, {0, 1}, {0, 1}, 3, 3)  # cosine distance 0.29
+    assert not a.mergeable(s, s, p, np.array([0.9, 0.1]), {0, 1}, {0, 1}, 3, 3)  # TV 0.4
+    assert not a.mergeable(s, s, p, p, {0, 1}, {1, 2}, 3, 3)  # Jaccard 1/3
+    assert not a.mergeable(s, s, p, p, {0, 1}, {0, 1}, 2, 2)  # support 4 < 5
+
+
+def test_a_saved_automaton_masks_the_same_and_stays_frozen(tmp_path):
+    from policies.agents.common.automaton import CounterexampleAutomaton
+
+    rng = np.random.default_rng(2)
+    a = CounterexampleAutomaton(4, states=4)
+    _samples(a, np.array([1.0, 0.0, 0.0]), [0, 1], [True, False], rng)
+    _samples(a, np.array([0.0, 1.0, 0.0]), [2, 3], [False, False], rng)
+    a.rebuild()
+    a.save(tmp_path / "automaton.json")
+    b = CounterexampleAutomaton.load(tmp_path / "automaton.json")
+    for state in (np.array([1.0, 0.02, 0.0]), np.array([0.0, 1.0, 0.01])):
+        assert list(b.mask(state)) == list(a.mask(state))
+    before = b.centres.copy()
+    b.rebuild()
+    assert b.frozen and np.array_equal(b.centres, before)

@@ -89,11 +89,13 @@ def test_a_home_agent_with_the_studys_mechanisms_and_interruptible_actions_train
     config.write_text(text.replace("decision_period = 0.0", "decision_period = 1.0"))
     folder = tmp_path / "home"
     run_twin("train", "home", "--no-intent", "--steps", "128", "--envs", "1", "--eval-every", "1000000",
-             "--history", "10", "--soft-update", "0.5", "--action-embedding", "--config", str(config),
-             "--out", str(folder), check=True)
+             "--history", "10", "--soft-update", "0.5", "--action-embedding", "--long-term", "4",
+             "--automaton", "--automaton-every", "1", "--config", str(config), "--out", str(folder), check=True)
     info = json.loads((folder / "agent.json").read_text())
-    assert (info["history"], info["soft_update"], info["intent_in_state"], info["previous_action"]) == \
-        (10, 0.5, False, True)
+    assert (info["history"], info["soft_update"], info["intent_in_state"], info["previous_action"],
+            info["long_term"], info["automaton"]) == (10, 0.5, False, True, 4, True)
+    automaton = json.loads((folder / "automaton.json").read_text())
+    assert automaton["rebuilds"] >= 1 and len(automaton["centres"]) >= 1  # rebuilt from the run's decisions
     run_twin("train", "--resume", str(folder), "--steps", "256", check=True)
     assert json.loads((folder / "agent.json").read_text())["steps"] == 256
     mean = evaluation(folder, 1)
@@ -103,6 +105,11 @@ def test_a_home_agent_with_the_studys_mechanisms_and_interruptible_actions_train
 @pytest.mark.parametrize("args, message", [
     (["home", "--algo", "sac"], "--algo sac does not fit the home scenario's discrete actions"),
     (["reaching", "--algo", "sac", "--soft-update", "0.5"], "--soft-update is this PPO's mechanism"),
+    (["reaching", "--algo", "sac", "--long-term", "4"], "--long-term is this PPO's value"),
+    (["hallway", "--automaton"], "--automaton judges one discrete decision a step; the hallway scenario's actions "
+                                 "are MultiDiscrete"),
+    (["home", "--automaton", "--env-processes"], "--automaton learns from every environment's decisions in one"),
+    (["reaching", "--algo", "sac", "--automaton"], "--automaton shapes PPO's rewards"),
     (["home", "--soft-update", "0"], "must be within (0, 1], got 0"),
     (["hallway", "--algo", "sac", "--safe-kl", "1"], "--algo sac does not fit"),
     (["reaching", "--algo", "sac", "--safe-kl", "1"], "--safe-kl is a PPO mechanism"),

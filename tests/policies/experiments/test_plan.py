@@ -24,6 +24,38 @@ def test_the_paper_plan_is_the_study_design():
     assert len({r.name for r in runs}) == len(runs)
 
 
+def test_the_home_plan_is_six_methods_at_three_sparsities():
+    for name, seeds, steps in (("home-study.toml", 5, 1_000_000), ("home-study-local.toml", 2, 8_192)):
+        plan = plans.load(PLANS / name)
+        runs = plan.runs()
+        assert len(runs) == 6 * 3 * seeds and plan.budget == {"ppo": steps}
+        methods = {dict(r.condition)["variant"] for r in runs}
+        assert methods == {"full", "no-intent", "no-automaton", "no-long-term", "no-safe-kl", "plain-ppo"}
+        by = {(dict(r.condition)["variant"], dict(r.condition)["sparsity"], r.seed): r for r in runs}
+        full, heavy = by[("full", "light", 0)], by[("no-automaton", "heavy", 1)]
+        assert full.train["automaton"] and full.train["long_term"] == 8 and full.train["intent"]
+        assert not heavy.train["automaton"] and heavy.train["long_term"] == 8 and heavy.config["sparsity"] == "heavy"
+        plain = by[("plain-ppo", "moderate", 0)].train
+        assert not any(plain[k] for k in ("intent", "automaton", "long_term", "history", "action_embedding",
+                                          "soft_update", "safe_kl", "entropy_schedule", "consistency_discount"))
+        assert all(r.config["decision_period"] == 1.0 for r in runs)
+        assert by[("no-intent", "light", 0)].name == "ppo-no-intent-sparsity=light-seed0"
+
+
+def test_a_plan_without_variants_keeps_its_fingerprint():
+    import dataclasses
+    import hashlib
+    import json
+
+    plan = plans.load(PLANS / "reaching-centering-ci.toml")
+    before = {f.name: getattr(plan, f.name) for f in dataclasses.fields(plan)  # as computed before variants
+              if f.name not in ("name", "description", "deviations", "source", "variants")}
+    assert plan.fingerprint() == hashlib.sha256(json.dumps(before, sort_keys=True, default=list).encode()).hexdigest()
+    varied = plans.from_mapping(plans.tomllib.loads((PLANS / "reaching-centering-ci.toml").read_text()
+                                                     + '\n[variants]\nplain = {masking = false}\n'))
+    assert varied.fingerprint() != plan.fingerprint() and [r.name.split("-")[1] for r in varied.runs()][0] == "plain"
+
+
 def test_every_shipped_plan_loads():
     for path in sorted(PLANS.glob("*.toml")):
         assert plans.load(path).runs()
@@ -55,6 +87,9 @@ ppo = 100
     ("[budgets]\nppo = 1", "unknown section [budgets] (did you mean [budget]?)"),
     ("[conditions]\nseed = [1, 2]", "field 'seed' is the run's"),
     ("[evaluation]\nfinal_fraction = 0", "field 'evaluation.final_fraction' must be within (0, 1]"),
+    ("[variants]\nfull = {intnet = false}", "field 'variants.full': unknown field 'intnet' (did you mean 'intent'?)"),
+    ("[variants]\nfull = 3", "field 'variants.full' must be a table of train options"),
+    ("[conditions]\nintent = [true, false]\n[variants]\nx = {intent = false}", "sets 'intent', which [conditions]"),
 ])
 def test_a_bad_plan_is_one_line_naming_the_field(tmp_path, extra, message):
     path = tmp_path / "bad.toml"

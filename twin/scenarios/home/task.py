@@ -32,6 +32,10 @@ class HomeTask(Task):
     def intents(self, target: str = "intent") -> Intents:
         return HomeIntents(target)
 
+    def confidence(self, vector):
+        """The share of the speech, face and semantic channels present."""
+        return 1.0 - float(np.mean([vector[o.SPEECH_MISSING], vector[o.FACE_MISSING], vector[o.SEMANTIC_MISSING]]))
+
     def without_intent(self, state):
         """The semantic embedding's intent axes zeroed: they one-hot-encode what the person asks for (the target
         slots, shared by the three intents, stay)."""
