@@ -225,10 +225,37 @@ def _cmd_config_check(args) -> int:
 
 
 def _cmd_record(args) -> int:
+    from policies.irl import balance, dataset
     from policies.record import record
 
-    print(record(args.episodes, Path(args.out), args.seed, args.steps, args.pedestrians, args.config))
+    path = record(args.episodes, Path(args.out), args.seed, args.steps, args.pedestrians, args.config)
+    for line in balance.lines(balance.ours(dataset.load(path))):
+        print(line)
+    print(path)  # last: the dataset's folder, for scripts
     return 0
+
+
+def _cmd_irl(args) -> int:
+    from policies.irl import dataset, study
+
+    features = tuple(f for f in dataset.FEATURES if f not in (args.without or []))
+    demos = dataset.load(Path(args.dataset), features=features, label=args.label)
+    learner = "bc" if args.func is _cmd_bc else args.reward
+    options = study.Options(learner=learner, classes=args.classes, adjust=args.adjust,
+                            literal_adjust=args.literal_adjust, folds=args.folds,
+                            epochs=args.epochs or {"linear": 200, "ann": 100, "bc": 50}[learner], split=args.split,
+                            oversample=not args.no_oversample, seed=args.seed)
+    result = study.cross_validate(demos, options, progress=True)
+    out = Path(args.out or f"irl-{args.scenario}-{learner}-{args.classes}{'-adjusted' if args.adjust else ''}")
+    figures = study.plot(result, out)
+    (out / "results.json").write_text(json.dumps(result, indent=1) + "\n")
+    print(study.report(result))
+    print(f"  wrote {out / 'results.json'}, {', '.join(str(f) for f in figures)}")
+    return 0
+
+
+def _cmd_bc(args) -> int:
+    return _cmd_irl(args)
 
 
 def _cmd_belief_fit(args) -> int:
@@ -698,6 +725,35 @@ def build_parser() -> argparse.ArgumentParser:
     record.add_argument("--pedestrians", type=_pedestrians, default=None, help="people in the corridor, 1-5")
     record.add_argument("--config", default=None, help="hallway configuration file")
     record.set_defaults(func=_cmd_record)
+
+    for name in ("irl", "bc"):
+        learn = commands.add_parser(name, help="MaxEnt inverse RL of the sound choice from demonstrations (the hallway "
+                                               "study): a reward, cross-validated" if name == "irl" else
+                                    "behaviour cloning of the sound choice (the baseline of twin irl), cross-validated")
+        learn.add_argument("scenario", choices=["hallway"])
+        learn.add_argument("dataset", help="the dataset's folder, as `twin record hallway` printed it")
+        if name == "irl":
+            learn.add_argument("--reward", choices=["linear", "ann"], default="linear",
+                               help="linear in the features (L-BFGS-B) or the study's ANN 64-28-64-128-64")
+        learn.add_argument("--classes", type=int, choices=[7, 3], default=7,
+                           help="7 sounds, or 3: no_sound, positive_sound (happy, hello), other")
+        learn.add_argument("--adjust", action="store_true", help="the study's confidence-interval label adjustment "
+                                                                 "(with --classes 3)")
+        learn.add_argument("--literal-adjust", action="store_true", help="the adjustment's case equation as the "
+                                                                         "study prints it (docs/results.md)")
+        learn.add_argument("--folds", type=_positive_int, default=5, help="K of the cross-validation (default 5)")
+        learn.add_argument("--epochs", type=_positive_int, default=None,
+                           help="epochs: ANN epochs, L-BFGS-B iterations (default 200), trees of the cloned forest (default 50)")
+        learn.add_argument("--split", choices=["episodes", "rows"], default="episodes",
+                           help="folds of whole episodes (default) or of rows dealt by class (the study's)")
+        learn.add_argument("--label", choices=["held", "decision"], default="held",
+                           help="a sound labels the steps it plays (the study's frames, default) or its one step")
+        learn.add_argument("--without", nargs="+", choices=["keypoints", "blocked_path", "speaking", "odometry"],
+                           help="leave features out (an ablation)")
+        learn.add_argument("--no-oversample", action="store_true", help="train on the folds as they are")
+        learn.add_argument("--seed", type=_non_negative_int, default=0, help="seed of folds, oversampling, weights")
+        learn.add_argument("--out", default=None, help="folder for results.json and the figures")
+        learn.set_defaults(func=_cmd_irl if name == "irl" else _cmd_bc)
 
     belief = commands.add_parser("belief", help="the intent belief: particle filter with a learned likelihood")
     belief_commands = belief.add_subparsers(dest="belief_command", required=True, parser_class=_Parser)

@@ -1,0 +1,206 @@
+"""A `twin record hallway` dataset as the hallway study's state-action pairs: features X and sound labels y.
+
+The study's features (section 3.1, and the issue's list): the BODY_25 keypoints of up to 5 people
+(`pixel_x`, `pixel_y`, `point_z`, `score`; `person_id` and `body_part_id` are the positions in the
+block), `blocked_path`, whether the robot is `speaking`, and the wheel odometry. One row per control
+step. The label is the sound (section 3.1's 7 categories).
+
+The study's label is per camera frame and lasts while the researcher's sound plays (its Table 2: 8 % of
+frames carry a sound); the demonstrator decides a sound at one step. `held_labels` gives the study's
+kind of label: the decided sound from its step until it has played (`SOUND_DURATION_S`), or until the
+next decision. `decision` labels (the one step) are the other choice.
+
+Everything here reads the Minari files with h5py (no environment is built), and every problem with the
+file is a TwinError naming it.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from twin.errors import TwinError
+from twin.people.skeleton import NAMES
+from twin.scenarios.hallway import observation
+from twin.scenarios.hallway.config import HallwayConfig
+from twin.scenarios.hallway.world import SOUND_DURATION_S
+from twin.scenarios.user_behaviour import SOUNDS
+
+DATASET_NAME = "twin/hallway-demonstrator"  # policies/record.py's DATASET_ID without its version
+DATASET_VERSION = 0  # the layout this module reads (docs/datasets.md)
+
+# The study's features, each as (observation key, shape in Hallway-v0's observation space).
+FEATURES = {
+    "keypoints": (observation.PEOPLE, observation.PARTS, observation.FIELDS),
+    "blocked_path": (1,),
+    "speaking": (1,),
+    "odometry": (5,),
+}
+FIELD_NAMES = ("pixel_x", "pixel_y", "point_z", "score")
+ODOMETRY_NAMES = ("x", "y", "yaw", "speed", "turn_rate")
+LABELS = ("held", "decision")
+
+
+def hold_steps(control_step: float = HallwayConfig().control_step) -> int:
+    """Control steps a sound plays for (the speaker's SOUND_DURATION_S at `control_step` s a step)."""
+    return max(1, round(SOUND_DURATION_S / control_step))
+
+
+def held_labels(decisions: np.ndarray, steps: int) -> np.ndarray:
+    """The study's frame labels from one episode's sound decisions.
+
+    decisions: the sound index the demonstrator chose at each step (0 no_sound); steps: how many steps a
+    sound is held. A decided sound labels its step and the `steps - 1` after it; a later decision
+    replaces it.
+    """
+    held = np.zeros_like(decisions)
+    current, left = 0, 0
+    for t, sound in enumerate(decisions):
+        if sound:
+            current, left = int(sound), steps
+        held[t] = current if left > 0 else 0
+        left -= 1
+    return held
+
+
+def feature_names(features: tuple[str, ...]) -> list[str]:
+    """A name per column of the feature matrix, e.g. 'person0.nose.score', in the matrix's order."""
+    names = []
+    for key in features:
+        if key == "keypoints":
+            names += [f"person{p}.{part}.{field}" for p in range(observation.PEOPLE) for part in NAMES
+                      for field in FIELD_NAMES]
+        elif key == "odometry":
+            names += [f"odometry.{n}" for n in ODOMETRY_NAMES]
+        else:
+            names.append(key)
+    return names
+
+
+@dataclass
+class Demonstrations:
+    """X: (steps, features) float32; y: (steps,) sound index; episode: (steps,) the episode of each row;
+    event: (steps,) ground-truth event (0 none, 1 block, 2 guide, 3 greet), for reporting only."""
+
+    X: np.ndarray
+    y: np.ndarray
+    episode: np.ndarray
+    event: np.ndarray
+    features: tuple[str, ...]
+    label: str
+    path: Path
+
+    @property
+    def episodes(self) -> int:
+        return int(len(np.unique(self.episode)))
+
+
+def _dataset_id(metadata: dict, path: Path) -> tuple[str, int]:
+    dataset_id = str(metadata.get("dataset_id", ""))
+    match = re.fullmatch(r"(.+)-v(\d+)", dataset_id)
+    if not match:
+        raise TwinError(f"{path}: dataset id {dataset_id!r} is not a Minari id (namespace/name-vN)")
+    return match.group(1), int(match.group(2))
+
+
+def check_metadata(path: Path) -> dict:
+    """The dataset's metadata, after checking it is version DATASET_VERSION of the hallway demonstrations,
+    not empty, and observed with the env's feature set. path: the dataset's folder (what `twin record` printed)."""
+    path = Path(path)
+    meta_file, data_file = path / "data" / "metadata.json", path / "data" / "main_data.hdf5"
+    if not path.is_dir():
+        raise TwinError(f"no dataset folder {path}")
+    if not meta_file.is_file() or not data_file.is_file():
+        raise TwinError(f"{path} is not a Minari dataset (no data/metadata.json and data/main_data.hdf5); give the "
+                        f"folder `twin record hallway` printed")
+    try:
+        metadata = json.loads(meta_file.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as error:
+        raise TwinError(f"{meta_file}: not JSON ({error})") from None
+    name, version = _dataset_id(metadata, path)
+    if name != DATASET_NAME:
+        raise TwinError(f"{path} is the dataset {metadata['dataset_id']}, not the hallway demonstrations "
+                        f"({DATASET_NAME}-v{DATASET_VERSION})")
+    if version != DATASET_VERSION:
+        raise TwinError(f"{path} is version {version} of the hallway demonstrations; this twin reads version "
+                        f"{DATASET_VERSION} (record it again with `twin record hallway`)")
+    if not metadata.get("total_steps") or not metadata.get("total_episodes"):
+        raise TwinError(f"{path} is empty ({metadata.get('total_episodes', 0)} episodes, "
+                        f"{metadata.get('total_steps', 0)} steps)")
+    _check_space(metadata.get("observation_space"), path)
+    return metadata
+
+
+def _check_space(serialised, path: Path) -> None:
+    """The recorded observation space holds every study feature at twin/Hallway-v0's shape."""
+    try:
+        space = json.loads(serialised) if isinstance(serialised, str) else serialised
+        subspaces = space["subspaces"]
+    except (TypeError, KeyError, json.JSONDecodeError):
+        raise TwinError(f"{path}: its observation space is not twin/Hallway-v0's Dict of features") from None
+    for key, shape in FEATURES.items():
+        if key not in subspaces:
+            raise TwinError(f"{path}: its observations lack '{key}', a feature of twin/Hallway-v0 the study uses")
+        recorded = tuple(subspaces[key].get("shape", ()))
+        if recorded != shape:
+            raise TwinError(f"{path}: its '{key}' has shape {recorded}, twin/Hallway-v0's has {shape}; the feature "
+                            f"set does not match the env")
+
+
+def load(path: Path, features: tuple[str, ...] = tuple(FEATURES), label: str = "held",
+         control_step: float = HallwayConfig().control_step) -> Demonstrations:
+    """The dataset at `path` as a feature matrix and labels.
+
+    features: which of FEATURES make the columns (the study's all four by default; leave one out for an
+    ablation); label: 'held' (the study's per-frame label) or 'decision' (the demonstrator's one step);
+    control_step: the recording's seconds per step (for how long a sound is held).
+    """
+    unknown = [f for f in features if f not in FEATURES]
+    if unknown or not features:
+        raise TwinError(f"unknown feature(s) {', '.join(unknown) or '(none given)'}; the study's: "
+                        f"{', '.join(FEATURES)}")
+    if label not in LABELS:
+        raise TwinError(f"label must be one of {', '.join(LABELS)}, got {label!r}")
+    path = Path(path)
+    check_metadata(path)
+    blocks, labels, episodes, events = [], [], [], []
+    steps = hold_steps(control_step)
+    with h5py.File(path / "data" / "main_data.hdf5", "r") as data:
+        names = sorted((k for k in data if k.startswith("episode_")), key=lambda k: int(k.split("_")[1]))
+        if not names:
+            raise TwinError(f"{path} is empty (no episodes in its data)")
+        for number, name in enumerate(names):
+            group = data[name]
+            try:
+                decisions = np.asarray(group["actions"][:, 0], dtype=np.int64)
+                columns = []
+                for key, shape in FEATURES.items():
+                    if key not in features:
+                        continue
+                    values = np.asarray(group["observations"][key])
+                    if values.shape[1:] != shape:
+                        raise TwinError(f"{path}: {name}'s '{key}' has shape {values.shape[1:]}, twin/Hallway-v0's "
+                                        f"has {shape}; the feature set does not match the env")
+                    # The observation before each decision is its state (observations hold one more, the last).
+                    columns.append(values[:len(decisions)].reshape(len(decisions), -1))
+                event = np.asarray(group["infos"]["event"][:len(decisions)], dtype=np.int64)
+            except KeyError as error:
+                raise TwinError(f"{path}: {name} lacks {error.args[0]!r}; not a twin record hallway episode") from None
+            if len(decisions) == 0:
+                continue
+            if decisions.min() < 0 or decisions.max() >= len(SOUNDS):
+                raise TwinError(f"{path}: {name} has sound labels outside 0-{len(SOUNDS) - 1}")
+            blocks.append(np.concatenate(columns, axis=1).astype(np.float32))
+            labels.append(held_labels(decisions, steps) if label == "held" else decisions)
+            episodes.append(np.full(len(decisions), number))
+            events.append(event)
+    if not blocks:
+        raise TwinError(f"{path} is empty (its episodes have no steps)")
+    return Demonstrations(X=np.concatenate(blocks), y=np.concatenate(labels), episode=np.concatenate(episodes),
+                          event=np.concatenate(events), features=tuple(f for f in FEATURES if f in features),
+                          label=label, path=path)

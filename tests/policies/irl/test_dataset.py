@@ -1,0 +1,94 @@
+"""Reading a recorded dataset as the study's features and labels, and refusing one that is not it."""
+
+import json
+import shutil
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from policies.irl import dataset
+from tests.helpers import run_twin
+from twin.errors import TwinError
+
+
+def test_held_labels_last_while_the_sound_plays():
+    decisions = np.array([0, 2, 0, 0, 0, 0, 5, 0, 6, 0, 0, 0, 0])
+    assert dataset.held_labels(decisions, 3).tolist() == [0, 2, 2, 2, 0, 0, 5, 5, 6, 6, 6, 0, 0]
+    assert dataset.hold_steps(0.1) == 12  # the speaker's 1.2 s
+
+
+def test_features_and_labels_of_a_recording(small_dataset):
+    demos = dataset.load(small_dataset)
+    assert demos.X.shape == (6 * 300, 507) and demos.episodes == 6
+    assert len(dataset.feature_names(demos.features)) == 507
+    assert dataset.feature_names(demos.features)[3] == "person0.nose.score"
+    decided = dataset.load(small_dataset, label="decision")
+    sounds = decided.y > 0
+    # every decided sound is held for 12 steps (1.2 s) unless the episode ends or another comes first
+    assert (demos.y > 0).sum() > sounds.sum() > 0
+    assert np.array_equal(demos.y[sounds], decided.y[sounds])
+    without = dataset.load(small_dataset, features=("keypoints", "blocked_path", "odometry"))
+    assert without.X.shape[1] == 506 and "speaking" not in without.features
+
+
+def _copy(source: str, tmp_path: Path) -> Path:
+    target = tmp_path / "copy"
+    shutil.copytree(source, target)
+    return target
+
+
+def _edit_metadata(folder: Path, **changes) -> None:
+    path = folder / "data" / "metadata.json"
+    metadata = json.loads(path.read_text())
+    metadata.update(changes)
+    path.write_text(json.dumps(metadata))
+
+
+def _refused(folder, *args) -> str:
+    result = run_twin("irl", "hallway", str(folder), "--epochs", "1", *args)
+    assert result.returncode == 1, result.stderr
+    assert "Traceback" not in result.stderr and len(result.stderr.strip().splitlines()) == 1
+    return result.stderr
+
+
+def test_another_scenarios_dataset_is_refused(small_dataset, tmp_path):
+    folder = _copy(small_dataset, tmp_path)
+    _edit_metadata(folder, dataset_id="twin/reaching-demonstrator-v0")
+    assert "is the dataset twin/reaching-demonstrator-v0, not the hallway demonstrations" in _refused(folder)
+
+
+def test_another_version_is_refused(small_dataset, tmp_path):
+    folder = _copy(small_dataset, tmp_path)
+    _edit_metadata(folder, dataset_id="twin/hallway-demonstrator-v3")
+    assert "is version 3 of the hallway demonstrations" in _refused(folder)
+
+
+def test_an_empty_dataset_is_refused(small_dataset, tmp_path):
+    folder = _copy(small_dataset, tmp_path)
+    _edit_metadata(folder, total_episodes=0, total_steps=0)
+    assert "is empty (0 episodes, 0 steps)" in _refused(folder)
+    with h5py.File(folder / "data" / "main_data.hdf5", "w"):
+        pass  # no episodes at all, whatever the metadata says
+    _edit_metadata(folder, total_episodes=6, total_steps=1800)
+    with pytest.raises(TwinError, match="is empty"):
+        dataset.load(folder)
+
+
+def test_a_feature_set_other_than_the_envs_is_refused(small_dataset, tmp_path):
+    folder = _copy(small_dataset, tmp_path)
+    metadata = json.loads((folder / "data" / "metadata.json").read_text())
+    space = json.loads(metadata["observation_space"])
+    space["subspaces"]["keypoints"]["shape"] = [5, 18, 4]  # OpenPose's COCO-18 body model, not BODY_25
+    _edit_metadata(folder, observation_space=json.dumps(space))
+    assert "its 'keypoints' has shape (5, 18, 4), twin/Hallway-v0's has (5, 25, 4)" in _refused(folder)
+    del space["subspaces"]["speaking"]
+    space["subspaces"]["keypoints"]["shape"] = [5, 25, 4]
+    _edit_metadata(folder, observation_space=json.dumps(space))
+    assert "its observations lack 'speaking'" in _refused(folder)
+
+
+def test_a_folder_that_is_no_dataset_is_refused(tmp_path):
+    assert "is not a Minari dataset" in _refused(tmp_path)
+    assert "no dataset folder" in _refused(tmp_path / "nowhere")
