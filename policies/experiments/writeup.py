@@ -351,6 +351,15 @@ def markdown(plan: Plan, results: dict[str, Any], at: Path, figures: dict[str, P
     return "\n".join(lines) + "\n"
 
 
+# A page's own sections below this line (docs/results.md's hallway study) survive a render into it.
+KEPT = "<!-- kept: twin experiment render writes only what is above this line -->"
+
+
+def keep_below(written: str, before: str) -> str:
+    """The rendered page `written`, followed by what the page held from the KEPT line on, if it had one."""
+    return written if KEPT not in before else written.rstrip("\n") + "\n\n" + before[before.index(KEPT):]
+
+
 def write(plan: Plan, out: Path, record: dict[str, Any], into: Path | None = None) -> Path:
     """Analyses the experiment in `out` and writes results.md, results.json and the figures there; or the
     Markdown to `into` (e.g. docs/results.md) with the rest in the folder beside it (docs/results/)."""
@@ -366,5 +375,6 @@ def write(plan: Plan, out: Path, record: dict[str, Any], into: Path | None = Non
         figures["final_x"], figures["over_training"] = out / "final-x.png", out / "over-training.png"
         plot_final_x(results, figures["final_x"])
         plot_over_training(plan, results, figures["over_training"])
-    page.write_text(markdown(plan, results, page.parent, figures, record.get("wall_time_s", 0.0)))
+    written = markdown(plan, results, page.parent, figures, record.get("wall_time_s", 0.0))
+    page.write_text(keep_below(written, page.read_text() if page.is_file() else ""))
     return page

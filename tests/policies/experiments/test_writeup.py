@@ -1,7 +1,7 @@
 """The write-up says where a slope short of the study's points, and when there is nothing to extrapolate."""
 
 from policies.experiments import plan as plans
-from policies.experiments.writeup import _trend
+from policies.experiments.writeup import KEPT, _trend, keep_below
 from tests.helpers import REPO
 
 CI_PLAN = (REPO / "configs" / "experiments" / "reaching-centering-ci.toml").read_text()
@@ -29,3 +29,9 @@ def test_at_the_studys_budget_there_is_nothing_to_point_to():
     plan = plans.from_text(CI_PLAN.replace("ppo = 600", "ppo = 4_000_000"))
     assert _trend(plan, "ppo", _entry(0.05, [0.01, 0.09])) is None
     assert _trend(plans.from_text(CI_PLAN), "ppo", {"regression": None, "final_return": None}) is None
+
+
+def test_a_render_keeps_what_the_page_holds_below_the_kept_line():
+    before = f"# old analysis\n\n{KEPT}\n\n# Hallway\n\nnumbers\n"
+    assert keep_below("# new analysis\n", before) == f"# new analysis\n\n{KEPT}\n\n# Hallway\n\nnumbers\n"
+    assert keep_below("# new analysis\n", "# old analysis\n") == "# new analysis\n"
