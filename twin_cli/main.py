@@ -239,7 +239,7 @@ def _cmd_irl(args) -> int:
     from policies.irl import dataset, study
 
     features = tuple(f for f in dataset.FEATURES if f not in (args.without or []))
-    demos = dataset.load(Path(args.dataset), features=features, label=args.label)
+    demos = dataset.load(Path(args.dataset), features=features, label=args.label, with_history=args.history)
     learner = "bc" if args.func is _cmd_bc else args.reward
     options = study.Options(learner=learner, classes=args.classes, adjust=args.adjust,
                             literal_adjust=args.literal_adjust, folds=args.folds,
@@ -751,6 +751,9 @@ def build_parser() -> argparse.ArgumentParser:
         learn.add_argument("--without", nargs="+", choices=["keypoints", "blocked_path", "speaking", "odometry"],
                            help="leave features out (an ablation)")
         learn.add_argument("--no-oversample", action="store_true", help="train on the folds as they are")
+        learn.add_argument("--history", action="store_true", help="two features of the past besides the study's: s "
+                                                                  "since the path became blocked, since the speaker "
+                                                                  "started")
         learn.add_argument("--seed", type=_non_negative_int, default=0, help="seed of folds, oversampling, weights")
         learn.add_argument("--out", default=None, help="folder for results.json and the figures")
         learn.set_defaults(func=_cmd_irl if name == "irl" else _cmd_bc)

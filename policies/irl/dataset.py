@@ -44,6 +44,8 @@ FEATURES = {
 FIELD_NAMES = ("pixel_x", "pixel_y", "point_z", "score")
 ODOMETRY_NAMES = ("x", "y", "yaw", "speed", "turn_rate")
 LABELS = ("held", "decision")
+HISTORY_CAP_S = 10.0  # the history features saturate here: longer ago is as good as never
+HISTORY_NAMES = ("history.since_blocked", "history.since_speaking")
 
 
 def hold_steps(control_step: float = HallwayConfig().control_step) -> int:
@@ -68,7 +70,27 @@ def held_labels(decisions: np.ndarray, steps: int) -> np.ndarray:
     return held
 
 
-def feature_names(features: tuple[str, ...]) -> list[str]:
+def since_rise(signal: np.ndarray, cap: int) -> np.ndarray:
+    """Steps since `signal` (0/1 per step of one episode) last rose from 0 to 1, at most `cap`; `cap` before
+    its first rise. The robot knows these online from its own past observations."""
+    out = np.full(len(signal), cap, dtype=np.float32)
+    last = None
+    for t, value in enumerate(signal > 0.5):
+        if value and (t == 0 or not signal[t - 1] > 0.5):
+            last = t
+        if last is not None:
+            out[t] = min(cap, t - last)
+    return out
+
+
+def history(blocked: np.ndarray, speaking: np.ndarray, control_step: float) -> np.ndarray:
+    """Two features of an episode's past, not the study's: how long ago the path became blocked and the
+    speaker started, in s (capped at HISTORY_CAP_S). (steps, 2)."""
+    cap = round(HISTORY_CAP_S / control_step)
+    return np.stack([since_rise(blocked, cap), since_rise(speaking, cap)], axis=1) * np.float32(control_step)
+
+
+def feature_names(features: tuple[str, ...], with_history: bool = False) -> list[str]:
     """A name per column of the feature matrix, e.g. 'person0.nose.score', in the matrix's order."""
     names = []
     for key in features:
@@ -79,7 +101,7 @@ def feature_names(features: tuple[str, ...]) -> list[str]:
             names += [f"odometry.{n}" for n in ODOMETRY_NAMES]
         else:
             names.append(key)
-    return names
+    return names + (list(HISTORY_NAMES) if with_history else [])
 
 
 @dataclass
@@ -94,6 +116,7 @@ class Demonstrations:
     features: tuple[str, ...]
     label: str
     path: Path
+    with_history: bool = False
 
     @property
     def episodes(self) -> int:
@@ -153,12 +176,13 @@ def _check_space(serialised, path: Path) -> None:
 
 
 def load(path: Path, features: tuple[str, ...] = tuple(FEATURES), label: str = "held",
-         control_step: float = HallwayConfig().control_step) -> Demonstrations:
+         control_step: float = HallwayConfig().control_step, with_history: bool = False) -> Demonstrations:
     """The dataset at `path` as a feature matrix and labels.
 
     features: which of FEATURES make the columns (the study's all four by default; leave one out for an
     ablation); label: 'held' (the study's per-frame label) or 'decision' (the demonstrator's one step);
-    control_step: the recording's seconds per step (for how long a sound is held).
+    control_step: the recording's seconds per step (for how long a sound is held); with_history: two more
+    columns, `history` (an extension of the study's features).
     """
     unknown = [f for f in features if f not in FEATURES]
     if unknown or not features:
@@ -188,6 +212,10 @@ def load(path: Path, features: tuple[str, ...] = tuple(FEATURES), label: str = "
                                         f"has {shape}; the feature set does not match the env")
                     # The observation before each decision is its state (observations hold one more, the last).
                     columns.append(values[:len(decisions)].reshape(len(decisions), -1))
+                if with_history:
+                    columns.append(history(np.asarray(group["observations"]["blocked_path"][:len(decisions), 0]),
+                                           np.asarray(group["observations"]["speaking"][:len(decisions), 0]),
+                                           control_step))
                 event = np.asarray(group["infos"]["event"][:len(decisions)], dtype=np.int64)
             except KeyError as error:
                 raise TwinError(f"{path}: {name} lacks {error.args[0]!r}; not a twin record hallway episode") from None
@@ -203,4 +231,4 @@ def load(path: Path, features: tuple[str, ...] = tuple(FEATURES), label: str = "
         raise TwinError(f"{path} is empty (its episodes have no steps)")
     return Demonstrations(X=np.concatenate(blocks), y=np.concatenate(labels), episode=np.concatenate(episodes),
                           event=np.concatenate(events), features=tuple(f for f in FEATURES if f in features),
-                          label=label, path=path)
+                          label=label, path=path, with_history=with_history)

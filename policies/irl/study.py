@@ -169,13 +169,17 @@ def _summary(demos, options, truth, names, curves, last, seconds) -> dict:
         "precision": dict(zip(names, np.mean([scores.precisions(y, p, len(names)) for y, p in last], axis=0).tolist())),
         "recall": dict(zip(names, np.mean([scores.recalls(y, p, len(names)) for y, p in last], axis=0).tolist())),
     }
+    # rows: the true class, columns: the predicted, summed over the folds' validation sets
+    final["confusion"] = sum(np.bincount(len(names) * y + p, minlength=len(names) ** 2).reshape(len(names), -1)
+                             for y, p in last).tolist()
     if options.classes == 7:  # the same predictions, scored over the study's 3 groups
         final["macro_precision_3"] = scores.across_folds(
             [scores.macro_precision(labels.group(y), labels.group(p), 3) for y, p in last])
     counts = np.bincount(truth, minlength=len(names))
     return {
         "dataset": str(demos.path), "episodes": demos.episodes, "steps": int(len(truth)),
-        "features": list(demos.features), "feature_count": int(demos.X.shape[1]), "label": demos.label,
+        "features": list(demos.features) + (["history"] if demos.with_history else []),
+        "feature_count": int(demos.X.shape[1]), "label": demos.label,
         "options": asdict(options), "classes": list(names),
         "class_balance": {n: float(c / counts.sum()) for n, c in zip(names, counts)},
         "epochs": epochs, "per_epoch": per_epoch, "final": final, "wall_time_s": round(seconds, 1),

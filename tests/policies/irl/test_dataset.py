@@ -19,6 +19,13 @@ def test_held_labels_last_while_the_sound_plays():
     assert dataset.hold_steps(0.1) == 12  # the speaker's 1.2 s
 
 
+def test_history_counts_the_seconds_since_a_signal_rose():
+    signal = np.array([0, 1, 1, 0, 1, 1, 1, 0, 0])
+    assert dataset.since_rise(signal, 3).tolist() == [3, 0, 1, 2, 0, 1, 2, 3, 3]
+    both = dataset.history(signal, np.zeros(9), 0.5)  # capped at 10 s = 20 steps
+    assert both[:, 0].tolist() == [10.0, 0.0, 0.5, 1.0, 0.0, 0.5, 1.0, 1.5, 2.0] and set(both[:, 1]) == {10.0}
+
+
 def test_features_and_labels_of_a_recording(small_dataset):
     demos = dataset.load(small_dataset)
     assert demos.X.shape == (6 * 300, 507) and demos.episodes == 6
@@ -29,6 +36,7 @@ def test_features_and_labels_of_a_recording(small_dataset):
     # every decided sound is held for 12 steps (1.2 s) unless the episode ends or another comes first
     assert (demos.y > 0).sum() > sounds.sum() > 0
     assert np.array_equal(demos.y[sounds], decided.y[sounds])
+    assert dataset.load(small_dataset, with_history=True).X.shape[1] == 509
     without = dataset.load(small_dataset, features=("keypoints", "blocked_path", "odometry"))
     assert without.X.shape[1] == 506 and "speaking" not in without.features
 
