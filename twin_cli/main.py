@@ -743,7 +743,8 @@ def build_parser() -> argparse.ArgumentParser:
                                                                          "study prints it (docs/results.md)")
         learn.add_argument("--folds", type=_positive_int, default=5, help="K of the cross-validation (default 5)")
         learn.add_argument("--epochs", type=_positive_int, default=None,
-                           help="epochs: ANN epochs, L-BFGS-B iterations (default 200), trees of the cloned forest (default 50)")
+                           help="epochs: ANN epochs (default 100), L-BFGS-B iterations (default 200), trees of the "
+                                "cloned forest (default 50)")
         learn.add_argument("--split", choices=["episodes", "rows"], default="episodes",
                            help="folds of whole episodes (default) or of rows dealt by class (the study's)")
         learn.add_argument("--label", choices=["held", "decision"], default="held",
