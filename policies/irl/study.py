@@ -21,6 +21,7 @@ from policies.irl.folds import SPLITS, copies, kfold, oversample
 from twin.errors import TwinError
 
 LEARNERS = ("linear", "ann", "bc")
+ADJUST_ITERATIONS = 200  # L-BFGS-B iterations of the adjustment's logistic model, whatever the learner's epochs
 
 
 @dataclass(frozen=True)
@@ -86,7 +87,7 @@ def targets(demos: Demonstrations, options: Options) -> np.ndarray:
     (X,) = standardise(demos.X)
     X = linear.with_bias(X)
     theta = linear.fit(X, grouped, 3, copies(oversample(grouped, options.seed), len(grouped)), options.l2,
-                       options.epochs)
+                       ADJUST_ITERATIONS)
     logits = linear.rewards(theta, X)
     probabilities = np.exp(logits - logits.max(axis=1, keepdims=True))
     probabilities /= probabilities.sum(axis=1, keepdims=True)
