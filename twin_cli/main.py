@@ -740,7 +740,7 @@ def build_parser() -> argparse.ArgumentParser:
         learn.add_argument("--adjust", action="store_true", help="the study's confidence-interval label adjustment "
                                                                  "(with --classes 3)")
         learn.add_argument("--literal-adjust", action="store_true", help="the adjustment's case equation as the "
-                                                                         "study prints it (docs/results.md)")
+                                                                         "study prints it (docs/learning.md)")
         learn.add_argument("--folds", type=_positive_int, default=5, help="K of the cross-validation (default 5)")
         learn.add_argument("--epochs", type=_positive_int, default=None,
                            help="epochs: ANN epochs (default 100), L-BFGS-B iterations (default 200), trees of the "

@@ -50,6 +50,8 @@ class Options:
         if self.classes not in (3, 7):
             raise TwinError(f"--classes must be 7 (the sounds) or 3 (no_sound, positive_sound, other), "
                             f"got {self.classes}")
+        if self.literal_adjust and not self.adjust:
+            raise TwinError("--literal-adjust is a reading of --adjust: give both")
         if self.adjust and self.classes != 3:
             raise TwinError("--adjust is the study's adjustment of the 3-class labels: give --classes 3 with it")
         if self.split not in SPLITS:

@@ -37,6 +37,8 @@ def test_ann_three_classes_adjusted_and_the_baseline(small_dataset, tmp_path):
 def test_options_that_do_not_fit_are_refused(small_dataset):
     result = run_twin("irl", "hallway", small_dataset, "--classes", "7", "--adjust")
     assert result.returncode == 1 and "give --classes 3 with it" in result.stderr
+    result = run_twin("irl", "hallway", small_dataset, "--classes", "3", "--literal-adjust")
+    assert result.returncode == 1 and "give both" in result.stderr
     result = run_twin("irl", "hallway", small_dataset, "--folds", "7")
     assert result.returncode == 1 and "too few for 7 folds of whole episodes" in result.stderr
     result = run_twin("irl", "home", small_dataset)
