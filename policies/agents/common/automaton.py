@@ -22,8 +22,10 @@ support-weighted centre (n_i s_i + n_j s_j)/(n_i + n_j) and transition distribut
 (n_i P_i + n_j P_j)/(n_i + n_j). Each (state q, action a) cell counts its transitions and its failures;
 P(fail | q, a) is their ratio.
 
-Use. mask(state): the actions a with P(fail | q, a) >= `fail_threshold` (on enough support, in a state
-that is a fault) are illegal; at least one action always stays allowed. shaping(state, action):
+Use. mask(state): the actions a with P(fail | q, a) >= `fail_threshold` and above the state's own failure
+rate (on enough support, in a state that is a fault) are illegal: a learner starts out failing often, and
+what the automaton forbids is what fails more than the rest does there. At least one action always stays
+allowed. shaping(state, action):
 -`shaping` * P(fail | q, a), added to the reward in training (the failure paths reverse-engineer it).
 rebuild(): the structure from the window; training alternates it with the policy's updates (every
 `twin train --automaton-every` updates, frozen for the last fifth of the run: "after the strategy is
@@ -181,7 +183,8 @@ class CounterexampleAutomaton:
         if q is None or not self.faulty[q]:
             return mask
         rate = self.failure_rate(state)
-        mask[rate >= self.fail_threshold] = 0.0
+        typical = self.failures[q].sum() / max(self.counts[q].sum(), 1.0)
+        mask[(rate >= self.fail_threshold) & (rate > typical)] = 0.0
         if not mask.any():
             mask[int(np.argmin(rate))] = 1.0
         return mask

@@ -591,3 +591,16 @@ def test_a_saved_automaton_masks_the_same_and_stays_frozen(tmp_path):
     before = b.centres.copy()
     b.rebuild()
     assert b.frozen and np.array_equal(b.centres, before)
+
+
+def test_the_automaton_forbids_only_what_fails_more_than_the_rest_does_there():
+    from policies.agents.common.automaton import CounterexampleAutomaton
+
+    rng = np.random.default_rng(3)
+    a = CounterexampleAutomaton(4, states=2)
+    here = np.array([1.0, 0.0, 0.0])
+    _samples(a, here, [0, 1], [True, True], rng)  # everything fails here alike (a learner's first steps)
+    _samples(a, np.array([0.0, 1.0, 0.0]), [2, 3], [False, False], rng)
+    a.rebuild()
+    assert a.faulty[a.state_of(here)] and list(a.mask(here)) == [1.0] * 4
+    assert a.shaping(here, 0) == pytest.approx(-1.0)  # but the reward still learns that it fails

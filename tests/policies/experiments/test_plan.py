@@ -25,7 +25,7 @@ def test_the_paper_plan_is_the_study_design():
 
 
 def test_the_home_plan_is_six_methods_at_three_sparsities():
-    for name, seeds, steps in (("home-study.toml", 5, 1_000_000), ("home-study-local.toml", 2, 8_192)):
+    for name, seeds, steps in (("home-study.toml", 5, 1_000_000), ("home-study-local.toml", 2, 20_480)):
         plan = plans.load(PLANS / name)
         runs = plan.runs()
         assert len(runs) == 6 * 3 * seeds and plan.budget == {"ppo": steps}
