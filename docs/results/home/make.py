@@ -99,6 +99,17 @@ def main() -> None:
               "two thirds of it is tasks completed, and a policy that does nothing useful scores about 0.",
               "", "![returns](home/returns.png)", ""]
     lines += _interruptible()
+    lines += ["## The study as an experiment plan: not run yet", "",
+              "[home-study.toml](../../configs/experiments/home-study.toml) (a cluster: 5 seeds, 1,000,000 "
+              "decisions a run) and [home-study-local.toml](../../configs/experiments/home-study-local.toml) "
+              "(this machine: 2 seeds, 20,480 decisions a run, about 4 hours) train the full method (belief, "
+              "automaton, long-term value, history GRU, action embedding, soft update, safe KL) and each of "
+              "no intent, no automaton, no long-term value, no safe KL and plain PPO at light, moderate and "
+              "heavy sparsity, with interruptible actions. Neither has been run, so nothing here says how a "
+              "learnt policy compares with the scripted one or with the study's 78 % at heavy sparsity. The "
+              "plans' write-up is the returns over training (`[analysis] kind = \"learning\"`); the study's "
+              "evaluation (completion per task type on 50 episodes a cell, recognition over the five "
+              "categories, the latency distribution, the policy score's spread) is not an analysis yet.", ""]
     (HERE.parent / "home.md").write_text("\n".join(lines) + "\n")
     _plot_returns(returns)
 
