@@ -1,5 +1,6 @@
-"""What an agent observes, kept tick by tick: the state, the intent belief, the action mask, the KL weight,
-the recent states.
+"""What an agent observes, kept tick by tick: the state, the intent belief, the action mask (with the
+counterexample automaton's), the KL weight, and what its View adds (the recent states, the episode's
+sub-trajectories, its previous decision).
 
 The same AgentContext feeds the agent in training (inside the env) and in
 serving (inside the policy service), so a trained agent sees in a twin
