@@ -258,7 +258,21 @@ def _cmd_irl(args) -> int:
     figures = study.plot(result, out)
     (out / "results.json").write_text(json.dumps(result, indent=1) + "\n")
     print(study.report(result))
+    if learner == "linear" and args.classes == 7 and not args.history:
+        from policies.irl import reward
+
+        reward.fit_whole(demos, options.l2, options.epochs, options.seed).save(out)  # for twin dqn --reward
+        print(f"  wrote the reward fitted on the whole dataset: {out / reward.REWARD_JSON}, {out / reward.REWARD_NPZ}")
     print(f"  wrote {out / 'results.json'}, {', '.join(str(f) for f in figures)}")
+    return 0
+
+
+def _cmd_dqn(args) -> int:
+    from policies.agents.dqn.sound import train
+
+    folder = train(args.reward, args.out, args.steps, args.seed, args.config, args.pedestrians, args.episode_steps)
+    print(f"trained DQN (sound) on the IRL reward of {args.reward} for {args.steps} steps: {folder}")
+    print(folder)  # last: the agent's folder, for scripts (twin eval DIR, twin run hallway --policy DIR)
     return 0
 
 
@@ -776,6 +790,18 @@ def build_parser() -> argparse.ArgumentParser:
         learn.add_argument("--seed", type=_non_negative_int, default=0, help="seed of folds, oversampling, weights")
         learn.add_argument("--out", default=None, help="folder for results.json and the figures")
         learn.set_defaults(func=_cmd_irl if name == "irl" else _cmd_bc)
+
+    dqn = commands.add_parser("dqn", help="DQN choosing the hallway robot's sound on a learned (twin irl) reward; the "
+                                          "motion from the scripted baseline")
+    dqn.add_argument("scenario", choices=["hallway"])
+    dqn.add_argument("--reward", required=True, help="the --out folder of twin irl hallway --reward linear (7 classes)")
+    dqn.add_argument("--steps", type=_positive_int, default=20_000, help="training steps (default 20000)")
+    dqn.add_argument("--seed", type=_non_negative_int, default=0, help="seed of the agent and the episodes")
+    dqn.add_argument("--config", default=None, help="hallway configuration file")
+    dqn.add_argument("--pedestrians", type=_pedestrians, default=None, help="people in the corridor, 1-5")
+    dqn.add_argument("--episode-steps", type=_positive_int, default=None, help="steps per training episode")
+    dqn.add_argument("--out", default=None, help="the agent's folder (default dqn-hallway)")
+    dqn.set_defaults(func=_cmd_dqn)
 
     belief = commands.add_parser("belief", help="the intent belief: particle filter with a learned likelihood")
     belief_commands = belief.add_subparsers(dest="belief_command", required=True, parser_class=_Parser)

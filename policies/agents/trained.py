@@ -31,11 +31,18 @@ class TrainedPolicy(Policy):
         self.model = load_model(self.folder, self.info, space=self.context.space)
 
     @classmethod
-    def make(cls, argument: str, request: PolicyRequest) -> "TrainedPolicy":
+    def make(cls, argument: str, request: PolicyRequest) -> Policy:
         """The `twin.policies` factory of `--policy DIR`."""
         if not is_agent(argument):
             raise TwinError(f"unknown policy '{argument}': not scripted, random, external, service:NAME or the "
                             f"folder of a trained agent (twin train --out)")
+        info = AgentInfo.load(Path(argument))
+        if info.algo == "dqn":  # the sound DQN on an IRL reward (twin dqn)
+            from policies.agents.dqn.sound import DqnSoundPolicy
+
+            if info.scenario != request.scenario:
+                raise TwinError(f"{argument} was trained for the {info.scenario} scenario, not {request.scenario}")
+            return DqnSoundPolicy(Path(argument), request.config)
         return cls(Path(argument), request.scenario, request.config, request.controller)
 
     def reset(self, seed: int) -> None:

@@ -1,0 +1,143 @@
+"""`twin dqn hallway --reward DIR`: Stable-Baselines3 DQN choosing the hallway robot's sound, rewarded by a
+MaxEnt IRL reward (policies.irl.reward) in place of the hand-written one.
+
+DQN needs one discrete action. The IRL reward R(s, a) is a reward of the sound only (the study learnt which
+sound the researcher played, never how the robot moved), so DQN chooses the sound, Discrete(7), and the
+motion comes from the scripted baseline (policies.scripted.hallway, which sees only what any policy sees);
+flattening sound x motion into Discrete(35) would ask DQN to learn a motion the reward says nothing about.
+The scripted baseline's own sound is ignored.
+
+The agent's observation is the study's features of the step (the reward's columns), standardised as the
+reward standardises them; its reward at a step is R(s, a) of the sound a it chose in the state s it chose
+it in. The folder it writes:
+
+    agent.json    AgentInfo with algo "dqn" (so `twin run hallway --policy DIR` and `twin eval DIR` take it)
+    config.toml   the hallway configuration it was trained with
+    model.zip     the DQN model
+    reward.json, reward.npz   a copy of the reward it learnt on
+"""
+
+from __future__ import annotations
+
+import shutil
+import time
+from pathlib import Path
+
+import gymnasium
+import numpy as np
+
+from policies.agents.store import AgentInfo
+from policies.irl import reward as irl_reward
+from policies.scripted.hallway import HallwayBaseline
+from twin import config as configuration
+from twin import scenarios
+from twin.errors import TwinError
+from twin.policy.core import Observation, Policy
+
+SCENARIO = "hallway"
+
+
+class IrlSoundEnv(gymnasium.Wrapper):
+    """The hallway env with DQN's sound, the baseline's motion and the IRL reward. env: a HallwayEnv;
+    reward: a policies.irl.reward.LinearReward."""
+
+    def __init__(self, env, reward) -> None:
+        super().__init__(env)
+        self.reward_model = reward
+        self.action_space = gymnasium.spaces.Discrete(reward.classes)
+        columns = len(reward.mean)
+        self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (columns,), np.float32)
+        self.baseline = HallwayBaseline(env.unwrapped.config)
+        self._vector: np.ndarray | None = None
+
+    def features(self, vector: np.ndarray) -> np.ndarray:
+        """The agent's observation of a hallway observation vector: its study features, standardised."""
+        return ((self.reward_model.features_of(vector) - self.reward_model.mean) / self.reward_model.sd
+                ).astype(np.float32)
+
+    def sound_reward(self, vector: np.ndarray, sound: int) -> float:
+        """R(s, sound) of the IRL reward in the state of observation vector `vector`."""
+        return float(self.reward_model.rewards(self.reward_model.features_of(vector)[None])[0, int(sound)])
+
+    def reset(self, **kwargs):
+        _, info = self.env.reset(**kwargs)
+        self.baseline.reset(0)
+        self._vector = self.env.unwrapped.last_observation.vector
+        return self.features(self._vector), info
+
+    def step(self, action):
+        sound = int(np.asarray(action).ravel()[0])
+        observation = self.env.unwrapped.last_observation
+        motion = self.baseline.act(observation)["motion"]
+        r = self.sound_reward(self._vector, sound)
+        _, task, terminated, truncated, info = self.env.step(np.array([sound, motion], dtype=np.int64))
+        info["task_reward"] = task  # the hand-written reward, for reference only
+        self._vector = self.env.unwrapped.last_observation.vector
+        return self.features(self._vector), r, terminated, truncated, info
+
+
+def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: int = 0, config: str | None = None,
+          pedestrians: int | None = None, episode_steps: int | None = None, progress: bool = True) -> Path:
+    """Trains DQN on the reward in `reward_dir` for `steps` steps; returns the agent's folder."""
+    from stable_baselines3 import DQN
+    from stable_baselines3.common.monitor import Monitor
+
+    from twin.scenarios.hallway.env import HallwayEnv
+
+    reward = irl_reward.load(Path(reward_dir))
+    cls = scenarios.get(SCENARIO)
+    hallway_config = cls.configure(config) if config else cls.config_class()
+    changes = {k: v for k, v in (("pedestrians", pedestrians), ("steps", episode_steps)) if v is not None}
+    if changes:
+        hallway_config = configuration.replace(hallway_config, **changes)
+    folder = Path(out or f"dqn-{SCENARIO}")
+    folder.mkdir(parents=True, exist_ok=True)
+    env = Monitor(IrlSoundEnv(HallwayEnv(config=hallway_config), reward))
+    env.reset(seed=seed)
+    hyperparameters = {"learning_rate": 1e-3, "buffer_size": 50_000, "learning_starts": min(1_000, steps // 4),
+                       "batch_size": 64, "gamma": 0.9, "train_freq": 4, "target_update_interval": 500,
+                       "exploration_fraction": 0.3, "exploration_final_eps": 0.02, "net_arch": [128, 64]}
+    kwargs = {k: v for k, v in hyperparameters.items() if k != "net_arch"}
+    model = DQN("MlpPolicy", env, seed=seed, device="cpu", verbose=0,
+                policy_kwargs={"net_arch": hyperparameters["net_arch"]}, **kwargs)
+    started = time.monotonic()
+    model.learn(total_timesteps=steps, progress_bar=False)
+    env.close()
+    model.save(folder / "model.zip")
+    for name in (irl_reward.REWARD_JSON, irl_reward.REWARD_NPZ):
+        shutil.copy(Path(reward_dir) / name, folder / name)
+    (folder / "config.toml").write_text(configuration.dump(hallway_config, cls.name, cls.title))
+    returns = [float(r) for r in env.get_episode_rewards()]
+    AgentInfo(scenario=SCENARIO, algo="dqn", intent=False, seed=seed, target_steps=steps,
+              steps=int(model.num_timesteps),
+              wall_time_s=round(time.monotonic() - started, 1),
+              hyperparameters={**hyperparameters, "reward": str(Path(reward_dir).resolve()),
+                               "action": "sound Discrete(7); motion from the scripted baseline",
+                               "episode_returns": returns}).save(folder)
+    return folder
+
+
+def is_dqn(info: AgentInfo) -> bool:
+    return info.algo == "dqn"
+
+
+class DqnSoundPolicy(Policy):
+    """The trained sound DQN in a run: its greedy sound, the scripted baseline's motion."""
+
+    def __init__(self, folder: Path, config) -> None:
+        from stable_baselines3 import DQN
+
+        self.folder = Path(folder)
+        self.reward = irl_reward.load(self.folder)
+        self.baseline = HallwayBaseline(config)
+        self.model = DQN.load(self.folder / "model.zip", device="cpu")
+        if self.model.observation_space.shape != (len(self.reward.mean),):
+            raise TwinError(f"{folder}: its model does not take its reward's {len(self.reward.mean)} features")
+
+    def reset(self, seed: int) -> None:
+        self.baseline.reset(seed)
+
+    def act(self, observation: Observation):
+        x = ((self.reward.features_of(observation.vector) - self.reward.mean) / self.reward.sd).astype(np.float32)
+        sound, _ = self.model.predict(x, deterministic=True)
+        return {"sound": int(np.asarray(sound).ravel()[0]), "motion": self.baseline.act(observation)["motion"]}
