@@ -261,7 +261,8 @@ def _cmd_irl(args) -> int:
     if learner == "linear" and args.classes == 7 and not args.history:
         from policies.irl import reward
 
-        reward.fit_whole(demos, options.l2, options.epochs, options.seed).save(out)  # for twin dqn --reward
+        # for twin dqn --reward
+        reward.fit_whole(demos, options.l2, options.epochs, options.seed, options.oversample).save(out)
         print(f"  wrote the reward fitted on the whole dataset: {out / reward.REWARD_JSON}, {out / reward.REWARD_NPZ}")
     print(f"  wrote {out / 'results.json'}, {', '.join(str(f) for f in figures)}")
     return 0

@@ -5,7 +5,8 @@
 
 R(s, a) = [standardise(X_s), 1] . theta_a (policies.irl.linear): the reward of playing sound a in the state
 whose study features (policies.irl.dataset.FEATURES, in that order) are X_s. Fitted on the whole dataset,
-oversampled, after the cross-validation (whose folds only score it).
+after the cross-validation (whose folds only score it), oversampled as the run was (not with
+--no-oversample).
 """
 
 from __future__ import annotations
@@ -59,8 +60,8 @@ def features_of(vector: np.ndarray, features: tuple[str, ...]) -> np.ndarray:
     return np.concatenate([parts[f] for f in dataset_module.FEATURES if f in features])
 
 
-def fit_whole(demos, l2: float = 1e-4, iterations: int = 200, seed: int = 0) -> LinearReward:
-    """The linear reward fitted on all of `demos` (7 sounds, oversampled)."""
+def fit_whole(demos, l2: float = 1e-4, iterations: int = 200, seed: int = 0, oversampled: bool = True) -> LinearReward:
+    """The linear reward fitted on all of `demos` (7 sounds; randomly oversampled unless `oversampled` is False)."""
     from policies.irl import linear
 
     if demos.with_history:
@@ -69,7 +70,8 @@ def fit_whole(demos, l2: float = 1e-4, iterations: int = 200, seed: int = 0) -> 
     sd = demos.X.std(axis=0).astype(np.float64)
     sd[sd < 1e-8] = 1.0
     X = linear.with_bias(((demos.X - mean) / sd).astype(np.float64))
-    theta = linear.fit(X, demos.y, 7, copies(oversample(demos.y, seed), len(demos.y)), l2, iterations)
+    weights = copies(oversample(demos.y, seed), len(demos.y)) if oversampled else None
+    theta = linear.fit(X, demos.y, 7, weights, l2, iterations)
     return LinearReward(theta, mean, sd, tuple(demos.features))
 
 
