@@ -107,7 +107,12 @@ def is_agent(folder) -> bool:
 
 
 def algorithm(name: str):
-    return {"ppo": IntentPPO, "sac": IntentSAC}[name]
+    """The learner class of `twin train`'s agents (a `twin dqn` agent is served by twin run and twin eval only)."""
+    try:
+        return {"ppo": IntentPPO, "sac": IntentSAC}[name]
+    except KeyError:
+        raise TwinError(f"a {name.upper()} agent (twin {name}) is not one twin train resumes or twin policy serve "
+                        "serves; it runs with twin run --policy DIR and twin eval DIR") from None
 
 
 def save_safe_policy(policy, folder: Path) -> None:

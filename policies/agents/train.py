@@ -433,6 +433,7 @@ def resume(folder: Path, steps: int | None = None, progress: bool = True, eval_e
     if not is_agent(folder):
         raise TwinError(f"{folder} is not a trained agent (no agent.json)")
     info = AgentInfo.load(folder)
+    algorithm(info.algo)  # refuses, in one line, an agent twin train did not make
     target = steps or info.target_steps
     if target <= info.steps:
         raise TwinError(f"{folder} has trained {info.steps} steps already; ask for more with --steps")

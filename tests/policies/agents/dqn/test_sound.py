@@ -45,6 +45,10 @@ def test_a_tiny_dqn_trains_and_runs_an_episode_in_the_twin(tmp_path, user_fmu):
     summary = run_summary(tmp_path, "hallway", "--policy", str(agent), "--steps", "100", "--pedestrians", "2")
     assert summary["steps"] == 100 and summary["policy_decisions"] == 100 and summary["policy_timeouts"] == 0
     assert reward.load(agent).theta.shape == (508, 7)  # the reward it learnt on travels with it
+    for command in (["train", "--resume", str(agent)], ["policy", "serve", str(agent)]):
+        refused = run_twin(*command, timeout=120)
+        assert refused.returncode == 1 and "a DQN agent (twin dqn) is not one twin train resumes" in refused.stderr
+        assert len(refused.stderr.strip().splitlines()) == 1 and "Traceback" not in refused.stderr
 
 
 def test_a_missing_reward_or_one_of_another_scenario_is_one_line_and_a_failure(tmp_path):
