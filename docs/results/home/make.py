@@ -109,7 +109,13 @@ def main() -> None:
               "learnt policy compares with the scripted one or with the study's 78 % at heavy sparsity. The "
               "plans' write-up is the returns over training (`[analysis] kind = \"learning\"`); the study's "
               "evaluation (completion per task type on 50 episodes a cell, recognition over the five "
-              "categories, the latency distribution, the policy score's spread) is not an analysis yet.", ""]
+              "categories, the latency distribution, the policy score's spread) is not an analysis yet.", "",
+              "What a short run does, seen once: PPO after 1,024 decisions (the test suite's former race: "
+              "`twin train home --steps 1024 --belief-episodes 4 --envs 1`, training seed 0, `twin eval DIR "
+              "--episodes 3`), from scratch or cloned from the scripted policy (`--warm-start --demo-episodes "
+              "2`), completed no task in 3 episodes and returned -5.9 and -13.1, against random's 6.8 on the "
+              "same seeds. Under eq. (2) as first weighted it had beaten random, on the person's mood alone. "
+              "One training seed: an observation, not a verdict.", ""]
     (HERE.parent / "home.md").write_text("\n".join(lines) + "\n")
     _plot_returns(returns)
 

@@ -16,15 +16,19 @@ from tests.helpers import run_twin
 
 # scenario -> training flags, evaluation episodes, the episode-return margin over random. One env (not
 # twin train's default 8): at these budgets 8 envs get rollouts too short to learn from. Measured on this
-# machine, 2026-12-14: hallway -3.70 vs -5.37 (3 episodes); home 176.9 vs 174.4 (3 episodes; eq. (2) is
-# dominated by the emotion term every policy collects, 0.3 x f_emo on each feedback step) with 1.67 vs 1.00
-# tasks completed per episode; reaching (warm-started) 23.1 vs -0.96 (1 episode; 24 vs 0 targets touched).
+# machine, 2026-12-14: hallway -3.70 vs -5.37 (3 episodes); reaching (warm-started) 23.1 vs -0.96
+# (1 episode; 24 vs 0 targets touched).
 RACES = {
     "reaching": (["--warm-start", "--demo-episodes", "2", "--steps", "4096", "--belief-episodes", "1", "--envs", "1"],
                  1, 5.0),
     "hallway": (["--steps", "3000", "--belief-episodes", "1", "--envs", "1"], 3, 1.0),
-    "home": (["--steps", "1024", "--belief-episodes", "4", "--envs", "1"], 3, 2.0),
 }
+# Home is not in the race any more. On 2026-12-14 a 1024-decision run beat random 176.9 to 174.4 (3 episodes)
+# with 1.67 against 1.00 tasks an episode: by the emotion term every policy collects. With the reward that
+# counts tasks (lambda_1 = 10, f_emo centred; docs/results/home.md) the same run, from scratch or cloned from
+# the scripted policy, completed no task in 3 episodes and returned -5.9 and -13.1 against random's 6.8
+# (training seed 0, 2026-12-17). That a home agent trains, resumes and plays is tested below
+# (test_a_home_agent_with_the_studys_mechanisms_...); whether learning pays at home is the experiment's.
 
 
 def evaluation(folder, episodes, *policy):
@@ -51,8 +55,6 @@ def test_a_short_run_beats_the_random_policy(tmp_path, user_fmu, scenario):
     assert (folder / "belief.pt").is_file()
     agent, random = evaluation(folder, episodes), evaluation(folder, episodes, "--policy", "random")
     assert agent["episode_return"] > random["episode_return"] + margin, (agent, random)
-    if scenario == "home":
-        assert sum(agent["tasks_completed"].values()) > sum(random["tasks_completed"].values())
     if scenario == "reaching":
         assert agent["targets_touched"] > 5 * max(random["targets_touched"], 1)
 
