@@ -354,6 +354,20 @@ _UNITS = [
 ]
 
 
+# What both FMI versions' descriptions hold between the type definitions and the variables.
+_BEFORE_VARIABLES = [
+    "  </TypeDefinitions>",
+    "",
+    "  <LogCategories>",
+    '    <Category name="logStatusError" description="Calls made in the wrong state, bad arguments and model errors"/>',
+    "  </LogCategories>",
+    "",
+    '  <DefaultExperiment startTime="0" stopTime="80" stepSize="0.02"/>',
+    "",
+    "  <ModelVariables>",
+]
+
+
 def _attributes(var: Var) -> str:
     """unit, min, max and start, as both FMI versions write them."""
     attributes = ""
@@ -404,17 +418,7 @@ def model_description(vs: list[Var]) -> str:
         for item, value, description in items:
             lines.append(f'        <Item name="{escape(item)}" value="{value}" description="{escape(description)}"/>')
         lines += ["      </Enumeration>", "    </SimpleType>"]
-    lines += [
-        "  </TypeDefinitions>",
-        "",
-        "  <LogCategories>",
-        '    <Category name="logStatusError" description="Calls made in the wrong state, bad arguments and model errors"/>',
-        "  </LogCategories>",
-        "",
-        '  <DefaultExperiment startTime="0" stopTime="80" stepSize="0.02"/>',
-        "",
-        "  <ModelVariables>",
-    ]
+    lines += _BEFORE_VARIABLES
     for vr, var in enumerate(vs):
         attributes = ""
         if var.type in ENUMERATIONS:
@@ -462,17 +466,7 @@ def model_description3(vs: list[Var]) -> str:
         for item, value, description in items:
             lines.append(f'      <Item name="{escape(item)}" value="{value}" description="{escape(description)}"/>')
         lines.append("    </EnumerationType>")
-    lines += [
-        "  </TypeDefinitions>",
-        "",
-        "  <LogCategories>",
-        '    <Category name="logStatusError" description="Calls made in the wrong state, bad arguments and model errors"/>',
-        "  </LogCategories>",
-        "",
-        '  <DefaultExperiment startTime="0" stopTime="80" stepSize="0.02"/>',
-        "",
-        "  <ModelVariables>",
-    ]
+    lines += _BEFORE_VARIABLES
     for vr, var in enumerate(vs):
         if var.type in ENUMERATIONS:
             element, declared = "Enumeration", f' declaredType="{var.type}"'

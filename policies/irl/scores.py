@@ -28,14 +28,9 @@ def precisions(truth: np.ndarray, predicted: np.ndarray, classes: int) -> np.nda
 
 
 def recalls(truth: np.ndarray, predicted: np.ndarray, classes: int) -> np.ndarray:
-    """Of the samples of class j, the share predicted j (0 for a class absent from `truth`)."""
-    truth, predicted = np.asarray(truth), np.asarray(predicted)
-    out = np.zeros(classes)
-    for j in range(classes):
-        actual = truth == j
-        if actual.any():
-            out[j] = np.mean(predicted[actual] == j)
-    return out
+    """Of the samples of class j, the share predicted j (0 for a class absent from `truth`): the precisions
+    with truth and prediction swapped."""
+    return precisions(predicted, truth, classes)
 
 
 def macro_precision(truth: np.ndarray, predicted: np.ndarray, classes: int) -> float:
