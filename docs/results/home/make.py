@@ -93,7 +93,12 @@ def main() -> None:
         lines.append(f"- {sparsity}: scripted − random = {s_now[0] - r_now[0]:.1f} now, "
                      f"{s_old[0] - r_old[0]:.1f} as printed; of the difference now, success makes "
                      f"{_share(sparsity):.0%}.")
-    lines += ["", "Both rewards rank the scripted policy above the random one at every sparsity, with intervals "
+    lines += ["", "Beside the study: its method completes 87.27-90.08 % of tasks at light sparsity (navigation), "
+              "84 % at moderate and 78.14 % at heavy. The scripted policy here completes 74-77 %, the random one "
+              "33 %; neither is the study's learnt policy, and no learnt home policy is measured on this page "
+              "(no experiment plan has run: these are fixed policies, so there is no training budget), so the "
+              "study's completion is neither reproduced nor refuted here.",
+              "", "Both rewards rank the scripted policy above the random one at every sparsity, with intervals "
               "apart. What changed is why: as printed, the difference was the person's mood summed over "
               "hundreds of feedback steps, on top of about 180 (moderate) that any policy collects; now "
               "two thirds of it is tasks completed, and a policy that does nothing useful scores about 0.",
