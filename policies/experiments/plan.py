@@ -34,6 +34,8 @@ evaluation and the analysis; validated with errors that name the field, expanded
 
     [evaluation]
     final_fraction = 0.1       # the measures of the last tenth of training are a run's final ones
+    episodes = 25              # home: each trained agent played this many episodes on its condition
+    baseline_episodes = 50     # home: the scripted and random policies, per condition
 
     [analysis]
     kind = "centering"         # what to work out and plot (ANALYSES)
@@ -58,7 +60,9 @@ from twin import config as configuration
 from twin import scenarios
 from twin.errors import TwinError
 
-ANALYSES = ("centering", "learning")  # centering: seed 002's; learning: returns over training only
+# centering: seed 002's; home: seed 000's (completion, recognition, latency, policy score, from evaluation
+# episodes of every trained agent and the baselines); learning: returns over training only
+ANALYSES = ("centering", "home", "learning")
 
 
 class PlanError(TwinError):
@@ -169,6 +173,8 @@ class Plan:
     analysis: str
     source: str = ""
     variants: dict[str, dict[str, Any]] = dataclasses.field(default_factory=dict)  # name -> train options
+    # evaluation episodes per trained agent and per baseline condition ({"episodes", "baseline_episodes"})
+    evaluation: dict[str, int] = dataclasses.field(default_factory=dict)
 
     def runs(self) -> list[Run]:
         """Every (algorithm, condition, seed), in the order they are scheduled."""
@@ -196,9 +202,10 @@ class Plan:
 
     def fingerprint(self) -> str:
         """What makes two plans the same experiment: everything but the name, the description, the
-        deviations and the comments (a folder of runs belongs to one fingerprint)."""
+        deviations, the comments and the evaluation episodes, which change what is played after training,
+        not what is trained (a folder of runs belongs to one fingerprint)."""
         data = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
-                if f.name not in ("name", "description", "deviations", "source")}
+                if f.name not in ("name", "description", "deviations", "source", "evaluation")}
         if not self.variants:  # a plan without variants keeps the fingerprint it had before there were any
             del data["variants"]
         return hashlib.sha256(json.dumps(data, sort_keys=True, default=list).encode()).hexdigest()
@@ -383,10 +390,12 @@ def from_mapping(data: dict[str, Any], source: str = "plan", text: str = "") -> 
                             f"{', '.join(a for a in algorithms if a != 'sac')}")
     evaluation = _table(data, "evaluation", source)
     for key in evaluation:
-        if key != "final_fraction":
-            raise _unknown(f"{source}: [evaluation]", key, ["final_fraction"])
+        if key not in ("final_fraction", "episodes", "baseline_episodes"):
+            raise _unknown(f"{source}: [evaluation]", key, ["final_fraction", "episodes", "baseline_episodes"])
     final = _fraction(low_open=True)(evaluation.get("final_fraction", 0.1), f"{source}: field "
                                                                               f"'evaluation.final_fraction'")
+    episodes = {key: _whole(1, 10_000)(evaluation[key], f"{source}: field 'evaluation.{key}'")
+                for key in ("episodes", "baseline_episodes") if key in evaluation}
     analysis = _table(data, "analysis", source)
     for key in analysis:
         if key != "kind":
@@ -396,7 +405,13 @@ def from_mapping(data: dict[str, Any], source: str = "plan", text: str = "") -> 
         raise PlanError(f"{source}: field 'analysis.kind' must be one of {', '.join(ANALYSES)}, got {kind!r}")
     if kind == "centering" and scenario != "reaching":
         raise PlanError(f"{source}: the centering analysis is the reaching study's; this plan is {scenario}")
+    if kind == "home" and scenario != "home":
+        raise PlanError(f"{source}: the home analysis is the home study's; this plan is {scenario}")
+    if episodes and kind != "home":
+        raise PlanError(f"{source}: fields 'evaluation.episodes' and 'evaluation.baseline_episodes' are read by the "
+                        f"home analysis only; this plan's is {kind!r}")
     return Plan(name, scenario, str(experiment.get("description", "")), tuple(deviations), tuple(algorithms),
                 tuple(seeds),
                 {a: int(budget[a]) for a in algorithms}, envs, float(cpus), fixed_config, fixed_train, curriculum,
-                conditions, final, kind, text, variants)
+                conditions, final, kind, text, variants, {"episodes": 25, "baseline_episodes": 50, **episodes}
+                if kind == "home" else {})

@@ -25,7 +25,7 @@ def test_the_paper_plan_is_the_study_design():
 
 
 def test_the_home_plan_is_six_methods_at_three_sparsities():
-    for name, seeds, steps in (("home-study.toml", 5, 1_000_000), ("home-study-local.toml", 2, 20_480)):
+    for name, seeds, steps in (("home-study.toml", 5, 1_000_000), ("home-study-local.toml", 2, 10_240)):
         plan = plans.load(PLANS / name)
         runs = plan.runs()
         assert len(runs) == 6 * 3 * seeds and plan.budget == {"ppo": steps}
@@ -49,7 +49,7 @@ def test_a_plan_without_variants_keeps_its_fingerprint():
 
     plan = plans.load(PLANS / "reaching-centering-ci.toml")
     before = {f.name: getattr(plan, f.name) for f in dataclasses.fields(plan)  # as computed before variants
-              if f.name not in ("name", "description", "deviations", "source", "variants")}
+              if f.name not in ("name", "description", "deviations", "source", "variants", "evaluation")}
     assert plan.fingerprint() == hashlib.sha256(json.dumps(before, sort_keys=True, default=list).encode()).hexdigest()
     varied = plans.from_mapping(plans.tomllib.loads((PLANS / "reaching-centering-ci.toml").read_text()
                                                      + '\n[variants]\nplain = {masking = false}\n'))
@@ -67,6 +67,20 @@ def test_the_fingerprint_ignores_names_and_comments_but_not_the_design(tmp_path)
     renamed = plans.from_mapping(plans.tomllib.loads(text.replace('name = "reaching-centering-ci"', 'name = "x"')))
     longer = plans.from_mapping(plans.tomllib.loads(text.replace("ppo = 600", "ppo = 700")))
     assert a.fingerprint() == renamed.fingerprint() != longer.fingerprint()
+
+
+def test_the_home_evaluation_episodes_are_not_the_design():
+    """Playing a trained agent more episodes changes no run: the folder of runs stays the plan's."""
+    text = (PLANS / "home-study-local.toml").read_text()
+    a = plans.from_mapping(plans.tomllib.loads(text))
+    more = plans.from_mapping(plans.tomllib.loads(text.replace("episodes = 25", "episodes = 40")))
+    assert a.evaluation == {"episodes": 25, "baseline_episodes": 50} and more.evaluation["episodes"] == 40
+    assert a.fingerprint() == more.fingerprint()
+    with pytest.raises(plans.PlanError, match="read by the home analysis only"):
+        plans.from_mapping(plans.tomllib.loads((PLANS / "reaching-centering-ci.toml").read_text()
+                                               .replace("[evaluation]", "[evaluation]\nepisodes = 5")))
+    with pytest.raises(plans.PlanError, match="evaluation.episodes' must be"):
+        plans.from_mapping(plans.tomllib.loads(text.replace("episodes = 25", "episodes = 0")))
 
 
 BASE = """
