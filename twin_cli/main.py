@@ -591,6 +591,10 @@ def _cmd_experiment_run(args) -> int:
         return 0
     out = Path(args.out or f"experiments/{plan.name}")
     record = engine.run(plan, out, address=args.address, resume=args.resume, progress=True)
+    if plan.analysis == "home":  # seed 000's figures come from evaluation episodes of every trained agent
+        from policies.experiments import home
+
+        home.evaluate(plan, out, address=args.address)
     path = writeup.write(plan, out, record)
     print(f"{plan.name}: {len(record['runs'])} runs in {out}; wrote {path} (numbers in {out / 'results.json'})")
     return 0

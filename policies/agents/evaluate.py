@@ -3,7 +3,8 @@
 
 Each episode is `twin run SCENARIO --config DIR/config.toml --policy DIR --seed S`; the table and the JSON
 give the mean over the episodes of every figure of the run summary (per key for the per-event and
-per-task figures; counts are summed where a rate is their ratio) and, for every number that varies, the
+per-task figures; counts are summed where a rate is their ratio; lists, such as every latency, are
+joined) and, for every number that varies, the
 half-width of its 95 % confidence interval over the episodes (Student's t).
 """
 
@@ -28,6 +29,8 @@ def _mean(values: list) -> Any:
         return None
     if isinstance(present[0], dict):
         return {key: _mean([v.get(key) for v in present]) for key in present[0]}
+    if isinstance(present[0], list):  # every episode's values (latencies, scores): all of them, in order
+        return [x for v in present for x in v]
     if isinstance(present[0], (int, float)) and not isinstance(present[0], bool):
         return float(np.mean(present))
     return present[0]

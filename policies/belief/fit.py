@@ -68,6 +68,24 @@ def _features(scenario: str, episode: Episode, target: str) -> list[np.ndarray |
     return [intents.features(v) for v in episode.vectors]
 
 
+def held_out_episodes(scenario: str, target: str, held_out: int, seed: int = 0, steps: int | None = None
+                      ) -> list[Episode]:
+    """The episodes fit_belief judges a belief on (seeds 10,000 on from its own)."""
+    return _episodes(scenario, range(seed + 10_000, seed + 10_000 + held_out), target, steps, "held-out")
+
+
+def believed(belief: IntentBelief, episodes: list[Episode], seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """Every tick's true target and the belief's guess (its most probable), over `episodes`."""
+    truth, guess = [], []
+    for n, episode in enumerate(episodes):
+        belief.reset(seed + n)
+        for vector, true in zip(episode.vectors, episode.truth):
+            belief.update_with(belief.intents.features(vector))
+            truth.append(int(true))
+            guess.append(int(np.argmax(belief.probabilities())))
+    return np.array(truth, dtype=int), np.array(guess, dtype=int)
+
+
 def evaluate(belief: IntentBelief, episodes: list[Episode], prior_guess: int, seed: int = 0) -> dict[str, Any]:
     """Per-tick accuracy of the prior, the network (the prior's guess on ticks without evidence) and the
     belief on `episodes`, and the belief's confusion matrix (rows: true intent, columns: believed)."""
@@ -96,7 +114,7 @@ def fit_belief(scenario: str, target: str = "intent", episodes: int = 16, held_o
                ) -> IntentBelief:
     """Records, fits and evaluates a belief; its metrics (accuracies, confusion) travel with it."""
     train = _episodes(scenario, range(seed, seed + episodes), target, steps, "logging")
-    test = _episodes(scenario, range(seed + 10_000, seed + 10_000 + held_out), target, steps, "held-out")
+    test = held_out_episodes(scenario, target, held_out, seed, steps)
     pairs = [(f, t) for e in train for f, t in zip(_features(scenario, e, target), e.truth) if f is not None]
     x = np.array([f for f, _ in pairs])
     y = np.array([t for _, t in pairs], dtype=int)
@@ -115,24 +133,29 @@ def fit_belief(scenario: str, target: str = "intent", episodes: int = 16, held_o
 
 def plot_confusion(belief: IntentBelief, path: Path) -> None:
     """The held-out confusion matrix, row-normalised, as a PNG."""
+    m = belief.metrics
+    plot_matrix(m["confusion"], belief.names, f"{belief.scenario} {belief.target}: belief {m['belief_accuracy']:.2f}, "
+                                              f"prior {m['prior_accuracy']:.2f}", path)
+
+
+def plot_matrix(confusion, names, title: str, path: Path) -> None:
+    """A confusion matrix (rows: true, columns: believed), row-normalised, as a PNG."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    confusion = np.array(belief.metrics["confusion"], dtype=float)
+    confusion = np.array(confusion, dtype=float)
     rates = confusion / np.maximum(confusion.sum(axis=1, keepdims=True), 1)
-    figure, axes = plt.subplots(figsize=(1.2 * len(belief.names) + 2.5, 1.0 * len(belief.names) + 2))
+    figure, axes = plt.subplots(figsize=(1.2 * len(names) + 2.5, 1.0 * len(names) + 2))
     image = axes.imshow(rates, cmap="Blues", vmin=0, vmax=1)
     for (i, j), rate in np.ndenumerate(rates):
         axes.text(j, i, f"{rate:.2f}", ha="center", va="center", color="white" if rate > 0.5 else "black")
-    axes.set_xticks(range(len(belief.names)), belief.names, rotation=30, ha="right")
-    axes.set_yticks(range(len(belief.names)), belief.names)
+    axes.set_xticks(range(len(names)), names, rotation=30, ha="right")
+    axes.set_yticks(range(len(names)), names)
     axes.set_xlabel("believed")
     axes.set_ylabel("true")
-    m = belief.metrics
-    axes.set_title(f"{belief.scenario} {belief.target}: belief {m['belief_accuracy']:.2f}, "
-                   f"prior {m['prior_accuracy']:.2f}")
+    axes.set_title(title)
     figure.colorbar(image, ax=axes, fraction=0.046)
     figure.tight_layout()
     figure.savefig(path, dpi=120)

@@ -1,6 +1,7 @@
 """An experiment's analysis and write-up: results.json, the figures and results.md in its folder.
 
-Every plan gets its returns over training and at the end. The `centering` analysis adds seed 002's:
+Every plan gets its returns over training and at the end. The `home` analysis adds seed 000's
+(policies.experiments.home). The `centering` analysis adds seed 002's:
 hand x at the ISI end over training per condition (mean and 95 % CI across seeds: its Figures 5 and 7),
 final x against p with the regression slope, its CI and R² (Figure 6/8), the ANOVA across conditions, the
 Euclidean distance to the optimal centre (9(2p − 1), 9, 0) (eq. 17) with a one-sided Welch t-test SAC vs
@@ -20,6 +21,7 @@ import numpy as np
 
 from policies.agents.store import AgentInfo
 from policies.agents.train import episodes
+from policies.experiments import home
 from policies.experiments.analysis import anova, mean_ci, regression, welch
 from policies.experiments.plan import Plan, Run
 
@@ -107,6 +109,8 @@ def analyse(plan: Plan, out: Path, record: dict[str, Any]) -> dict[str, Any]:
                                            for b in range(BINS)] for p in sorted(by_p)}})
         results["series"][s] = entry
     results["comparisons"] = _comparisons(plan, numbers)
+    if plan.analysis == "home":
+        results["home"] = home.analyse(plan, out)
     return results
 
 
@@ -335,6 +339,8 @@ def markdown(plan: Plan, results: dict[str, Any], at: Path, figures: dict[str, P
         for s, entry in results["series"].items():
             lines.append(f"| {s} | {_ci(entry['final_distance'])} | "
                          f"{number(STUDY.get(s.split('-')[0], {}).get('distance'))} |")
+    if plan.analysis == "home":
+        lines += home.markdown(results["home"], figures, rel)
     if results["comparisons"]:
         lines += ["", "## SAC against PPO (one-sided Welch t-tests)", "",
                   "| SAC | PPO | measure | SAC mean | PPO mean | t (df) | p |", "|---|---|---|---:|---:|---|---:|"]
@@ -375,6 +381,8 @@ def write(plan: Plan, out: Path, record: dict[str, Any], into: Path | None = Non
         figures["final_x"], figures["over_training"] = out / "final-x.png", out / "over-training.png"
         plot_final_x(results, figures["final_x"])
         plot_over_training(plan, results, figures["over_training"])
+    if plan.analysis == "home":
+        figures.update(home.plot(results["home"], out))
     written = markdown(plan, results, page.parent, figures, record.get("wall_time_s", 0.0))
     page.write_text(keep_below(written, page.read_text() if page.is_file() else ""))
     return page

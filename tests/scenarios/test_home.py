@@ -4,6 +4,7 @@ import pytest
 
 from tests.helpers import run_summary
 from twin import config as configuration
+from twin.scenarios.home.actions import K, serves
 from twin.scenarios.home.config import HomeConfig
 from twin.scenarios.home.flat import HomeMap
 from twin.scenarios.home.reward import EmotionReading, face_positivity, fuse, reward
@@ -32,10 +33,61 @@ def test_summary_fields(scripted):
     for summary in scripted:  # the scripted robot follows the intent changes of both runs, within the episode
         assert summary["intent_changes_followed"] >= 1
         assert 0.0 < summary["intent_change_latency_s"] < summary["sim_time_s"]
+        every = [x for values in summary["intent_change_latencies_s"].values() for x in values]
+        assert set(summary["intent_change_latencies_s"]) == set(TASKS)
+        assert len(every) == summary["intent_changes_followed"]
+        assert summary["intent_change_latency_s"] == pytest.approx(sum(every) / len(every))
+        assert summary["policy_score"] is None  # the scripted robot gives no probabilities
     assert abs(s["feedback_fraction"] - 0.4) < 0.05  # moderate: 60 % of the feedback is lost
     for field in ("steps", "real_time_factor", "episode_return", "can_frames_sent", "policy_timeouts",
                   "trajectory_sha256"):
         assert field in s
+
+
+def test_a_response_is_the_first_step_towards_the_new_request():
+    user_room = HomeMap().room_of(*HomeMap().user)
+    navigation, question, delivery = range(3)
+    assert serves(navigation, 3, K["navigate"], 3, user_room) and not serves(navigation, 3, K["navigate"], 2, user_room)
+    assert serves(question, 2, K["answer"], 2, user_room) and serves(question, 2, K["navigate"], user_room, user_room)
+    assert not serves(question, 2, K["answer"], 1, user_room) and not serves(question, 2, K["chat"], -1, user_room)
+    assert serves(delivery, 1, K["navigate"], OBJECT_ROOMS[1], user_room)
+    assert serves(delivery, 1, K["pick"], 1, user_room)
+    assert not serves(delivery, 1, K["pick"], 2, user_room) and not serves(delivery, 1, K["place"], -1, user_room)
+
+
+class _Master:
+    """What HomeMetrics.on_tick reads of a master: the time and the user's and policy's outputs."""
+
+    def __init__(self):
+        self.time = 0.0
+        self.outputs = {"user": {"home.intent_changes": 0, "home.request_active": True, "home.intent": 0,
+                                 "home.request_target": 3, "home.feedback_present": False},
+                        "policy": {"action_started": False, "action_kind": K["none"], "action_arg": -1}}
+
+    def tick(self, time, user=(), **policy):
+        self.time = time
+        self.outputs["user"].update(user)
+        self.outputs["policy"].update({"action_started": False, **policy})
+
+
+def test_the_latency_runs_from_the_change_to_the_first_step_towards_the_new_request():
+    from twin.scenarios.home.metrics import HomeMetrics
+
+    metrics, master = HomeMetrics(HomeConfig()), _Master()
+    metrics.on_start(master)
+    script = [(1.0, {"home.intent_changes": 1}, {}),  # navigation to room 3 asked
+              (1.5, {}, {"action_started": True, "action_kind": K["navigate"], "action_arg": 2}),  # elsewhere
+              (3.2, {}, {"action_started": True, "action_kind": K["navigate"], "action_arg": 3}),  # there: 2.2 s
+              (4.0, {"home.intent_changes": 2, "home.intent": 2, "home.request_target": 0}, {}),  # deliver object 0
+              (5.0, {"home.intent_changes": 3, "home.intent": 0, "home.request_target": 2}, {}),  # overtaken
+              (6.5, {}, {"action_started": True, "action_kind": K["navigate"], "action_arg": 2}),  # 1.5 s
+              (7.0, {"home.intent_changes": 4, "home.request_target": 2}, {}),  # the drive under way serves it
+              (8.0, {"home.intent_changes": 5, "home.request_active": False}, {})]  # no request: no latency
+    for time, user, policy in script:
+        master.tick(time, user, **policy)
+        metrics.on_tick(master, int(time * 10))
+    assert metrics.latencies["navigation"] == pytest.approx([2.2, 1.5])
+    assert metrics.latencies["delivery"] == [] and metrics.already_served == 1
 
 
 def test_random_policy_completes_less(tmp_path, scripted, user_fmu):

@@ -317,6 +317,7 @@ def _summary(master: Master, metrics, reports: dict, hasher: TrajectoryHash, wal
         "can_bus_load": bus_load(bits, sim),
         "policy_decisions": reports.get("policy", {}).get("decisions"),
         "policy_timeouts": master.misses.get("policy", 0),
+        "policy_score": reports.get("policy", {}).get("score"),  # a trained agent's decision confidence
         "policy_service_misses": reports.get("policy", {}).get("service_misses"),
         "participant_misses": master.misses,
         "participants_lost": {**deployment.lost(), **({"policy": reports["policy"]["external_lost"]}

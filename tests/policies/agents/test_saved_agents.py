@@ -18,9 +18,10 @@ FIXTURES = REPO / "tests" / "fixtures" / "agents"
 # its floating point does (home's does not). A change to what the agent does changes both. Since only the
 # user model's outputs the scenario reads cross (issue 13), the hashes cover fewer outputs: re-recorded on the
 # AMD EPYC, where every figure of both runs is what it was before (e9a9b4d4… and 615f530c… then); the Intel
-# machine's is yet to be re-recorded.
+# machine's is yet to be re-recorded. Home's hash covers the request's target since the intent-change
+# latency judges responses by it (bed658a4… before, with every action the same: checked by hashing without it).
 REACHING = {"783dd73b5c767a057c112bae439616d9200948a3d3732a8e9a468d80fc2665d6"}
-HOME = {"bed658a40b100cd38c23c39332500a230d0bcdaede0d0589d08edb977680195b"}
+HOME = {"0aa879ce76e59a5ec0fa6c2765c2f9cf93291b67fc8065ff5eca47cca23565fe"}
 
 
 @pytest.mark.parametrize("agent, scenario, steps, placement, sha256", [

@@ -11,7 +11,7 @@ one more decision after the 21 actions, to let it run on.
 from __future__ import annotations
 
 from twin.scenarios.user_behaviour import ACTION_KINDS as KINDS
-from twin.scenarios.user_behaviour import OBJECTS, ROOMS, TOPICS
+from twin.scenarios.user_behaviour import OBJECT_ROOMS, OBJECTS, ROOMS, TOPICS
 
 K = {name: i for i, name in enumerate(KINDS)}
 
@@ -41,5 +41,14 @@ def index(kind: str, arg: int = -1) -> int:
     return ACTIONS.index((K[kind], arg))
 
 
-# Which action kinds serve which intent (in the FMU's intent order): how intent-change latency is judged.
-FITS = ({K["navigate"]}, {K["answer"]}, {K["pick"], K["place"]})
+def serves(intent: int, target: int, kind: int, arg: int, user_room: int) -> bool:
+    """Whether starting action (kind, arg) is a first step towards the request (intent, target), in the
+    FMU's intent order: driving to the room named (navigation); driving to the person or answering the
+    topic (information); driving to the object's room or picking the object (delivery). How the
+    intent-change latency is judged: from the change until the robot turns to the new request, as the
+    study's response delay, not until it reaches the action that completes it."""
+    if intent == 0:
+        return kind == K["navigate"] and arg == target
+    if intent == 1:
+        return (kind == K["navigate"] and arg == user_room) or (kind == K["answer"] and arg == target)
+    return (kind == K["navigate"] and arg == OBJECT_ROOMS[target]) or (kind == K["pick"] and arg == target)

@@ -36,7 +36,7 @@ class HomeScenario(Scenario):
     flags = {"steps": "steps", "seed": "seed", "sparsity": "sparsity"}
     # Read by the metrics (tasks, intent-change latency; the reward reads the policy's inputs), the env's info
     # and the task's ground truth (intent, category).
-    user_reads = ("home.intent", "home.category", "home.request_active", "home.intent_changes",
+    user_reads = ("home.intent", "home.category", "home.request_active", "home.request_target", "home.intent_changes",
                   *(f"home.tasks_{what}_{t}" for t in TASKS for what in ("requested", "completed")))
 
     def connections(self) -> list[Connection]:
