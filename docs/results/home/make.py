@@ -104,17 +104,24 @@ def main() -> None:
               "two thirds of it is tasks completed, and a policy that does nothing useful scores about 0.",
               "", "![returns](home/returns.png)", ""]
     lines += _interruptible()
-    lines += ["## The study as an experiment plan: not run yet", "",
+    lines += ["## The study as an experiment plan: under way", "",
               "[home-study.toml](../../configs/experiments/home-study.toml) (a cluster: 5 seeds, 1,000,000 "
               "decisions a run) and [home-study-local.toml](../../configs/experiments/home-study-local.toml) "
-              "(this machine: 2 seeds, 20,480 decisions a run, about 4 hours) train the full method (belief, "
+              "(this machine: 2 seeds, 10,240 decisions a run) train the full method (belief, "
               "automaton, long-term value, history GRU, action embedding, soft update, safe KL) and each of "
               "no intent, no automaton, no long-term value, no safe KL and plain PPO at light, moderate and "
-              "heavy sparsity, with interruptible actions. Neither has been run, so nothing here says how a "
-              "learnt policy compares with the scripted one or with the study's 78 % at heavy sparsity. The "
-              "plans' write-up is the returns over training (`[analysis] kind = \"learning\"`); the study's "
-              "evaluation (completion per task type on 50 episodes a cell, recognition over the five "
-              "categories, the latency distribution, the policy score's spread) is not an analysis yet.", "",
+              "heavy sparsity, with interruptible actions. Their analysis (`[analysis] kind = \"home\"`, "
+              "docs/experiments.md) plays every trained agent 25 (cluster: 10) evaluation episodes at its "
+              "sparsity, 50 a cell over the seeds, and the scripted and random robots 50 at each; it reports "
+              "completion per task type and sparsity with intervals, the response-delay distribution, the "
+              "policy score's spread and the category recognition. The local plan's runs have not all "
+              "finished, so nothing here yet says how a learnt policy compares with the scripted one or with "
+              "the study's 78 % at heavy sparsity.", "",
+              "Its recognition job is done (`policies.experiments.home`: the home belief over the five "
+              "categories fitted on 16 scripted episodes, judged on 50 held-out ticks of each category from 8 "
+              "other episodes, one fit): recall request_help 0.98, idle 0.64, urgent 0.98, chatting 0.88, busy "
+              "0.28; accuracy 0.75 on the balanced sample, 0.83 on all 24,000 held-out ticks. The study's 0.90 "
+              "on request_help is reached; idle and busy, two quiet people, are told apart poorly.", "",
               "What a short run does, seen once: PPO after 1,024 decisions (the test suite's former race: "
               "`twin train home --steps 1024 --belief-episodes 4 --envs 1`, training seed 0, `twin eval DIR "
               "--episodes 3`), from scratch or cloned from the scripted policy (`--warm-start --demo-episodes "
@@ -134,42 +141,41 @@ def _share(sparsity: str) -> float:
 
 
 def _latencies(name: str) -> list[float]:
-    """Every intent-change latency of the episodes (each episode's summary has their mean and count; with one
-    change an episode, the mean is the one)."""
-    return [r["intent_change_latency_s"] for r in load(name)["runs"] if r["intent_change_latency_s"] is not None]
+    """Every intent-change latency of the episodes, of every task type."""
+    return [x for r in load(name)["runs"] for values in r["intent_change_latencies_s"].values() for x in values]
 
 
 def _interruptible() -> list[str]:
     lines = ["## Interruptible actions", "",
              "`decision_period = 1.0`: the policy is asked every second while an action runs and when the person "
              "starts to speak, and may let it run on (`continue`) or replace it. The scripted policy lets an "
-             "action run on unless it has understood a new request. Intent-change latency: from the change of "
-             "intent until the robot starts an action that serves the new intent (per episode, the mean over its "
-             "changes followed).", "",
-             "| sparsity | decisions | latency median, s | latency mean, s | episodes with a change followed "
+             "action run on unless it has understood a new request. Intent-change latency: from a change of "
+             "intent that brings a new request until the robot starts an action towards it (docs/scenarios.md); "
+             "every change followed in the 8 episodes counts.", "",
+             "| sparsity | decisions | latency median, s | latency mean, s | changes followed "
              "| tasks completed |", "|---|---|---|---|---|---|"]
     for sparsity in SPARSITY:
         for label, name in (("when the action is done", f"scripted-{sparsity}"),
                             ("every 1 s and on speech", f"scripted-interruptible-{sparsity}")):
             latencies = _latencies(name)
             lines.append(f"| {sparsity} | {label} | {np.median(latencies):.2f} | {np.mean(latencies):.2f} | "
-                         f"{len(latencies)} of 8 | {completion(load(name)['runs'])} |")
+                         f"{len(latencies)} | {completion(load(name)['runs'])} |")
     lines += ["", "![latency](home/latency.png)", "",
-              "The study reports 1.17-1.56 s by intent category. With interruptible actions the scripted robot's "
-              "median falls by about two thirds but stays above 2 s: the person voices a new request only when "
-              "they next speak (every 5 s while a request is pending, 3 s when urgent), and the scripted robot "
-              "acts once it has heard it. Per-episode means over 8 episodes are few; read them as a direction, "
-              "not a distribution.", ""]
+              "The study reports 1.17-1.56 s by intent category. The person says a new request as soon as "
+              "their intent changes; a robot that decides only when its action is done turns to it after the "
+              "action under way, one asked every second within about a second. Until this analysis the latency "
+              "ran to the request's completing action (the pick of a delivery, the answer of a question), so it "
+              "held the drive there as well and read 4.9-5.4 s for the interruptible robot.", ""]
     figure, axes = plt.subplots(figsize=(7, 3.5))
     for i, sparsity in enumerate(SPARSITY):
         for j, (name, colour) in enumerate(((f"scripted-{sparsity}", "tab:grey"),
                                             (f"scripted-interruptible-{sparsity}", "tab:blue"))):
             values = _latencies(name)
-            axes.scatter(np.full(len(values), 3 * i + j) + np.linspace(-0.15, 0.15, len(values)), values,
+            axes.scatter(np.full(len(values), 3 * i + j) + np.linspace(-0.3, 0.3, len(values)), values,
                          color=colour, s=18, label=None if i else ("when done" if j == 0 else "every 1 s + speech"))
     axes.axhline(2.0, color="tab:red", lw=0.8, ls="--", label="2 s")
     axes.set_xticks([0.5, 3.5, 6.5], SPARSITY)
-    axes.set_ylabel("intent-change latency, s (episode mean)")
+    axes.set_ylabel("intent-change latency, s")
     axes.set_title("scripted robot, 8 episodes per sparsity")
     axes.legend(fontsize=8)
     figure.tight_layout()
