@@ -56,7 +56,9 @@ def _train_run(run: Run, scenario: str, envs: int, cpus: float, curriculum: dict
     (folder_path / STOP_FILE).unlink(missing_ok=True)  # left by a driver stopped before this run took it
     started = time.perf_counter()
     eval_episodes = run.train.get("eval_episodes", 0)
-    if is_agent(folder_path):
+    if run.algo == "dqn":  # the hallway study's DQN on the plan's learned reward (policies.experiments.hallway)
+        _train_dqn(run, scenario, folder_path)
+    elif is_agent(folder_path):
         if AgentInfo.load(folder_path).steps < run.steps:
             resume(folder_path, run.steps, progress=False, eval_episodes=eval_episodes)
     else:
@@ -75,6 +77,25 @@ def _train_run(run: Run, scenario: str, envs: int, cpus: float, curriculum: dict
     info = AgentInfo.load(folder_path)
     return {"node": ray.get_runtime_context().get_node_id(), "host": socket.gethostname(), "steps": info.steps,
             "wall_time_s": info.wall_time_s, "task_time_s": time.perf_counter() - started}
+
+
+def _train_dqn(run: Run, scenario: str, folder: Path) -> None:
+    """A DQN run on the reward the plan fitted (OUT/reward). It has no saves to continue from: a run stopped
+    half-way trains again from its start."""
+    from policies.agents.dqn.sound import train as train_dqn
+
+    if is_agent(folder) and AgentInfo.load(folder).steps >= run.steps:
+        return
+    shutil.rmtree(folder, ignore_errors=True)
+    cls = scenarios.get(scenario)
+    config_file = folder.parent / f".{run.name}.config.toml"
+    config_file.write_text(configuration.dump(configuration.replace(cls.config_class(), **run.config), cls.name,
+                                              cls.title))
+    try:
+        train_dqn(str(folder.parent.parent / "reward"), str(folder), run.steps, run.seed, str(config_file),
+                  progress=False)
+    finally:
+        config_file.unlink(missing_ok=True)
 
 
 def prepare(plan: Plan, out: Path, resume: bool) -> dict[str, Any]:

@@ -27,6 +27,7 @@ import numpy as np
 
 from policies.agents.store import AgentInfo
 from policies.experiments.analysis import mean_ci
+from policies.experiments.figures import ci, number, pyplot, save_figure
 from policies.experiments.plan import Plan, Run
 from twin import config as configuration
 from twin import scenarios
@@ -228,8 +229,6 @@ def analyse(plan: Plan, out: Path) -> dict[str, Any]:
 
 def plot(results: dict[str, Any], folder: Path) -> dict[str, Path]:
     """Completion by sparsity per method (95 % CI), the latency distributions, the category confusion."""
-    from policies.experiments.writeup import pyplot, save_figure
-
     plt, figures = pyplot(), {}
     methods = list(results["cells"])
     if methods:
@@ -273,8 +272,6 @@ def plot(results: dict[str, Any], folder: Path) -> dict[str, Path]:
 
 def markdown(results: dict[str, Any], figures: dict[str, Path], rel) -> list[str]:
     """The home sections of the write-up; rel: a figure's path as the page links it."""
-    from policies.experiments.writeup import _ci, number
-
     def pct(c):  # a completion rate and its interval, which cannot leave [0, 100] %
         if not c or c["mean"] is None:
             return "n/a"
@@ -311,7 +308,7 @@ def markdown(results: dict[str, Any], figures: dict[str, Path], rel) -> list[str
             if level in by:
                 cell = by[level]
                 lines.append(f"| {method} | {level} | " + " | ".join(pct(cell["completion_by_task"][t]) for t in TASKS)
-                             + f" | {_ci(cell['return'], 1)} | {cell['completed']} / {cell['requested']} |")
+                             + f" | {ci(cell['return'], 1)} | {cell['completed']} / {cell['requested']} |")
     lines += ["", "## Intent-change response delay", "",
               "From a change of intent that brings a new request until the robot starts an action towards it "
               "(docs/scenarios.md); changes the running action already served are counted apart. Study: "
@@ -336,7 +333,7 @@ def markdown(results: dict[str, Any], figures: dict[str, Path], rel) -> list[str
     for method, by in results["cells"].items():
         scores = [by.get(level, {}).get("score_sd") for level in SPARSITIES]
         if any(scores):
-            lines.append(f"| {method} | " + " | ".join(_ci(c, 3) if c else "n/a" for c in scores) + " |")
+            lines.append(f"| {method} | " + " | ".join(ci(c, 3) if c else "n/a" for c in scores) + " |")
     if "recognition" in results:
         r = results["recognition"]
         lines += ["", "## Behaviour-category recognition", "",

@@ -61,8 +61,9 @@ from twin import scenarios
 from twin.errors import TwinError
 
 # centering: seed 002's; home: seed 000's (completion, recognition, latency, policy score, from evaluation
-# episodes of every trained agent and the baselines); learning: returns over training only
-ANALYSES = ("centering", "home", "learning")
+# episodes of every trained agent and the baselines); hallway: seed 001's (demonstrations, IRL offline, DQN on
+# the learned reward closed loop: policies.experiments.hallway); learning: returns over training only
+ANALYSES = ("centering", "hallway", "home", "learning")
 
 
 class PlanError(TwinError):
@@ -175,6 +176,8 @@ class Plan:
     variants: dict[str, dict[str, Any]] = dataclasses.field(default_factory=dict)  # name -> train options
     # evaluation episodes per trained agent and per baseline condition ({"episodes", "baseline_episodes"})
     evaluation: dict[str, int] = dataclasses.field(default_factory=dict)
+    # the hallway analysis' own stages ([demonstrations], [irl], [reward]: policies.experiments.hallway)
+    study: dict[str, Any] = dataclasses.field(default_factory=dict)
 
     def runs(self) -> list[Run]:
         """Every (algorithm, condition, seed), in the order they are scheduled."""
@@ -206,9 +209,76 @@ class Plan:
         not what is trained (a folder of runs belongs to one fingerprint)."""
         data = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
                 if f.name not in ("name", "description", "deviations", "source", "evaluation")}
-        if not self.variants:  # a plan without variants keeps the fingerprint it had before there were any
-            del data["variants"]
+        for name in ("variants", "study"):  # a plan without them keeps the fingerprint it had before them
+            if not data[name]:
+                del data[name]
         return hashlib.sha256(json.dumps(data, sort_keys=True, default=list).encode()).hexdigest()
+
+
+HALLWAY_DEFAULTS = {"demonstrations": {"episodes": 122, "seed": 0},
+            "reward": {"learner": "linear", "oversample": True, "epochs": 200}}
+# a cross-validation's options (twin irl / twin bc): the allowed values, or the type
+IRL_OPTIONS = {"learner": ("linear", "ann", "bc"), "classes": (7, 3), "adjust": bool, "oversample": bool,
+               "history": bool, "epochs": int, "folds": int, "split": ("episodes", "rows")}
+
+
+def _hallway_stages(data: dict[str, Any], source: str) -> dict[str, Any]:
+    """The hallway analysis' stages ([demonstrations], [irl], [reward]: policies.experiments.hallway),
+    checked, with their defaults."""
+    error = PlanError
+
+    def table(name):
+        value = data.get(name, {})
+        if not isinstance(value, dict):
+            raise error(f"{source}: [{name}] must be a table")
+        return value
+
+    def whole(value, where, low, high):
+        if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+            raise error(f"{where} must be a whole number within {low}-{high}, got {value!r}")
+        return value
+
+    study: dict[str, Any] = {}
+    demos = {**HALLWAY_DEFAULTS["demonstrations"], **table("demonstrations")}
+    for key in demos:
+        if key not in HALLWAY_DEFAULTS["demonstrations"]:
+            raise error(f"{source}: unknown field 'demonstrations.{key}' (known: episodes, seed)")
+    study["demonstrations"] = {"episodes": whole(demos["episodes"], f"{source}: field 'demonstrations.episodes'",
+                                                 2, 100_000),
+                               "seed": whole(demos["seed"], f"{source}: field 'demonstrations.seed'", 0, 2**31 - 1)}
+    study["irl"] = {}
+    for name, options in table("irl").items():
+        where = f"{source}: field 'irl.{name}'"
+        if not isinstance(options, dict) or "/" in name:
+            raise error(f"{where} must be a table of twin irl options, e.g. {{learner = \"linear\"}}")
+        checked = {}
+        for key, value in options.items():
+            kind = IRL_OPTIONS.get(key)
+            if kind is None:
+                raise error(f"{where}: unknown option '{key}' (known: {', '.join(IRL_OPTIONS)})")
+            if isinstance(kind, tuple) and value not in kind:
+                raise error(f"{where}.{key} must be one of {', '.join(map(str, kind))}, got {value!r}")
+            if kind is bool and not isinstance(value, bool):
+                raise error(f"{where}.{key} must be true or false, got {value!r}")
+            if kind is int:
+                value = whole(value, f"{where}.{key}", 2 if key == "folds" else 1, 100_000)
+            checked[key] = value
+        if "learner" not in checked:
+            raise error(f"{where} names no learner (linear, ann or bc)")
+        if checked.get("adjust") and checked.get("classes", 7) != 3:
+            raise error(f"{where}: the label adjustment is for 3 classes (classes = 3)")
+        study["irl"][name] = checked
+    reward = {**HALLWAY_DEFAULTS["reward"], **table("reward")}
+    for key in reward:
+        if key not in HALLWAY_DEFAULTS["reward"]:
+            raise error(f"{source}: unknown field 'reward.{key}' (known: {', '.join(HALLWAY_DEFAULTS['reward'])})")
+    if reward["learner"] != "linear":
+        raise error(f"{source}: field 'reward.learner': the DQN's reward is the linear one (twin irl --reward "
+                    f"linear), got {reward['learner']!r}")
+    if not isinstance(reward["oversample"], bool):
+        raise error(f"{source}: field 'reward.oversample' must be true or false")
+    study["reward"] = {**reward, "epochs": whole(reward["epochs"], f"{source}: field 'reward.epochs'", 1, 100_000)}
+    return study
 
 
 def _show(value) -> str:
@@ -220,7 +290,8 @@ def _show(value) -> str:
 
 
 SECTIONS = {"experiment", "budget", "config", "train", "curriculum", "conditions", "variants", "evaluation",
-            "analysis"}
+            "analysis", "demonstrations", "irl", "reward"}
+HALLWAY_SECTIONS = ("demonstrations", "irl", "reward")  # the hallway analysis' stages
 EXPERIMENT_FIELDS = {"name", "scenario", "description", "deviations", "algorithms", "seeds", "envs", "cpus_per_run"}
 
 
@@ -279,10 +350,13 @@ def from_mapping(data: dict[str, Any], source: str = "plan", text: str = "") -> 
     algorithms = experiment.get("algorithms")
     if not isinstance(algorithms, list) or not algorithms:
         raise PlanError(f"{where}algorithms' must be a non-empty list, e.g. {list(task.algorithms)}")
+    trainable = tuple(task.algorithms)
+    if scenario == "hallway" and _table(data, "analysis", source).get("kind") == "hallway":
+        trainable += ("dqn",)  # on the plan's learned reward (policies.agents.dqn.sound)
     for algo in algorithms:
-        if algo not in task.algorithms:
+        if algo not in trainable:
             raise PlanError(f"{where}algorithms' holds {algo!r}; the {scenario} scenario trains "
-                            f"{' or '.join(task.algorithms)}")
+                            f"{' or '.join(trainable)}")
     if len(set(algorithms)) != len(algorithms):
         raise PlanError(f"{where}algorithms' names an algorithm twice")
     seeds = experiment.get("seeds", 1)
@@ -407,11 +481,23 @@ def from_mapping(data: dict[str, Any], source: str = "plan", text: str = "") -> 
         raise PlanError(f"{source}: the centering analysis is the reaching study's; this plan is {scenario}")
     if kind == "home" and scenario != "home":
         raise PlanError(f"{source}: the home analysis is the home study's; this plan is {scenario}")
-    if episodes and kind != "home":
+    if kind == "hallway" and scenario != "hallway":
+        raise PlanError(f"{source}: the hallway analysis is the hallway study's; this plan is {scenario}")
+    if episodes and kind not in ("home", "hallway"):
         raise PlanError(f"{source}: fields 'evaluation.episodes' and 'evaluation.baseline_episodes' are read by the "
-                        f"home analysis only; this plan's is {kind!r}")
+                        f"home and hallway analyses only; this plan's is {kind!r}")
+    if "baseline_episodes" in episodes and kind == "hallway":
+        raise PlanError(f"{source}: field 'evaluation.baseline_episodes': the hallway analysis plays every policy "
+                        f"evaluation.episodes episodes, on the same seeds")
+    study: dict[str, Any] = {}
+    if kind == "hallway":
+        study = _hallway_stages(data, source)
+    elif any(section in data for section in HALLWAY_SECTIONS):
+        raise PlanError(f"{source}: [{next(s for s in HALLWAY_SECTIONS if s in data)}] is a stage of the hallway "
+                        f"analysis; this plan's is {kind!r}")
+    evaluation_episodes = {"home": {"episodes": 25, "baseline_episodes": 50, **episodes},
+                           "hallway": {"episodes": 10, **episodes}}.get(kind, {})
     return Plan(name, scenario, str(experiment.get("description", "")), tuple(deviations), tuple(algorithms),
                 tuple(seeds),
                 {a: int(budget[a]) for a in algorithms}, envs, float(cpus), fixed_config, fixed_train, curriculum,
-                conditions, final, kind, text, variants, {"episodes": 25, "baseline_episodes": 50, **episodes}
-                if kind == "home" else {})
+                conditions, final, kind, text, variants, evaluation_episodes, study)

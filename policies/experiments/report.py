@@ -29,7 +29,7 @@ import numpy as np
 from policies.agents.store import BELIEF_FILE, AgentInfo
 from policies.experiments import plan as plans
 from policies.experiments.engine import map_calls, ray_session, run_plans
-from policies.experiments.writeup import number, pyplot, save_figure
+from policies.experiments.figures import number, pyplot, save_figure
 from twin.scenarios.user_behaviour import SPARSITY, TASKS
 
 P_RIGHT = (0.0, 0.5, 1.0)

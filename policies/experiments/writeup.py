@@ -21,8 +21,9 @@ import numpy as np
 
 from policies.agents.store import AgentInfo
 from policies.agents.train import episodes
-from policies.experiments import home
+from policies.experiments import hallway, home
 from policies.experiments.analysis import anova, mean_ci, regression, welch
+from policies.experiments.figures import ci, number, pyplot, save_figure
 from policies.experiments.plan import Plan, Run
 
 BINS = 20  # points of the over-training curves
@@ -111,6 +112,8 @@ def analyse(plan: Plan, out: Path, record: dict[str, Any]) -> dict[str, Any]:
     results["comparisons"] = _comparisons(plan, numbers)
     if plan.analysis == "home":
         results["home"] = home.analyse(plan, out)
+    if plan.analysis == "hallway":
+        results["hallway"] = hallway.analyse(plan, out)
     return results
 
 
@@ -136,23 +139,6 @@ def _comparisons(plan: Plan, numbers: dict[str, dict]) -> list[dict[str, Any]]:
 
 
 # --- figures --------------------------------------------------------------------------------------------
-
-def pyplot():
-    """matplotlib's pyplot on the file-only Agg backend (no display on a cluster node or in CI)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def save_figure(figure, path: Path) -> None:
-    """Writes a figure as PNG and frees it: the write-ups' figures all look alike."""
-    figure.tight_layout()
-    figure.savefig(path, dpi=110)
-    pyplot().close(figure)
-
 
 def plot_over_training(plan: Plan, results: dict[str, Any], path: Path) -> None:
     """Figures 5 and 7: mean hand x at the ISI end over training per condition, 95 % CI across seeds."""
@@ -230,19 +216,6 @@ def plot_returns(plan: Plan, out: Path, results: dict[str, Any], path: Path) -> 
 
 # --- the Markdown ---------------------------------------------------------------------------------------
 
-def number(value, digits: int = 2) -> str:
-    """A table cell: the value to `digits` decimals, or n/a."""
-    return "n/a" if value is None else f"{value:.{digits}f}"
-
-
-def _ci(cell: dict[str, Any] | None, digits: int = 2) -> str:
-    if not cell or cell["mean"] is None:
-        return "n/a"
-    if cell["ci"] is None:
-        return f"{cell['mean']:.{digits}f} (n = 1, no interval)"
-    return f"{cell['mean']:.{digits}f} [{cell['ci'][0]:.{digits}f}, {cell['ci'][1]:.{digits}f}]"
-
-
 def _verdict(fit: dict[str, Any] | None, study_slope: float | None) -> str:
     if fit is None:
         return "no regression (fewer than 3 runs or one p)"
@@ -304,7 +277,7 @@ def markdown(plan: Plan, results: dict[str, Any], at: Path, figures: dict[str, P
               "|---|---|---:|---|"]
     for s, entry in results["series"].items():
         study = STUDY.get(s.split("-")[0], {}).get("return") if plan.analysis == "centering" else None
-        lines.append(f"| {s} | {_ci(entry['final_return'])} | {number(study)} | {_ci(entry['steps_per_second'], 1)} |")
+        lines.append(f"| {s} | {ci(entry['final_return'])} | {number(study)} | {ci(entry['steps_per_second'], 1)} |")
     lines += ["", f"![returns over training]({rel(figures['returns'])})", ""]
     if plan.analysis == "centering":
         lines += ["## Centering: final hand x against p", "",
@@ -323,7 +296,7 @@ def markdown(plan: Plan, results: dict[str, Any], at: Path, figures: dict[str, P
         lines += ["", "| series | p | final hand x (mean, 95 % CI) | optimum |", "|---|---:|---|---:|"]
         for s, entry in results["series"].items():
             for p, cell in entry["final_x_by_p"].items():
-                lines.append(f"| {s} | {float(p):.1f} | {_ci(cell)} | {9 * (2 * float(p) - 1):+.1f} |")
+                lines.append(f"| {s} | {float(p):.1f} | {ci(cell)} | {9 * (2 * float(p) - 1):+.1f} |")
         lines += ["", f"![final hand x against p]({rel(figures['final_x'])})", "",
                   "## Centering over training", "",
                   f"![hand x at the ISI end over training]({rel(figures['over_training'])})", ""]
@@ -337,10 +310,12 @@ def markdown(plan: Plan, results: dict[str, Any], at: Path, figures: dict[str, P
         lines += ["## Distance to the optimal centre (9(2p − 1), 9, 0)", "",
                   "| series | final distance (mean, 95 % CI) | study |", "|---|---|---:|"]
         for s, entry in results["series"].items():
-            lines.append(f"| {s} | {_ci(entry['final_distance'])} | "
+            lines.append(f"| {s} | {ci(entry['final_distance'])} | "
                          f"{number(STUDY.get(s.split('-')[0], {}).get('distance'))} |")
     if plan.analysis == "home":
         lines += home.markdown(results["home"], figures, rel)
+    if plan.analysis == "hallway":
+        lines += hallway.markdown(plan, results["hallway"], figures, rel)
     if results["comparisons"]:
         lines += ["", "## SAC against PPO (one-sided Welch t-tests)", "",
                   "| SAC | PPO | measure | SAC mean | PPO mean | t (df) | p |", "|---|---|---|---:|---:|---|---:|"]
@@ -383,6 +358,8 @@ def write(plan: Plan, out: Path, record: dict[str, Any], into: Path | None = Non
         plot_over_training(plan, results, figures["over_training"])
     if plan.analysis == "home":
         figures.update(home.plot(results["home"], out))
+    if plan.analysis == "hallway":
+        figures.update(hallway.plot(results["hallway"], out))
     written = markdown(plan, results, page.parent, figures, record.get("wall_time_s", 0.0))
     page.write_text(keep_below(written, page.read_text() if page.is_file() else ""))
     return page

@@ -49,7 +49,7 @@ def test_a_plan_without_variants_keeps_its_fingerprint():
 
     plan = plans.load(PLANS / "reaching-centering-ci.toml")
     before = {f.name: getattr(plan, f.name) for f in dataclasses.fields(plan)  # as computed before variants
-              if f.name not in ("name", "description", "deviations", "source", "variants", "evaluation")}
+              if f.name not in ("name", "description", "deviations", "source", "variants", "evaluation", "study")}
     assert plan.fingerprint() == hashlib.sha256(json.dumps(before, sort_keys=True, default=list).encode()).hexdigest()
     varied = plans.from_mapping(plans.tomllib.loads((PLANS / "reaching-centering-ci.toml").read_text()
                                                      + '\n[variants]\nplain = {masking = false}\n'))
@@ -76,7 +76,7 @@ def test_the_home_evaluation_episodes_are_not_the_design():
     more = plans.from_mapping(plans.tomllib.loads(text.replace("episodes = 25", "episodes = 40")))
     assert a.evaluation == {"episodes": 25, "baseline_episodes": 50} and more.evaluation["episodes"] == 40
     assert a.fingerprint() == more.fingerprint()
-    with pytest.raises(plans.PlanError, match="read by the home analysis only"):
+    with pytest.raises(plans.PlanError, match="read by the home and hallway analyses only"):
         plans.from_mapping(plans.tomllib.loads((PLANS / "reaching-centering-ci.toml").read_text()
                                                .replace("[evaluation]", "[evaluation]\nepisodes = 5")))
     with pytest.raises(plans.PlanError, match="evaluation.episodes' must be"):

@@ -1,0 +1,284 @@
+"""Seed 001's study as a plan (`[analysis] kind = "hallway"`): demonstrations, MaxEnt IRL cross-validated
+offline, DQN on the learned reward and the closed-loop comparison, each stage as Ray tasks.
+
+    [demonstrations]   episodes = 122, seed = 0   `twin record hallway`: the dataset, once
+    [irl]              named cross-validations, each `twin irl`/`twin bc`'s options:
+                       NAME = {learner = "linear"|"ann"|"bc", classes = 7|3, adjust, oversample, history,
+                               epochs, folds, split = "episodes"|"rows"}
+    [reward]           the reward the plan's DQN runs learn on, fitted on the whole dataset (linear;
+                       oversample = true|false, epochs)
+    algorithms         "dqn" (on that reward: twin dqn) and "ppo" (on the hand-written reward: twin train)
+    [evaluation]       episodes = N: every trained agent and the demonstrator, scripted and random robots,
+                       closed loop on the same seeds (EVAL_SEED on)
+
+The output folder adds demonstrations/ (the Minari dataset), reward/, irl/NAME/ (results.json and the
+per-epoch figures, the study's Figures 13-17) and evaluations/NAME.json to an experiment's. `prepare`
+records and fits what is missing before the runs train, `evaluate` plays what is missing after; both keep
+what they did, so `--resume` and `twin experiment render` redo nothing.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from policies.experiments.analysis import mean_ci
+from policies.experiments.figures import ci, pyplot, save_figure
+from policies.experiments.plan import Plan
+from twin.scenarios.user_behaviour import EVENTS
+
+EVAL_SEED = 1000  # closed-loop evaluation episodes' first seed (the demonstrations are recorded from 0 on)
+BASELINES = ("demonstrator", "scripted", "random")
+# Seed 001's figures (section 4.3): 3-class macro precision after the adjustment passes 0.4; no_sound 92 %.
+STUDY = {"macro_precision_3_adjusted": "> 0.4", "no_sound": 0.919}
+
+
+def _dataset(out: Path) -> Path:
+    from policies.record import DATASET_ID
+
+    return Path(out) / "demonstrations" / DATASET_ID
+
+
+def _record(plan: Plan, out: Path) -> None:
+    from policies.record import record
+
+    folder = Path(out) / "demonstrations"
+    shutil.rmtree(folder, ignore_errors=True)  # a recording stopped half-way is no dataset
+    config = Path(out) / "evaluations" / "config.toml"
+    record(plan.study["demonstrations"]["episodes"], folder, plan.study["demonstrations"]["seed"],
+           config_path=str(config), progress=False)
+
+
+def _fit_reward(plan: Plan, out: Path) -> str:
+    from policies.irl import dataset, reward
+
+    r = plan.study["reward"]
+    demos = dataset.load(_dataset(out))
+    folder = Path(out) / "reward"
+    reward.fit_whole(demos, iterations=r["epochs"], seed=0, oversampled=r["oversample"]).save(folder)
+    return str(folder)
+
+
+def _cross_validate(plan: Plan, out: Path, name: str) -> str:
+    from policies.irl import dataset, study
+
+    options = dict(plan.study["irl"][name])
+    demos = dataset.load(_dataset(out), with_history=options.pop("history", False))
+    learner = options.pop("learner")
+    epochs = options.pop("epochs", {"linear": 200, "ann": 100, "bc": 50}[learner])
+    result = study.cross_validate(demos, study.Options(learner=learner, epochs=epochs, seed=0, **options),
+                                  progress=False)
+    folder = Path(out) / "irl" / name
+    study.plot(result, folder)
+    (folder / "results.json").write_text(json.dumps(result, indent=1) + "\n")
+    return str(folder)
+
+
+def _config_file(plan: Plan, out: Path) -> Path:
+    """The plan's hallway configuration, which the recording and the baselines play in."""
+    from twin import config as configuration
+    from twin import scenarios
+
+    cls = scenarios.get("hallway")
+    path = Path(out) / "evaluations" / "config.toml"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(configuration.dump(configuration.replace(cls.config_class(), **plan.config), cls.name, cls.title))
+    return path
+
+
+def prepare(plan: Plan, out: Path, address: str | None = None, progress: bool = True) -> None:
+    """Records the demonstrations, then fits the DQN's reward and runs the cross-validations, what is
+    missing of them, as Ray tasks."""
+    from policies.experiments.engine import map_calls, ray_session
+
+    out = Path(out)
+    _config_file(plan, out)
+    with ray_session(address):
+        if not (_dataset(out) / "data").is_dir():
+            map_calls([("demonstrations", _record, (plan, out))], "recording", progress=progress)
+        calls = [] if (out / "reward" / "reward.json").is_file() else [("reward", _fit_reward, (plan, out))]
+        calls += [(name, _cross_validate, (plan, out, name)) for name in plan.study["irl"]
+                  if not (out / "irl" / name / "results.json").is_file()]
+        if calls:
+            map_calls(calls, "fitting", progress=progress)
+
+
+def _play(plan: Plan, out: Path, who: str, path: str) -> str:
+    """One closed-loop evaluation: a trained agent (a run's name) or a baseline, on the plan's seeds."""
+    import torch
+
+    torch.set_num_threads(1)
+    episodes = plan.evaluation["episodes"]
+    if who == "demonstrator":
+        from policies.agents.dqn.reference import summaries
+        from twin import scenarios
+
+        config = scenarios.get("hallway").configure(str(_config_file(plan, out)))
+        runs = summaries(config, [EVAL_SEED + n for n in range(episodes)])
+    else:
+        from policies.agents.evaluate import evaluate
+
+        folder = out / "runs" / who if who not in BASELINES else None
+        result = evaluate(folder, episodes, seed=EVAL_SEED, policy=None if folder else who, progress=False,
+                          scenario="hallway", config=None if folder else str(_config_file(plan, out)))
+        runs = result["runs"]
+    keys = ("events_presented", "events_handled", "sound_precision", "sound_recall", "collisions", "time_to_goal_s",
+            "episode_return")
+    Path(path).write_text(json.dumps({"episodes": episodes, "seed": EVAL_SEED,
+                                      "summaries": [{k: r.get(k) for k in keys} for r in runs]}) + "\n")
+    return path
+
+
+def _evaluations(plan: Plan, out: Path) -> dict[str, Path]:
+    folder = Path(out) / "evaluations"
+    return {who: folder / f"{who}.json" for who in [*BASELINES, *(r.name for r in plan.runs())]}
+
+
+def _kept(path: Path, plan: Plan) -> bool:
+    return path.is_file() and json.loads(path.read_text()).get("episodes") == plan.evaluation["episodes"]
+
+
+def evaluate(plan: Plan, out: Path, address: str | None = None, progress: bool = True) -> None:
+    """Plays the closed-loop evaluations not kept yet, of the baselines and the trained runs."""
+    from policies.experiments.engine import map_calls, ray_session
+
+    out = Path(out)
+    trained = {r.name for r in plan.runs() if (out / "runs" / r.name / "agent.json").is_file()}
+    calls = [(who, _play, (plan, out, who, str(path))) for who, path in _evaluations(plan, out).items()
+             if not _kept(path, plan) and (who in BASELINES or who in trained)]
+    if calls:
+        with ray_session(address):
+            map_calls(calls, "evaluating", progress=progress)
+
+
+# --- the analysis -----------------------------------------------------------------------------------
+
+def _macro(values: dict) -> float | None:
+    present = [v for v in values.values() if v is not None]
+    return float(np.mean(present)) if present else None
+
+
+def _closed_loop(summaries: list[dict]) -> dict[str, Any]:
+    """A policy's closed-loop figures over its episodes, each with its 95 % interval."""
+    return {"episodes": len(summaries),
+            "handled": {e: mean_ci([s["events_handled"][e] / max(s["events_presented"][e], 1) for s in summaries])
+                        for e in EVENTS},
+            "macro_precision": mean_ci([_macro(s["sound_precision"]) for s in summaries]),
+            "macro_recall": mean_ci([_macro(s["sound_recall"]) for s in summaries]),
+            "collisions": mean_ci([s["collisions"] for s in summaries]),
+            "goal_reached": sum(s["time_to_goal_s"] is not None for s in summaries),
+            "time_to_goal_s": mean_ci([s["time_to_goal_s"] for s in summaries]),
+            "task_return": mean_ci([s["episode_return"] for s in summaries])}
+
+
+def analyse(plan: Plan, out: Path) -> dict[str, Any]:
+    out = Path(out)
+    results: dict[str, Any] = {"irl": {}, "closed_loop": {}, "missing": []}
+    for name in plan.study["irl"]:
+        path = out / "irl" / name / "results.json"
+        if path.is_file():
+            r = json.loads(path.read_text())
+            results["irl"][name] = {"options": r["options"], "epochs": r["epochs"], "final": r["final"],
+                                    "features": r["features"], "steps": r["steps"], "episodes": r["episodes"],
+                                    "class_balance": r["class_balance"], "wall_time_s": r["wall_time_s"],
+                                    "curves": [str(p) for p in sorted((out / "irl" / name).glob("*.png"))]}
+        else:
+            results["missing"].append(f"irl/{name}")
+    groups: dict[str, list[dict]] = {}
+    for who, path in _evaluations(plan, out).items():
+        if not _kept(path, plan):
+            results["missing"].append(f"evaluations/{who}")
+            continue
+        summaries = json.loads(path.read_text())["summaries"]
+        series = who if who in BASELINES else who.rsplit("-seed", 1)[0]
+        groups.setdefault(series, []).append(summaries)
+        if who not in BASELINES:
+            results["closed_loop"][who] = _closed_loop(summaries)
+    for series, lists in groups.items():  # a method over its seeds' episodes together
+        results["closed_loop"][f"{series} (all)" if series not in BASELINES else series] = \
+            _closed_loop([s for g in lists for s in g])
+    return results
+
+
+def plot(results: dict[str, Any], folder: Path) -> dict[str, Path]:
+    """Events handled and sound macro precision per policy, closed loop (95 % intervals); the IRL runs'
+    per-epoch curves copied beside it (irl-NAME-accuracy.png, ...)."""
+    figures = {}
+    for name, r in results["irl"].items():
+        for curve in map(Path, r["curves"]):
+            figures[f"irl/{name}/{curve.stem}"] = Path(folder) / f"irl-{name}-{curve.name}"
+            if curve.resolve() != figures[f"irl/{name}/{curve.stem}"].resolve():
+                shutil.copy(curve, figures[f"irl/{name}/{curve.stem}"])
+    rows = {name: c for name, c in results["closed_loop"].items() if name in BASELINES or name.endswith("(all)")}
+    if not rows:
+        return figures
+    plt = pyplot()
+    figure, axes = plt.subplots(1, 2, figsize=(11, 4))
+    names = list(rows)
+    for i, event in enumerate(EVENTS):
+        cells = [rows[n]["handled"][event] for n in names]
+        axes[0].bar(np.arange(len(names)) + (i - 1) * 0.25, [c["mean"] or 0 for c in cells], 0.25, label=event)
+    axes[0].set_ylabel("share of the events handled")
+    axes[0].legend(fontsize=8)
+    precision = [rows[n]["macro_precision"] for n in names]
+    axes[1].bar(range(len(names)), [c["mean"] or 0 for c in precision],
+                yerr=[0 if c["ci"] is None else c["ci"][1] - c["mean"] for c in precision], capsize=3)
+    axes[1].axhline(0.8, color="tab:red", ls="--", lw=0.8, label="the issue's 0.8")
+    axes[1].set_ylabel("sound macro precision against the demonstrator")
+    axes[1].legend(fontsize=8)
+    for ax in axes:
+        ax.set_xticks(range(len(names)), [n.replace(" (all)", "") for n in names], rotation=20, ha="right", fontsize=8)
+    figures["closed_loop"] = Path(folder) / "hallway-closed-loop.png"
+    save_figure(figure, figures["closed_loop"])
+    return figures
+
+
+def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel) -> list[str]:
+    def interval(entry):
+        return "n/a" if entry is None else f"{entry['mean']:.3f} [{entry['low']:.3f}, {entry['high']:.3f}]"
+
+    demos = plan.study["demonstrations"]
+    lines = ["## Offline: MaxEnt IRL and behaviour cloning, cross-validated", "",
+             f"On {demos['episodes']} demonstrated episodes (seeds {demos['seed']} on, `demonstrations/`). The last "
+             "epoch's figures, the mean over the folds with a 95 % t interval over the fold values; the "
+             f"study: macro precision over 3 adjusted classes {STUDY['macro_precision_3_adjusted']}.", ""]
+    if results["missing"]:
+        lines += [f"**Not done yet:** {', '.join(results['missing'])}.", ""]
+    lines += ["| run | options | accuracy | macro precision, 7 sounds | macro precision, 3 classes | time |",
+              "|---|---|---|---|---|---|"]
+    for name, r in results["irl"].items():
+        o, f = r["options"], r["final"]
+        options = ", ".join(f"{k} {v}" for k, v in o.items() if k in ("learner", "classes", "adjust", "oversample",
+                                                                       "split", "folds")) + f", {r['epochs']} epochs" \
+            + (", history" if "history" in r["features"] else "")
+        seven = interval(f["macro_precision"]) if o["classes"] == 7 else "–"
+        three = interval(f.get("macro_precision_3") if o["classes"] == 7 else f["macro_precision"])
+        lines.append(f"| {name} | {options} | {interval(f['accuracy'])} | {seven} | {three} | "
+                     f"{r['wall_time_s']:.0f} s |")
+    lines.append("")
+    for key, path in figures.items():
+        if key.startswith("irl/"):
+            lines.append(f"![{key[4:].replace('/', ': ')}]({rel(path)})")
+    r = plan.study["reward"]
+    lines += ["", "## Closed loop: DQN on the learned reward", "",
+              f"The DQN runs learn on the linear reward fitted on the whole dataset ({r['epochs']} iterations, "
+              f"{'oversampled' if r['oversample'] else 'not oversampled'}; `reward/`), choosing the sound while "
+              "the scripted baseline moves; PPO runs, if the plan has them, learn on the hand-written reward. "
+              f"Every policy plays {plan.evaluation['episodes']} episodes on the seeds {EVAL_SEED:,} on. Handled: "
+              "the share of the presented events handled; macro precision and recall against the demonstrator's "
+              "sounds, per episode, then the mean over episodes; 95 % t intervals. A method's `(all)` row pools "
+              "its seeds' episodes.", "",
+              "| policy | " + " | ".join(EVENTS) + " | sound macro precision | macro recall | collisions | goal "
+              "reached | time to goal, s | task return |", "|---|" + "---|" * (len(EVENTS) + 6)]
+    for name, c in results["closed_loop"].items():
+        lines.append(f"| {name} | " + " | ".join(ci(c["handled"][e]) for e in EVENTS)
+                     + f" | {ci(c['macro_precision'], 3)} | {ci(c['macro_recall'], 3)} | {ci(c['collisions'])} | "
+                       f"{c['goal_reached']}/{c['episodes']} | {ci(c['time_to_goal_s'], 1)} | "
+                       f"{ci(c['task_return'])} |")
+    if "closed_loop" in figures:
+        lines += ["", f"![closed loop]({rel(figures['closed_loop'])})"]
+    return lines + [""]

@@ -1,0 +1,101 @@
+"""Seed 001's study as a plan: its stages checked with one-line errors, and a tiny plan end to end through
+`twin experiment run` (record, fit, cross-validate, train DQN and PPO, play closed loop, write up) and
+`render` (nothing done again)."""
+
+import json
+
+import pytest
+
+from policies.experiments import plan as plans
+from tests.helpers import REPO, run_twin
+
+PLAN = """
+[experiment]
+name = "hallway-tiny"
+scenario = "hallway"
+algorithms = ["dqn", "ppo"]
+seeds = 2
+
+[budget]
+dqn = 300
+ppo = 64
+
+[demonstrations]
+episodes = 4
+
+[irl]
+linear-7 = {learner = "linear", epochs = 5, folds = 2}
+bc-3-adjusted = {learner = "bc", classes = 3, adjust = true, epochs = 3, folds = 2}
+
+[reward]
+epochs = 5
+
+[train]
+eval_episodes = 0
+
+[evaluation]
+episodes = 1
+
+[analysis]
+kind = "hallway"
+"""
+
+
+def test_the_shipped_hallway_plans_are_the_study_design():
+    for name, seeds in (("hallway-study-local.toml", 3), ("hallway-study.toml", 5)):
+        plan = plans.load(REPO / "configs" / "experiments" / name)
+        assert {r.algo for r in plan.runs()} == {"dqn", "ppo"} and len(plan.seeds) == seeds
+        assert plan.study["demonstrations"]["episodes"] == 122  # the study's 109,473 frames
+        irl = plan.study["irl"]
+        assert {"linear", "ann", "bc"} == {o["learner"] for o in irl.values()}
+        assert irl["ann-3-adjusted"] == {"learner": "ann", "classes": 3, "adjust": True,
+                                         "epochs": 30 if seeds == 3 else 100}
+        assert plan.study["reward"]["oversample"]  # the study's recipe
+
+
+LEARNING = PLAN.replace('algorithms = ["dqn", "ppo"]', 'algorithms = ["ppo"]').replace("dqn = 300\n", "") \
+    .replace('kind = "hallway"', 'kind = "learning"').replace("[evaluation]\nepisodes = 1\n", "")
+
+
+@pytest.mark.parametrize("text, message", [
+    (PLAN.replace('linear-7 = {learner = "linear",', "linear-7 = {"), "irl.linear-7' names no learner"),
+    (PLAN.replace("epochs = 5, folds = 2}", "epochs = 5, folds = 2, depth = 3}"), "unknown option 'depth'"),
+    (PLAN.replace("classes = 3, adjust", "classes = 7, adjust"), "label adjustment is for 3 classes"),
+    (PLAN.replace("[reward]\n", '[reward]\nlearner = "ann"\n'), "the DQN's reward is the linear one"),
+    (PLAN.replace("[demonstrations]\nepisodes = 4", "[demonstrations]\nepisodes = 1"),
+     "demonstrations.episodes' must be a whole number within 2"),
+    (PLAN.replace("[evaluation]\n", "[evaluation]\nbaseline_episodes = 3\n"), "plays every policy"),
+    (PLAN.replace('kind = "hallway"', 'kind = "learning"'), "holds 'dqn'"),
+    (LEARNING, r"\[demonstrations\] is a stage of the hallway analysis"),
+    (LEARNING[:LEARNING.index("[demonstrations]")] + "[evaluation]\nepisodes = 1\n"
+     + LEARNING[LEARNING.index("[train]"):],
+     "read by the home and hallway analyses only"),
+])
+def test_a_broken_hallway_stage_is_one_line_naming_it(text, message):
+    with pytest.raises(plans.PlanError, match=message):
+        plans.from_mapping(plans.tomllib.loads(text))
+
+
+@pytest.mark.slow
+def test_a_hallway_plan_runs_every_stage_and_renders_without_redoing_any(tmp_path):
+    path, out = tmp_path / "plan.toml", tmp_path / "exp"
+    path.write_text(PLAN)
+    run_twin("experiment", "run", str(path), "--out", str(out), timeout=1200, check=True)
+    results = json.loads((out / "results.json").read_text())["hallway"]
+    assert results["missing"] == []
+    assert set(results["irl"]) == {"linear-7", "bc-3-adjusted"}
+    assert results["irl"]["linear-7"]["final"]["macro_precision"]["mean"] is not None
+    assert results["irl"]["bc-3-adjusted"]["options"]["adjust"] is True
+    loop = results["closed_loop"]
+    assert {"demonstrator", "scripted", "random", "dqn-seed0", "ppo-seed1", "dqn (all)", "ppo (all)"} <= set(loop)
+    assert loop["demonstrator"]["macro_precision"]["mean"] > 0.99  # its own sounds, against itself (within a step)
+    assert loop["dqn (all)"]["episodes"] == 2
+    assert json.loads((out / "runs" / "dqn-seed0" / "agent.json").read_text())["algo"] == "dqn"
+    assert (out / "hallway-closed-loop.png").is_file() and (out / "irl-linear-7-macro-precision.png").is_file()
+    kept = {p: p.stat().st_mtime_ns for p in [*out.glob("evaluations/*.json"), *out.glob("irl/*/results.json"),
+                                              out / "reward" / "reward.json"]}
+    run_twin("experiment", "render", str(out), check=True)
+    run_twin("experiment", "run", str(path), "--out", str(out), "--resume", timeout=600, check=True)
+    assert {p: p.stat().st_mtime_ns for p in kept} == kept
+    text = (out / "results.md").read_text()
+    assert "## Closed loop: DQN on the learned reward" in text and "| dqn (all) |" in text
