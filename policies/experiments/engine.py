@@ -344,6 +344,12 @@ def run_plans(experiments: list[tuple[Plan, Path]], address: str | None = None, 
     return records
 
 
+def trained_runs(plan: Plan, out: Path) -> set[str]:
+    """The names of the plan's runs trained to their steps in `out` (what may be evaluated)."""
+    return {r.name for r in plan.runs() if is_agent(Path(out) / "runs" / r.name)
+            and AgentInfo.load(Path(out) / "runs" / r.name).steps >= r.steps}
+
+
 def estimate(plan: Plan, rates: dict[str, float]) -> dict[str, Any]:
     """Run count and core-hours of the plan at `rates` (env steps per second of one run, per algorithm)."""
     runs = plan.runs()

@@ -48,9 +48,8 @@ def _record(plan: Plan, out: Path) -> None:
 
     folder = Path(out) / "demonstrations"
     shutil.rmtree(folder, ignore_errors=True)  # a recording stopped half-way is no dataset
-    config = Path(out) / "evaluations" / "config.toml"
     record(plan.study["demonstrations"]["episodes"], folder, plan.study["demonstrations"]["seed"],
-           config_path=str(config), progress=False)
+           config_path=str(_config_file(out)), progress=False)
 
 
 def _fit_reward(plan: Plan, out: Path) -> str:
@@ -78,16 +77,20 @@ def _cross_validate(plan: Plan, out: Path, name: str) -> str:
     return str(folder)
 
 
-def _config_file(plan: Plan, out: Path) -> Path:
-    """The plan's hallway configuration, which the recording and the baselines play in."""
+def _config_file(out: Path) -> Path:
+    """The plan's hallway configuration, which the recording and the baselines play in (_write_config)."""
+    return Path(out) / "evaluations" / "config.toml"
+
+
+def _write_config(plan: Plan, out: Path) -> None:
+    """Writes _config_file, before the tasks that read it start."""
     from twin import config as configuration
     from twin import scenarios
 
     cls = scenarios.get("hallway")
-    path = Path(out) / "evaluations" / "config.toml"
+    path = _config_file(out)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(configuration.dump(configuration.replace(cls.config_class(), **plan.config), cls.name, cls.title))
-    return path
 
 
 def prepare(plan: Plan, out: Path, address: str | None = None, progress: bool = True) -> None:
@@ -96,7 +99,7 @@ def prepare(plan: Plan, out: Path, address: str | None = None, progress: bool = 
     from policies.experiments.engine import map_calls, ray_session
 
     out = Path(out)
-    _config_file(plan, out)
+    _write_config(plan, out)
     with ray_session(address):
         if not (_dataset(out) / "data").is_dir():
             map_calls([("demonstrations", _record, (plan, out))], "recording", progress=progress)
@@ -117,14 +120,14 @@ def _play(plan: Plan, out: Path, who: str, path: str) -> str:
         from policies.agents.dqn.reference import summaries
         from twin import scenarios
 
-        config = scenarios.get("hallway").configure(str(_config_file(plan, out)))
+        config = scenarios.get("hallway").configure(str(_config_file(out)))
         runs = summaries(config, [EVAL_SEED + n for n in range(episodes)])
     else:
         from policies.agents.evaluate import evaluate
 
         folder = out / "runs" / who if who not in BASELINES else None
         result = evaluate(folder, episodes, seed=EVAL_SEED, policy=None if folder else who, progress=False,
-                          scenario="hallway", config=None if folder else str(_config_file(plan, out)))
+                          scenario="hallway", config=None if folder else str(_config_file(out)))
         runs = result["runs"]
     keys = ("events_presented", "events_handled", "sound_precision", "sound_recall", "collisions", "time_to_goal_s",
             "episode_return")
@@ -144,13 +147,14 @@ def _kept(path: Path, plan: Plan) -> bool:
 
 def evaluate(plan: Plan, out: Path, address: str | None = None, progress: bool = True) -> None:
     """Plays the closed-loop evaluations not kept yet, of the baselines and the trained runs."""
-    from policies.experiments.engine import map_calls, ray_session
+    from policies.experiments.engine import map_calls, ray_session, trained_runs
 
     out = Path(out)
-    trained = {r.name for r in plan.runs() if (out / "runs" / r.name / "agent.json").is_file()}
+    trained = trained_runs(plan, out)
     calls = [(who, _play, (plan, out, who, str(path))) for who, path in _evaluations(plan, out).items()
              if not _kept(path, plan) and (who in BASELINES or who in trained)]
     if calls:
+        _write_config(plan, out)
         with ray_session(address):
             map_calls(calls, "evaluating", progress=progress)
 

@@ -25,7 +25,6 @@ from typing import Any
 
 import numpy as np
 
-from policies.agents.store import AgentInfo
 from policies.experiments.analysis import mean_ci
 from policies.experiments.figures import ci, number, pyplot, save_figure
 from policies.experiments.plan import Plan, Run
@@ -140,10 +139,9 @@ def missing(plan: Plan, out: Path) -> list[str]:
 def evaluate(plan: Plan, out: Path, address: str | None = None, progress: bool = True) -> list[str]:
     """Plays every evaluation job not kept yet, for the runs that are trained; returns what is still
     missing (the jobs of runs not trained)."""
-    from policies.experiments.engine import map_calls, ray_session
+    from policies.experiments.engine import map_calls, ray_session, trained_runs
 
-    trained = {r.name for r in plan.runs() if (out / "runs" / r.name).is_dir()
-               and AgentInfo.load(out / "runs" / r.name).steps >= r.steps}
+    trained = trained_runs(plan, out)
     jobs = _jobs(plan, out)
     todo = [(name, *jobs[name]) for name in missing(plan, out)
             if jobs[name][0] is not _play or jobs[name][1][0] is None or Path(jobs[name][1][0]).name in trained]

@@ -216,7 +216,7 @@ class Plan:
 
 
 HALLWAY_DEFAULTS = {"demonstrations": {"episodes": 122, "seed": 0},
-            "reward": {"learner": "linear", "oversample": True, "epochs": 200}}
+                    "reward": {"learner": "linear", "oversample": True, "epochs": 200}}
 # a cross-validation's options (twin irl / twin bc): the allowed values, or the type
 IRL_OPTIONS = {"learner": ("linear", "ann", "bc"), "classes": (7, 3), "adjust": bool, "oversample": bool,
                "history": bool, "epochs": int, "folds": int, "split": ("episodes", "rows")}
@@ -225,60 +225,43 @@ IRL_OPTIONS = {"learner": ("linear", "ann", "bc"), "classes": (7, 3), "adjust": 
 def _hallway_stages(data: dict[str, Any], source: str) -> dict[str, Any]:
     """The hallway analysis' stages ([demonstrations], [irl], [reward]: policies.experiments.hallway),
     checked, with their defaults."""
-    error = PlanError
-
-    def table(name):
-        value = data.get(name, {})
-        if not isinstance(value, dict):
-            raise error(f"{source}: [{name}] must be a table")
-        return value
-
-    def whole(value, where, low, high):
-        if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
-            raise error(f"{where} must be a whole number within {low}-{high}, got {value!r}")
-        return value
-
-    study: dict[str, Any] = {}
-    demos = {**HALLWAY_DEFAULTS["demonstrations"], **table("demonstrations")}
-    for key in demos:
-        if key not in HALLWAY_DEFAULTS["demonstrations"]:
-            raise error(f"{source}: unknown field 'demonstrations.{key}' (known: episodes, seed)")
-    study["demonstrations"] = {"episodes": whole(demos["episodes"], f"{source}: field 'demonstrations.episodes'",
-                                                 2, 100_000),
-                               "seed": whole(demos["seed"], f"{source}: field 'demonstrations.seed'", 0, 2**31 - 1)}
-    study["irl"] = {}
-    for name, options in table("irl").items():
+    stages: dict[str, Any] = {}
+    for section in ("demonstrations", "reward"):
+        given = _table(data, section, source)
+        for key in given:
+            if key not in HALLWAY_DEFAULTS[section]:
+                raise _unknown(f"{source}: [{section}]", key, HALLWAY_DEFAULTS[section])
+        stages[section] = {**HALLWAY_DEFAULTS[section], **given}
+    demos = stages["demonstrations"]
+    _whole(2, 100_000)(demos["episodes"], f"{source}: field 'demonstrations.episodes'")
+    _whole(0)(demos["seed"], f"{source}: field 'demonstrations.seed'")
+    reward = stages["reward"]
+    if reward["learner"] != "linear":
+        raise PlanError(f"{source}: field 'reward.learner': the DQN's reward is the linear one (twin irl --reward "
+                        f"linear), got {reward['learner']!r}")
+    _bool(reward["oversample"], f"{source}: field 'reward.oversample'")
+    _whole(1, 100_000)(reward["epochs"], f"{source}: field 'reward.epochs'")
+    stages["irl"] = {}
+    for name, options in _table(data, "irl", source).items():
         where = f"{source}: field 'irl.{name}'"
         if not isinstance(options, dict) or "/" in name:
-            raise error(f"{where} must be a table of twin irl options, e.g. {{learner = \"linear\"}}")
-        checked = {}
+            raise PlanError(f"{where} must be a table of twin irl options, e.g. {{learner = \"linear\"}}")
         for key, value in options.items():
             kind = IRL_OPTIONS.get(key)
             if kind is None:
-                raise error(f"{where}: unknown option '{key}' (known: {', '.join(IRL_OPTIONS)})")
+                raise _unknown(where, key, IRL_OPTIONS)
             if isinstance(kind, tuple) and value not in kind:
-                raise error(f"{where}.{key} must be one of {', '.join(map(str, kind))}, got {value!r}")
-            if kind is bool and not isinstance(value, bool):
-                raise error(f"{where}.{key} must be true or false, got {value!r}")
+                raise PlanError(f"{where}.{key} must be one of {', '.join(map(str, kind))}, got {value!r}")
+            if kind is bool:
+                _bool(value, f"{where}.{key}")
             if kind is int:
-                value = whole(value, f"{where}.{key}", 2 if key == "folds" else 1, 100_000)
-            checked[key] = value
-        if "learner" not in checked:
-            raise error(f"{where} names no learner (linear, ann or bc)")
-        if checked.get("adjust") and checked.get("classes", 7) != 3:
-            raise error(f"{where}: the label adjustment is for 3 classes (classes = 3)")
-        study["irl"][name] = checked
-    reward = {**HALLWAY_DEFAULTS["reward"], **table("reward")}
-    for key in reward:
-        if key not in HALLWAY_DEFAULTS["reward"]:
-            raise error(f"{source}: unknown field 'reward.{key}' (known: {', '.join(HALLWAY_DEFAULTS['reward'])})")
-    if reward["learner"] != "linear":
-        raise error(f"{source}: field 'reward.learner': the DQN's reward is the linear one (twin irl --reward "
-                    f"linear), got {reward['learner']!r}")
-    if not isinstance(reward["oversample"], bool):
-        raise error(f"{source}: field 'reward.oversample' must be true or false")
-    study["reward"] = {**reward, "epochs": whole(reward["epochs"], f"{source}: field 'reward.epochs'", 1, 100_000)}
-    return study
+                _whole(2 if key == "folds" else 1, 100_000)(value, f"{where}.{key}")
+        if "learner" not in options:
+            raise PlanError(f"{where} names no learner (linear, ann or bc)")
+        if options.get("adjust") and options.get("classes", 7) != 3:
+            raise PlanError(f"{where}: the label adjustment is for 3 classes (classes = 3)")
+        stages["irl"][name] = dict(options)
+    return stages
 
 
 def _show(value) -> str:

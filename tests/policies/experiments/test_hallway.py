@@ -59,11 +59,11 @@ LEARNING = PLAN.replace('algorithms = ["dqn", "ppo"]', 'algorithms = ["ppo"]').r
 
 @pytest.mark.parametrize("text, message", [
     (PLAN.replace('linear-7 = {learner = "linear",', "linear-7 = {"), "irl.linear-7' names no learner"),
-    (PLAN.replace("epochs = 5, folds = 2}", "epochs = 5, folds = 2, depth = 3}"), "unknown option 'depth'"),
+    (PLAN.replace("epochs = 5, folds = 2}", "epochs = 5, folds = 2, depth = 3}"), "unknown field 'depth'"),
     (PLAN.replace("classes = 3, adjust", "classes = 7, adjust"), "label adjustment is for 3 classes"),
     (PLAN.replace("[reward]\n", '[reward]\nlearner = "ann"\n'), "the DQN's reward is the linear one"),
     (PLAN.replace("[demonstrations]\nepisodes = 4", "[demonstrations]\nepisodes = 1"),
-     "demonstrations.episodes' must be a whole number within 2"),
+     "demonstrations.episodes' must be within 2..100000"),
     (PLAN.replace("[evaluation]\n", "[evaluation]\nbaseline_episodes = 3\n"), "plays every policy"),
     (PLAN.replace('kind = "hallway"', 'kind = "learning"'), "holds 'dqn'"),
     (LEARNING, r"\[demonstrations\] is a stage of the hallway analysis"),
