@@ -579,7 +579,9 @@ def _cmd_experiment_run(args) -> int:
         rates = dict(args.rate) if args.rate else engine.measure_rates(plan)
         missing = [a for a in plan.algorithms if a not in rates]
         if missing:
-            raise TwinError(f"--rate gives no steps/s for {', '.join(missing)}")
+            raise TwinError(f"--rate gives no steps/s for {', '.join(missing)}"
+                            + (" (a DQN run learns on the plan's fitted reward, so its speed is not measured: about "
+                               "140 steps/s on one core here, docs/results.md)" if "dqn" in missing else ""))
         e = engine.estimate(plan, rates)
         print(f"{plan.name}: {e['runs']} runs ("
               + ", ".join(f"{a.upper()} {n} x {plan.budget[a]:,} steps" for a, n in e["runs_per_algorithm"].items())
@@ -587,7 +589,9 @@ def _cmd_experiment_run(args) -> int:
         for algo, hours in e["core_hours"].items():
             how = "given" if args.rate else "measured here"
             print(f"  {algo.upper()}: {rates[algo]:.1f} env steps/s per run ({how}) -> {hours:,.1f} core-hours")
-        print(f"  total {e['total_core_hours']:,.1f} core-hours; nothing was run (--dry-run)")
+        print(f"  total {e['total_core_hours']:,.1f} core-hours"
+              + ("; the recording and the cross-validations come on top" if plan.analysis == "hallway" else "")
+              + "; nothing was run (--dry-run)")
         return 0
     out = Path(args.out or f"experiments/{plan.name}")
     from policies.experiments import hallway, home
@@ -626,7 +630,7 @@ def _rate(text: str) -> tuple[str, float]:
         rate = float(value)
     except ValueError:
         rate = 0.0
-    if algo not in ("ppo", "sac") or not rate > 0:
+    if algo not in ("ppo", "sac", "dqn") or not rate > 0:
         raise argparse.ArgumentTypeError(f"expected ALGO=STEPS_PER_SECOND (e.g. sac=11.5), got {text!r}")
     return algo, rate
 

@@ -361,7 +361,8 @@ def estimate(plan: Plan, rates: dict[str, float]) -> dict[str, Any]:
 
 def measure_rates(plan: Plan) -> dict[str, float]:
     """Env steps per second of one run of each algorithm on this machine, with the plan's networks and
-    environments, learner in the loop (policies.agents.train.training_rate), on the run's CPU share."""
+    environments, learner in the loop (policies.agents.train.training_rate), on the run's CPU share; not
+    DQN's, which needs the plan's fitted reward."""
     import torch
 
     from policies.agents.train import training_rate
@@ -369,5 +370,5 @@ def measure_rates(plan: Plan) -> dict[str, float]:
     torch.set_num_threads(max(1, int(plan.cpus_per_run)))
     steps = {"ppo": 4096, "sac": 600}
     return {algo: training_rate(plan.scenario, algo, steps.get(algo, 2048), plan.envs,
-                                net=plan.train.get("net"))[0] for algo in plan.algorithms}
+                                net=plan.train.get("net"))[0] for algo in plan.algorithms if algo != "dqn"}
 

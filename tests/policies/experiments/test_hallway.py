@@ -99,3 +99,13 @@ def test_a_hallway_plan_runs_every_stage_and_renders_without_redoing_any(tmp_pat
     assert {p: p.stat().st_mtime_ns for p in kept} == kept
     text = (out / "results.md").read_text()
     assert "## Closed loop: DQN on the learned reward" in text and "| dqn (all) |" in text
+
+
+def test_the_paper_plan_dry_run_counts_its_runs_and_asks_for_the_dqn_speed():
+    plan = str(REPO / "configs" / "experiments" / "hallway-study.toml")
+    result = run_twin("experiment", "run", plan, "--dry-run", "--rate", "dqn=140", "--rate", "ppo=50", check=True)
+    assert "10 runs (DQN 5 x 200,000 steps, PPO 5 x 1,000,000 steps)" in result.stdout
+    assert "the recording and the cross-validations come on top" in result.stdout
+    refused = run_twin("experiment", "run", plan, "--dry-run", "--rate", "ppo=50")
+    assert refused.returncode == 1 and "no steps/s for dqn" in refused.stderr
+    assert len(refused.stderr.strip().splitlines()) == 1
