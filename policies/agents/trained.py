@@ -38,6 +38,12 @@ class TrainedPolicy(Policy):
             raise TwinError(f"unknown policy '{argument}': not scripted, random, external, service:NAME or the "
                             f"folder of a trained agent (twin train --out)")
         info = AgentInfo.load(Path(argument))
+        if info.algo == "bc":  # the cloned sound forest (a hallway plan's closed-loop baseline)
+            from policies.agents.bc.sound import BcSoundPolicy
+
+            if info.scenario != request.scenario:
+                raise TwinError(f"{argument} was cloned for the {info.scenario} scenario, not {request.scenario}")
+            return BcSoundPolicy(Path(argument), request.config)
         if info.algo == "dqn":  # the sound DQN on an IRL reward (twin dqn)
             from policies.agents.dqn.sound import DqnSoundPolicy
 

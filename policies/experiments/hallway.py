@@ -6,12 +6,13 @@ offline, DQN on the learned reward and the closed-loop comparison, each stage as
                        NAME = {learner = "linear"|"ann"|"bc", classes = 7|3, adjust, oversample, history,
                                epochs, folds, split = "episodes"|"rows"}
     [reward]           the reward the plan's DQN runs learn on, fitted on the whole dataset (linear;
-                       oversample = true|false, epochs)
+                       oversample = true|false, epochs); the cloned forest (policies.agents.bc), fitted
+                       on the whole dataset alike, plays beside them
     algorithms         "dqn" (on that reward: twin dqn) and "ppo" (on the hand-written reward: twin train)
     [evaluation]       episodes = N: every trained agent and the demonstrator, scripted and random robots,
                        closed loop on the same seeds (EVAL_SEED on)
 
-The output folder adds demonstrations/ (the Minari dataset), reward/, irl/NAME/ (results.json and the
+The output folder adds demonstrations/ (the Minari dataset), reward/, bc/, irl/NAME/ (results.json and the
 per-epoch figures, the study's Figures 13-17) and evaluations/NAME.json to an experiment's. `prepare`
 records and fits what is missing before the runs train, `evaluate` plays what is missing after; both keep
 what they did, so `--resume` and `twin experiment render` redo nothing.
@@ -32,7 +33,7 @@ from policies.experiments.plan import Plan
 from twin.scenarios.user_behaviour import EVENTS
 
 EVAL_SEED = 1000  # closed-loop evaluation episodes' first seed (the demonstrations are recorded from 0 on)
-BASELINES = ("demonstrator", "scripted", "random")
+BASELINES = ("demonstrator", "scripted", "random", "bc")  # bc: the cloned forest in bc/ (prepare fits it)
 # Seed 001's figures (section 4.3): 3-class macro precision after the adjustment passes 0.4; no_sound 92 %.
 STUDY = {"macro_precision_3_adjusted": "> 0.4", "no_sound": 0.919}
 
@@ -77,6 +78,13 @@ def _cross_validate(plan: Plan, out: Path, name: str) -> str:
     return str(folder)
 
 
+def _clone(plan: Plan, out: Path) -> str:
+    from policies.agents.bc.sound import fit
+
+    return str(fit(_dataset(out), Path(out) / "bc", seed=0, oversampled=plan.study["reward"]["oversample"],
+                   config=str(_config_file(out))))
+
+
 def _config_file(out: Path) -> Path:
     """The plan's hallway configuration, which the recording and the baselines play in (_write_config)."""
     return Path(out) / "evaluations" / "config.toml"
@@ -94,8 +102,8 @@ def _write_config(plan: Plan, out: Path) -> None:
 
 
 def prepare(plan: Plan, out: Path, address: str | None = None, progress: bool = True) -> None:
-    """Records the demonstrations, then fits the DQN's reward and runs the cross-validations, what is
-    missing of them, as Ray tasks."""
+    """Records the demonstrations, then fits the DQN's reward and the cloned forest and runs the
+    cross-validations, what is missing of them, as Ray tasks."""
     from policies.experiments.engine import map_calls, ray_session
 
     out = Path(out)
@@ -104,6 +112,7 @@ def prepare(plan: Plan, out: Path, address: str | None = None, progress: bool = 
         if not (_dataset(out) / "data").is_dir():
             map_calls([("demonstrations", _record, (plan, out))], "recording", progress=progress)
         calls = [] if (out / "reward" / "reward.json").is_file() else [("reward", _fit_reward, (plan, out))]
+        calls += [] if (out / "bc" / "agent.json").is_file() else [("bc", _clone, (plan, out))]
         calls += [(name, _cross_validate, (plan, out, name)) for name in plan.study["irl"]
                   if not (out / "irl" / name / "results.json").is_file()]
         if calls:
@@ -125,7 +134,7 @@ def _play(plan: Plan, out: Path, who: str, path: str) -> str:
     else:
         from policies.agents.evaluate import evaluate
 
-        folder = out / "runs" / who if who not in BASELINES else None
+        folder = {"bc": out / "bc", "scripted": None, "random": None}.get(who, out / "runs" / who)
         result = evaluate(folder, episodes, seed=EVAL_SEED, policy=None if folder else who, progress=False,
                           scenario="hallway", config=None if folder else str(_config_file(out)))
         runs = result["runs"]
@@ -271,7 +280,8 @@ def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel)
     lines += ["", "## Closed loop: DQN on the learned reward", "",
               f"The DQN runs learn on the linear reward fitted on the whole dataset ({r['epochs']} iterations, "
               f"{'oversampled' if r['oversample'] else 'not oversampled'}; `reward/`), choosing the sound while "
-              "the scripted baseline moves; PPO runs, if the plan has them, learn on the hand-written reward. "
+              "the scripted baseline moves; PPO runs, if the plan has them, learn on the hand-written reward; bc is "
+              "the cloned forest fitted on the whole dataset (as oversampled as the reward), the same motion. "
               f"Every policy plays {plan.evaluation['episodes']} episodes on the seeds {EVAL_SEED:,} on. Handled: "
               "the share of the presented events handled; macro precision and recall against the demonstrator's "
               "sounds, per episode, then the mean over episodes; 95 % t intervals. A method's `(all)` row pools "

@@ -87,13 +87,15 @@ def test_a_hallway_plan_runs_every_stage_and_renders_without_redoing_any(tmp_pat
     assert results["irl"]["linear-7"]["final"]["macro_precision"]["mean"] is not None
     assert results["irl"]["bc-3-adjusted"]["options"]["adjust"] is True
     loop = results["closed_loop"]
-    assert {"demonstrator", "scripted", "random", "dqn-seed0", "ppo-seed1", "dqn (all)", "ppo (all)"} <= set(loop)
+    assert {"demonstrator", "scripted", "random", "bc", "dqn-seed0", "ppo-seed1", "dqn (all)", "ppo (all)"} <= set(loop)
     assert loop["demonstrator"]["macro_precision"]["mean"] > 0.99  # its own sounds, against itself (within a step)
     assert loop["dqn (all)"]["episodes"] == 2
     assert json.loads((out / "runs" / "dqn-seed0" / "agent.json").read_text())["algo"] == "dqn"
+    assert json.loads((out / "bc" / "agent.json").read_text())["algo"] == "bc"
+    assert loop["bc"]["macro_recall"]["mean"] > 0  # the forest plays sounds closed loop
     assert (out / "hallway-closed-loop.png").is_file() and (out / "irl-linear-7-macro-precision.png").is_file()
     kept = {p: p.stat().st_mtime_ns for p in [*out.glob("evaluations/*.json"), *out.glob("irl/*/results.json"),
-                                              out / "reward" / "reward.json"]}
+                                              out / "reward" / "reward.json", out / "bc" / "forest.pkl"]}
     run_twin("experiment", "render", str(out), check=True)
     run_twin("experiment", "run", str(path), "--out", str(out), "--resume", timeout=600, check=True)
     assert {p: p.stat().st_mtime_ns for p in kept} == kept
