@@ -268,7 +268,7 @@ def plot(results: dict[str, Any], folder: Path) -> dict[str, Path]:
     return figures
 
 
-def markdown(results: dict[str, Any], figures: dict[str, Path], rel) -> list[str]:
+def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel) -> list[str]:
     """The home sections of the write-up; rel: a figure's path as the page links it."""
     def pct(c):  # a completion rate and its interval, which cannot leave [0, 100] %
         if not c or c["mean"] is None:

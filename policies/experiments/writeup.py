@@ -1,7 +1,7 @@
 """An experiment's analysis and write-up: results.json, the figures and results.md in its folder.
 
-Every plan gets its returns over training and at the end. The `home` analysis adds seed 000's
-(policies.experiments.home). The `centering` analysis adds seed 002's:
+Every plan gets its returns over training and at the end. The `home` and `hallway` analyses add seed
+000's and seed 001's, each from its own module (STUDIES). The `centering` analysis adds seed 002's:
 hand x at the ISI end over training per condition (mean and 95 % CI across seeds: its Figures 5 and 7),
 final x against p with the regression slope, its CI and R² (Figure 6/8), the ANOVA across conditions, the
 Euclidean distance to the optimal centre (9(2p − 1), 9, 0) (eq. 17) with a one-sided Welch t-test SAC vs
@@ -27,6 +27,8 @@ from policies.experiments.figures import ci, number, pyplot, save_figure
 from policies.experiments.plan import Plan, Run
 
 BINS = 20  # points of the over-training curves
+# analyses with a module of their own: evaluate (after training), analyse, plot and markdown
+STUDIES = {"home": home, "hallway": hallway}
 # Seed 002's results (Results; Tables 2-4), to print beside ours.
 STUDY = {"sac": {"slope": 0.121, "r2": 0.80, "distance": 3.35, "return": 48.49, "steps": 2_000_000, "runs": 20},
          "ppo": {"slope": 0.074, "r2": 0.24, "distance": 8.84, "return": 23.81, "steps": 4_000_000, "runs": 20}}
@@ -110,10 +112,8 @@ def analyse(plan: Plan, out: Path, record: dict[str, Any]) -> dict[str, Any]:
                                            for b in range(BINS)] for p in sorted(by_p)}})
         results["series"][s] = entry
     results["comparisons"] = _comparisons(plan, numbers)
-    if plan.analysis == "home":
-        results["home"] = home.analyse(plan, out)
-    if plan.analysis == "hallway":
-        results["hallway"] = hallway.analyse(plan, out)
+    if plan.analysis in STUDIES:
+        results[plan.analysis] = STUDIES[plan.analysis].analyse(plan, out)
     return results
 
 
@@ -312,10 +312,8 @@ def markdown(plan: Plan, results: dict[str, Any], at: Path, figures: dict[str, P
         for s, entry in results["series"].items():
             lines.append(f"| {s} | {ci(entry['final_distance'])} | "
                          f"{number(STUDY.get(s.split('-')[0], {}).get('distance'))} |")
-    if plan.analysis == "home":
-        lines += home.markdown(results["home"], figures, rel)
-    if plan.analysis == "hallway":
-        lines += hallway.markdown(plan, results["hallway"], figures, rel)
+    if plan.analysis in STUDIES:
+        lines += STUDIES[plan.analysis].markdown(plan, results[plan.analysis], figures, rel)
     if results["comparisons"]:
         lines += ["", "## SAC against PPO (one-sided Welch t-tests)", "",
                   "| SAC | PPO | measure | SAC mean | PPO mean | t (df) | p |", "|---|---|---|---:|---:|---|---:|"]
@@ -356,10 +354,8 @@ def write(plan: Plan, out: Path, record: dict[str, Any], into: Path | None = Non
         figures["final_x"], figures["over_training"] = out / "final-x.png", out / "over-training.png"
         plot_final_x(results, figures["final_x"])
         plot_over_training(plan, results, figures["over_training"])
-    if plan.analysis == "home":
-        figures.update(home.plot(results["home"], out))
-    if plan.analysis == "hallway":
-        figures.update(hallway.plot(results["hallway"], out))
+    if plan.analysis in STUDIES:
+        figures.update(STUDIES[plan.analysis].plot(results[plan.analysis], out))
     written = markdown(plan, results, page.parent, figures, record.get("wall_time_s", 0.0))
     page.write_text(keep_below(written, page.read_text() if page.is_file() else ""))
     return page

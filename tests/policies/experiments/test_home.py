@@ -98,7 +98,7 @@ def test_the_figures_are_worked_out_from_the_evaluation_episodes(tmp_path):
     figures = home.plot(results, tmp_path)
     assert all(path.stat().st_size > 1000 for path in figures.values()) and set(figures) == {
         "completion", "latency", "recognition"}
-    text = "\n".join(home.markdown(results, figures, lambda p: p.name))
+    text = "\n".join(home.markdown(plan, results, figures, lambda p: p.name))
     assert "| full | 62.5 % [" in text and "(seeds 75, 50)" in text and "| recall | 0.90 | 0.80 | n/a |" in text
     assert "Not evaluated yet" in text and "78.14 %" in text
 
