@@ -46,7 +46,7 @@ def test_the_contract_is_userbehaviours_own_definitions(name):
         assert v.type == ("Enumeration" if source.kind != source.type else source.type)
         assert v.unit == (source.unit or ("1" if source.type == "Real" else None))
     assert {v.name for v in contract.parameters} == set(scenarios.get(name).config_class().fmu_start_values())
-    assert contract.optional == ["scenario", "control_period"]
+    assert contract.optional == ["scenario", "control_period"] + (["home.request_target"] if name == "home" else [])
 
 
 def test_each_scenario_reads_only_its_own_profile():

@@ -53,6 +53,9 @@ def test_a_response_is_the_first_step_towards_the_new_request():
     assert serves(delivery, 1, K["navigate"], OBJECT_ROOMS[1], user_room)
     assert serves(delivery, 1, K["pick"], 1, user_room)
     assert not serves(delivery, 1, K["pick"], 2, user_room) and not serves(delivery, 1, K["place"], -1, user_room)
+    # a user model that does not say the request's target (the contract's optional home.request_target)
+    assert serves(navigation, None, K["navigate"], 2, user_room) and serves(delivery, None, K["pick"], 3, user_room)
+    assert serves(question, None, K["answer"], 0, user_room) and not serves(question, None, K["navigate"], 0, 4)
 
 
 class _Master:

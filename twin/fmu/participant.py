@@ -131,7 +131,7 @@ class FmuParticipant(Participant):
                 raise TwinError(f"{self.path.name}: '{key}' is an {variable.causality} and takes no start value")
         if outputs is None:
             outputs = [n for n, v in self.variables.items() if v.causality == "output" and self._binding.kind(v)]
-        self.output_names = [e for n in outputs for e in self._expand(n, "output")]
+        self.output_names = [e for n in outputs if n not in self._absent for e in self._expand(n, "output")]
         self._output_plan = self._plan(self.output_names, "output")
         self._slave = None
         self._unzipped: str | None = None

@@ -121,7 +121,8 @@ class Scenario(ABC):
         for name in cls.user_reads or ():
             peers.setdefault(name, []).append("the scenario's metrics, env and task")
         parameters = scenario.config.fmu_start_values()
-        optional = [name for name in cls.user_optional if name in parameters or name in inputs]
+        optional = [name for name in cls.user_optional
+                    if name in parameters or name in inputs or name in (cls.user_reads or ())]
         return contracts.build(cls.name, cls.fmu_model, parameters, inputs, [*outputs, *(cls.user_reads or ())],
                                optional, complete=cls.user_reads is not None, peers=peers)
 

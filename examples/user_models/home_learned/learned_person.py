@@ -64,6 +64,8 @@ class LearnedHomePerson(Fmi2Slave):
         self.values: dict[str, object] = {}
         self._units: dict[str, str] = {}
         for v in contract["parameters"] + contract["inputs"] + contract["outputs"]:
+            if v["causality"] == "output" and v.get("optional"):
+                continue  # what the twin can do without (the request's target), this person does not model
             self.values[v["name"]] = self._cast(v["type"], v.get("start", 0))
             self._declare(v)
         self.rng: np.random.Generator | None = None

@@ -41,14 +41,19 @@ def index(kind: str, arg: int = -1) -> int:
     return ACTIONS.index((K[kind], arg))
 
 
-def serves(intent: int, target: int, kind: int, arg: int, user_room: int) -> bool:
+def serves(intent: int, target: int | None, kind: int, arg: int, user_room: int) -> bool:
     """Whether starting action (kind, arg) is a first step towards the request (intent, target), in the
     FMU's intent order: driving to the room named (navigation); driving to the person or answering the
     topic (information); driving to the object's room or picking the object (delivery). How the
     intent-change latency is judged: from the change until the robot turns to the new request, as the
-    study's response delay, not until it reaches the action that completes it."""
+    study's response delay, not until it reaches the action that completes it. target None (a user model
+    that does not say it): any room, topic or object."""
+    def at(wanted) -> bool:
+        return target is None or arg == wanted
+
     if intent == 0:
-        return kind == K["navigate"] and arg == target
+        return kind == K["navigate"] and at(target)
     if intent == 1:
-        return (kind == K["navigate"] and arg == user_room) or (kind == K["answer"] and arg == target)
-    return (kind == K["navigate"] and arg == OBJECT_ROOMS[target]) or (kind == K["pick"] and arg == target)
+        return (kind == K["navigate"] and arg == user_room) or (kind == K["answer"] and at(target))
+    return (kind == K["navigate"] and (target is None or arg == OBJECT_ROOMS[target])) or \
+        (kind == K["pick"] and at(target))

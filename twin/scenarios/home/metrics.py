@@ -54,8 +54,8 @@ class HomeMetrics(Metrics):
 
     def _serving(self, user, policy) -> bool:
         """Whether the robot's action (the one starting, or under way) serves the person's request."""
-        return serves(user["home.intent"], user["home.request_target"], policy["action_kind"], policy["action_arg"],
-                      self._user_room)
+        return serves(user["home.intent"], user.get("home.request_target"), policy["action_kind"],
+                      policy["action_arg"], self._user_room)
 
     def summary(self, master: Master) -> dict:
         user = master.outputs["user"]

@@ -36,6 +36,8 @@ class HomeScenario(Scenario):
     flags = {"steps": "steps", "seed": "seed", "sparsity": "sparsity"}
     # Read by the metrics (tasks, intent-change latency; the reward reads the policy's inputs), the env's info
     # and the task's ground truth (intent, category).
+    # The request's target only sharpens the latency's judgement (metrics.py): a model without it runs.
+    user_optional = (*Scenario.user_optional, "home.request_target")
     user_reads = ("home.intent", "home.category", "home.request_active", "home.request_target", "home.intent_changes",
                   *(f"home.tasks_{what}_{t}" for t in TASKS for what in ("requested", "completed")))
 
