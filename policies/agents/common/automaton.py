@@ -208,7 +208,8 @@ class CounterexampleAutomaton:
     def load(cls, path: Path) -> "CounterexampleAutomaton":
         data = json.loads(Path(path).read_text())
         automaton = cls(data["n_actions"], **data["settings"])
-        automaton.centres = np.array(data["centres"]).reshape(-1, len(data["centres"][0]) if data["centres"] else 0)
+        # one saved before its first build (a run stopped in its first steps) has no states yet
+        automaton.centres = np.array(data["centres"], dtype=float) if data["centres"] else np.zeros((0, 0))
         automaton.counts, automaton.failures = np.array(data["counts"]), np.array(data["failures"])
         automaton.faulty = np.array(data["faulty"], dtype=bool)
         automaton.rebuilds, automaton.frozen = data["rebuilds"], True

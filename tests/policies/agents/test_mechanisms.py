@@ -591,6 +591,10 @@ def test_a_saved_automaton_masks_the_same_and_stays_frozen(tmp_path):
     before = b.centres.copy()
     b.rebuild()
     assert b.frozen and np.array_equal(b.centres, before)
+    # one saved before its first build (a run stopped in its first steps) loads, with no states and no mask
+    CounterexampleAutomaton(4).save(tmp_path / "empty.json")
+    empty = CounterexampleAutomaton.load(tmp_path / "empty.json")
+    assert empty.centres.shape == (0, 0) and list(empty.mask(np.ones(3))) == [1.0] * 4
 
 
 def test_the_automaton_forbids_only_what_fails_more_than_the_rest_does_there():
