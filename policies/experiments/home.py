@@ -101,8 +101,7 @@ def _recognise(path: str, steps: int | None) -> str:
 def _jobs(plan: Plan, out: Path) -> dict[str, tuple]:
     """Every evaluation job of the plan: file name -> (function, arguments)."""
     folder = evaluations_folder(out)
-    cls = scenarios.get("home")
-    config_file = folder / "config.toml"  # the plan's configuration, which the baselines play in
+    config_file = folder / "config.toml"  # the plan's configuration, which the baselines play in (_write_config)
     jobs: dict[str, tuple] = {"recognition.json": (_recognise, (str(folder / "recognition.json"),
                                                                 plan.config.get("steps")))}
     for run in plan.runs():
@@ -114,10 +113,16 @@ def _jobs(plan: Plan, out: Path) -> dict[str, tuple]:
             name = f"{policy}-sparsity={level}.json"
             jobs[name] = (_play, (None, policy, str(config_file), plan.evaluation["baseline_episodes"], level,
                                   str(folder / name), None))
-    folder.mkdir(parents=True, exist_ok=True)
-    config_file.write_text(configuration.dump(configuration.replace(cls.config_class(), **plan.config), cls.name,
-                                              cls.title))
     return jobs
+
+
+def _write_config(plan: Plan, out: Path) -> None:
+    """The plan's configuration, which the baselines play in: written before their tasks start."""
+    cls = scenarios.get("home")
+    folder = evaluations_folder(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "config.toml").write_text(configuration.dump(configuration.replace(cls.config_class(), **plan.config),
+                                                           cls.name, cls.title))
 
 
 def _current(path: Path, function, args: tuple) -> bool:
@@ -146,6 +151,7 @@ def evaluate(plan: Plan, out: Path, address: str | None = None, progress: bool =
     todo = [(name, *jobs[name]) for name in missing(plan, out)
             if jobs[name][0] is not _play or jobs[name][1][0] is None or Path(jobs[name][1][0]).name in trained]
     if todo:
+        _write_config(plan, out)
         with ray_session(address):
             map_calls(todo, "evaluating", progress=progress)
     return missing(plan, out)
