@@ -258,11 +258,11 @@ def _cmd_irl(args) -> int:
     figures = study.plot(result, out)
     (out / "results.json").write_text(json.dumps(result, indent=1) + "\n")
     print(study.report(result))
-    if learner == "linear" and args.classes == 7 and not args.history:
+    if learner != "bc" and args.classes == 7:
         from policies.irl import reward
 
         # for twin dqn --reward
-        reward.fit_whole(demos, options.l2, options.epochs, options.seed, options.oversample).save(out)
+        reward.fit_whole(demos, learner, options.epochs, options.seed, options.oversample, options.l2).save(out)
         print(f"  wrote the reward fitted on the whole dataset: {out / reward.REWARD_JSON}, {out / reward.REWARD_NPZ}")
     print(f"  wrote {out / 'results.json'}, {', '.join(str(f) for f in figures)}")
     return 0
@@ -271,7 +271,8 @@ def _cmd_irl(args) -> int:
 def _cmd_dqn(args) -> int:
     from policies.agents.dqn.sound import train
 
-    folder = train(args.reward, args.out, args.steps, args.seed, args.config, args.pedestrians, args.episode_steps)
+    folder = train(args.reward, args.out, args.steps, args.seed, args.config, args.pedestrians, args.episode_steps,
+                   log_policy=args.log_policy)
     print(f"trained DQN (sound) on the IRL reward of {args.reward} for {args.steps} steps: {folder}")
     print(folder)  # last: the agent's folder, for scripts (twin eval DIR, twin run hallway --policy DIR)
     return 0
@@ -807,12 +808,15 @@ def build_parser() -> argparse.ArgumentParser:
     dqn = commands.add_parser("dqn", help="DQN choosing the hallway robot's sound on a learned (twin irl) reward; the "
                                           "motion from the scripted baseline")
     dqn.add_argument("scenario", choices=["hallway"])
-    dqn.add_argument("--reward", required=True, help="the --out folder of twin irl hallway --reward linear (7 classes)")
+    dqn.add_argument("--reward", required=True,
+                     help="the --out folder of twin irl hallway --reward linear|ann (7 classes)")
     dqn.add_argument("--steps", type=_positive_int, default=20_000, help="training steps (default 20000)")
     dqn.add_argument("--seed", type=_non_negative_int, default=0, help="seed of the agent and the episodes")
     dqn.add_argument("--config", default=None, help="hallway configuration file")
     dqn.add_argument("--pedestrians", type=_pedestrians, default=None, help="people in the corridor, 1-5")
     dqn.add_argument("--episode-steps", type=_positive_int, default=None, help="steps per training episode")
+    dqn.add_argument("--log-policy", action="store_true",
+                     help="reward a step with log pi(a|s), the IRL reward less its per-state level, not R(s,a)")
     dqn.add_argument("--out", default=None, help="the agent's folder (default dqn-hallway)")
     dqn.set_defaults(func=_cmd_dqn)
 

@@ -44,8 +44,9 @@ class ExperimentError(TwinError):
 
 
 def _train_run(run: Run, scenario: str, envs: int, cpus: float, curriculum: dict | None,
-               folder: str) -> dict[str, Any]:
-    """One run, in a Ray worker: trains (or continues) the agent in `folder` to the run's steps."""
+               folder: str, study: dict | None = None) -> dict[str, Any]:
+    """One run, in a Ray worker: trains (or continues) the agent in `folder` to the run's steps. study: the
+    plan's analysis stages (Plan.study), which a DQN run's reward comes from."""
     import ray
     import torch
 
@@ -57,7 +58,7 @@ def _train_run(run: Run, scenario: str, envs: int, cpus: float, curriculum: dict
     started = time.perf_counter()
     eval_episodes = run.train.get("eval_episodes", 0)
     if run.algo == "dqn":  # the hallway study's DQN on the plan's learned reward (policies.experiments.hallway)
-        _train_dqn(run, scenario, folder_path)
+        _train_dqn(run, scenario, folder_path, study["reward"]["log_policy"])
     elif is_agent(folder_path):
         if AgentInfo.load(folder_path).steps < run.steps:
             resume(folder_path, run.steps, progress=False, eval_episodes=eval_episodes)
@@ -79,7 +80,7 @@ def _train_run(run: Run, scenario: str, envs: int, cpus: float, curriculum: dict
             "wall_time_s": info.wall_time_s, "task_time_s": time.perf_counter() - started}
 
 
-def _train_dqn(run: Run, scenario: str, folder: Path) -> None:
+def _train_dqn(run: Run, scenario: str, folder: Path, log_policy: bool) -> None:
     """A DQN run on the reward the plan fitted (OUT/reward). It has no saves to continue from: a run stopped
     half-way trains again from its start."""
     from policies.agents.dqn.sound import train as train_dqn
@@ -93,7 +94,7 @@ def _train_dqn(run: Run, scenario: str, folder: Path) -> None:
                                               cls.title))
     try:
         train_dqn(str(folder.parent.parent / "reward"), str(folder), run.steps, run.seed, str(config_file),
-                  progress=False)
+                  progress=False, log_policy=log_policy)
     finally:
         config_file.unlink(missing_ok=True)
 
@@ -304,7 +305,7 @@ def run_plans(experiments: list[tuple[Plan, Path]], address: str | None = None, 
                     plan = experiments[i][0]
                     task = ray.remote(_train_run).options(num_cpus=plan.cpus_per_run, max_retries=0)
                     running[task.remote(r, plan.scenario, plan.envs, plan.cpus_per_run, plan.curriculum,
-                                        str(folder[i, r.name]))] = (i, r)
+                                        str(folder[i, r.name]), plan.study)] = (i, r)
                     free -= plan.cpus_per_run
                 finished, _ = ray.wait(list(running), num_returns=1, timeout=2.0)
                 for ref in finished:

@@ -5,12 +5,16 @@ offline, DQN on the learned reward and the closed-loop comparison, each stage as
     [irl]              named cross-validations, each `twin irl`/`twin bc`'s options:
                        NAME = {learner = "linear"|"ann"|"bc", classes = 7|3, adjust, oversample, history,
                                epochs, folds, split = "episodes"|"rows"}
-    [reward]           the reward the plan's DQN runs learn on, fitted on the whole dataset (linear;
-                       oversample = true|false, epochs); the cloned forest (policies.agents.bc), fitted
-                       on the whole dataset alike, plays beside them
+    [reward]           the reward the plan's DQN runs learn on, fitted on the whole dataset (learner =
+                       "linear"|"ann", oversample = true|false, epochs, history = true|false: the two
+                       history columns, which the DQN then sees too; log_policy = true|false: the DQN's
+                       step reward is log pi(a | s), twin dqn --log-policy); the cloned forest
+                       (policies.agents.bc), fitted on the whole dataset's study features alike, plays
+                       beside them
     algorithms         "dqn" (on that reward: twin dqn) and "ppo" (on the hand-written reward: twin train)
     [evaluation]       episodes = N: every trained agent and the demonstrator, scripted and random robots,
-                       closed loop on the same seeds (EVAL_SEED on)
+                       the cloned forest and the reward's own argmax sound, closed loop on the same seeds
+                       (EVAL_SEED on)
 
 The output folder adds demonstrations/ (the Minari dataset), reward/, bc/, irl/NAME/ (results.json and the
 per-epoch figures, the study's Figures 13-17) and evaluations/NAME.json to an experiment's. `prepare`
@@ -33,7 +37,8 @@ from policies.experiments.plan import Plan
 from twin.scenarios.user_behaviour import EVENTS
 
 EVAL_SEED = 1000  # closed-loop evaluation episodes' first seed (the demonstrations are recorded from 0 on)
-BASELINES = ("demonstrator", "scripted", "random", "bc")  # bc: the cloned forest in bc/ (prepare fits it)
+# bc: the cloned forest in bc/ (prepare fits it); reward: the DQN's reward's own argmax sound, no learning
+BASELINES = ("demonstrator", "scripted", "random", "bc", "reward")
 # Seed 001's figures (section 4.3): 3-class macro precision after the adjustment passes 0.4; no_sound 92 %.
 STUDY = {"macro_precision_3_adjusted": "> 0.4", "no_sound": 0.919}
 
@@ -57,9 +62,9 @@ def _fit_reward(plan: Plan, out: Path) -> str:
     from policies.irl import dataset, reward
 
     r = plan.study["reward"]
-    demos = dataset.load(_dataset(out))
+    demos = dataset.load(_dataset(out), with_history=r["history"])
     folder = Path(out) / "reward"
-    reward.fit_whole(demos, iterations=r["epochs"], seed=0, oversampled=r["oversample"]).save(folder)
+    reward.fit_whole(demos, r["learner"], r["epochs"], seed=0, oversampled=r["oversample"]).save(folder)
     return str(folder)
 
 
@@ -125,12 +130,14 @@ def _play(plan: Plan, out: Path, who: str, path: str) -> str:
 
     torch.set_num_threads(1)
     episodes = plan.evaluation["episodes"]
-    if who == "demonstrator":
-        from policies.agents.dqn.reference import summaries
+    if who in ("demonstrator", "reward"):
+        from policies.agents.dqn.reference import demonstrator_sounds, greedy_sounds, summaries
+        from policies.irl import reward
         from twin import scenarios
 
         config = scenarios.get("hallway").configure(str(_config_file(out)))
-        runs = summaries(config, [EVAL_SEED + n for n in range(episodes)])
+        sounds = demonstrator_sounds if who == "demonstrator" else greedy_sounds(reward.load(out / "reward"))
+        runs = summaries(config, [EVAL_SEED + n for n in range(episodes)], sounds)
     else:
         from policies.agents.evaluate import evaluate
 
@@ -278,10 +285,15 @@ def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel)
             lines.append(f"![{key[4:].replace('/', ': ')}]({rel(path)})")
     r = plan.study["reward"]
     lines += ["", "## Closed loop: DQN on the learned reward", "",
-              f"The DQN runs learn on the linear reward fitted on the whole dataset ({r['epochs']} iterations, "
-              f"{'oversampled' if r['oversample'] else 'not oversampled'}; `reward/`), choosing the sound while "
+              f"The DQN runs learn on the {'linear' if r['learner'] == 'linear' else 'ANN'} reward fitted on the "
+              f"whole dataset ({r['epochs']} {'iterations' if r['learner'] == 'linear' else 'epochs'}, "
+              f"{'oversampled' if r['oversample'] else 'not oversampled'}"
+              f"{', with the two history features' if r['history'] else ''}; `reward/`"
+              f"{'; the step reward is its log pi(a | s)' if r['log_policy'] else ''}), choosing the sound while "
               "the scripted baseline moves; PPO runs, if the plan has them, learn on the hand-written reward; bc is "
-              "the cloned forest fitted on the whole dataset (as oversampled as the reward), the same motion. "
+              "the cloned forest fitted on the whole dataset (as oversampled as the reward), the same motion; "
+              "reward is that reward's own argmax sound at every step, no learning (what a learner on it would do "
+              "if its sound did not change what comes next). "
               f"Every policy plays {plan.evaluation['episodes']} episodes on the seeds {EVAL_SEED:,} on. Handled: "
               "the share of the presented events handled; macro precision and recall against the demonstrator's "
               "sounds, per episode, then the mean over episodes; 95 % t intervals. A method's `(all)` row pools "

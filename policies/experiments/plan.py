@@ -212,11 +212,17 @@ class Plan:
         for name in ("variants", "study"):  # a plan without them keeps the fingerprint it had before them
             if not data[name]:
                 del data[name]
+        if "reward" in data.get("study", {}):  # and a reward without the options added later, alike
+            reward = {k: v for k, v in data["study"]["reward"].items() if LATER_REWARD_OPTIONS.get(k, ...) != v}
+            data["study"] = {**data["study"], "reward": reward}
         return hashlib.sha256(json.dumps(data, sort_keys=True, default=list).encode()).hexdigest()
 
 
 HALLWAY_DEFAULTS = {"demonstrations": {"episodes": 122, "seed": 0},
-                    "reward": {"learner": "linear", "oversample": True, "epochs": 200}}
+                    "reward": {"learner": "linear", "oversample": True, "epochs": 200, "history": False,
+                               "log_policy": False}}
+LATER_REWARD_OPTIONS = {"history": False, "log_policy": False}  # at these values, not in the fingerprint
+REWARD_EPOCHS = {"linear": 200, "ann": 100}  # twin irl's defaults: L-BFGS-B iterations, the ANN's epochs
 # a cross-validation's options (twin irl / twin bc): the allowed values, or the type
 IRL_OPTIONS = {"learner": ("linear", "ann", "bc"), "classes": (7, 3), "adjust": bool, "oversample": bool,
                "history": bool, "epochs": int, "folds": int, "split": ("episodes", "rows")}
@@ -232,14 +238,18 @@ def _hallway_stages(data: dict[str, Any], source: str) -> dict[str, Any]:
             if key not in HALLWAY_DEFAULTS[section]:
                 raise _unknown(f"{source}: [{section}]", key, HALLWAY_DEFAULTS[section])
         stages[section] = {**HALLWAY_DEFAULTS[section], **given}
+        if section == "reward" and "epochs" not in given:
+            stages[section]["epochs"] = REWARD_EPOCHS.get(stages[section]["learner"], 200)
     demos = stages["demonstrations"]
     _whole(2, 100_000)(demos["episodes"], f"{source}: field 'demonstrations.episodes'")
     _whole(0)(demos["seed"], f"{source}: field 'demonstrations.seed'")
     reward = stages["reward"]
-    if reward["learner"] != "linear":
-        raise PlanError(f"{source}: field 'reward.learner': the DQN's reward is the linear one (twin irl --reward "
-                        f"linear), got {reward['learner']!r}")
+    if reward["learner"] not in ("linear", "ann"):
+        raise PlanError(f"{source}: field 'reward.learner': the DQN's reward is the linear or the ANN one (twin irl "
+                        f"--reward linear|ann), got {reward['learner']!r}")
     _bool(reward["oversample"], f"{source}: field 'reward.oversample'")
+    _bool(reward["history"], f"{source}: field 'reward.history'")
+    _bool(reward["log_policy"], f"{source}: field 'reward.log_policy'")
     _whole(1, 100_000)(reward["epochs"], f"{source}: field 'reward.epochs'")
     stages["irl"] = {}
     for name, options in _table(data, "irl", source).items():

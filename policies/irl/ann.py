@@ -27,6 +27,7 @@ class RewardNet(nn.Module):
 
     def __init__(self, inputs: int, actions: int, layers: tuple[int, ...] = LAYERS) -> None:
         super().__init__()
+        self.layers = tuple(layers)
         stack, width = [], inputs
         for units in layers:
             stack += [nn.Linear(width, units), nn.ReLU()]

@@ -70,24 +70,38 @@ def held_labels(decisions: np.ndarray, steps: int) -> np.ndarray:
     return held
 
 
-def since_rise(signal: np.ndarray, cap: int) -> np.ndarray:
-    """Steps since `signal` (0/1 per step of one episode) last rose from 0 to 1, at most `cap`; `cap` before
-    its first rise. The robot knows these online from its own past observations."""
-    out = np.full(len(signal), cap, dtype=np.float32)
-    last = None
-    for t, value in enumerate(signal > 0.5):
-        if value and (t == 0 or not signal[t - 1] > 0.5):
-            last = t
-        if last is not None:
-            out[t] = min(cap, t - last)
-    return out
+class History:
+    """The two history features online, one observation at a time, as the robot knows them from its own
+    past: `observe` each observation of an episode in order (its blocked_path and speaking), after `reset`.
+    A closed-loop learner on a reward with history (policies.irl.reward) keeps one an episode, so that it
+    sees the columns the reward was fitted on."""
+
+    def __init__(self, control_step: float = HallwayConfig().control_step) -> None:
+        self.control_step = np.float32(control_step)
+        self.cap = round(HISTORY_CAP_S / control_step)
+        self.reset()
+
+    def reset(self) -> None:
+        self._t = 0
+        self._last: list[int | None] = [None, None]
+        self._previous = [False, False]
+
+    def observe(self, blocked: float, speaking: float) -> np.ndarray:
+        """(since_blocked, since_speaking) in s at this observation, the row `history` gives it."""
+        for i, value in enumerate((blocked > 0.5, speaking > 0.5)):
+            if value and not self._previous[i]:
+                self._last[i] = self._t
+            self._previous[i] = value
+        steps = [self.cap if last is None else min(self.cap, self._t - last) for last in self._last]
+        self._t += 1
+        return np.asarray(steps, dtype=np.float32) * self.control_step
 
 
 def history(blocked: np.ndarray, speaking: np.ndarray, control_step: float) -> np.ndarray:
     """Two features of an episode's past, not the study's: how long ago the path became blocked and the
     speaker started, in s (capped at HISTORY_CAP_S). (steps, 2)."""
-    cap = round(HISTORY_CAP_S / control_step)
-    return np.stack([since_rise(blocked, cap), since_rise(speaking, cap)], axis=1) * np.float32(control_step)
+    past = History(control_step)
+    return np.array([past.observe(b, s) for b, s in zip(blocked, speaking)], dtype=np.float32).reshape(-1, 2)
 
 
 def feature_names(features: tuple[str, ...], with_history: bool = False) -> list[str]:

@@ -1,12 +1,16 @@
-"""A fitted IRL reward saved for learners: `twin irl hallway DATASET --reward linear --out DIR` writes it.
+"""A fitted IRL reward saved for learners: `twin irl hallway DATASET --reward linear|ann --out DIR` writes it.
 
-    DIR/reward.json   scenario, learner, features, classes, the standardisation (mean, sd)
-    DIR/reward.npz    theta, the (n + 1) x classes matrix of the linear reward (bias row last)
+    DIR/reward.json   scenario, learner, features, history, classes, columns (and the ANN's layers)
+    DIR/reward.npz    the standardisation (mean, sd) and the weights: theta, the (n + 1) x classes matrix
+                      of the linear reward (bias row last), or the ANN's layers as `net.*` arrays
 
-R(s, a) = [standardise(X_s), 1] . theta_a (policies.irl.linear): the reward of playing sound a in the state
-whose study features (policies.irl.dataset.FEATURES, in that order) are X_s. Fitted on the whole dataset,
-after the cross-validation (whose folds only score it), oversampled as the run was (not with
---no-oversample).
+The linear reward R(s, a) = [standardise(X_s), 1] . theta_a (policies.irl.linear); the ANN reward R(s, a)
+= r(standardise(X_s), a), the study's 64-28-64-128-64 network's output (policies.irl.ann). X_s are the
+study features of the state (policies.irl.dataset.FEATURES, in that order), followed by the two history
+columns if it was fitted with them (--history: how long ago the path became blocked and the speaker
+started; a learner keeps a policies.irl.dataset.History an episode to compute them). Fitted on the whole
+dataset, after the cross-validation (whose folds only score it), oversampled as the run was (not with
+--no-oversample), over the 7 sounds.
 """
 
 from __future__ import annotations
@@ -14,6 +18,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -24,33 +29,99 @@ from twin.scenarios.hallway import observation
 
 REWARD_JSON, REWARD_NPZ = "reward.json", "reward.npz"
 SCENARIO = "hallway"
+LEARNERS = ("linear", "ann")
+CLASSES = 7  # a reward drives a learner that chooses among the 7 sounds
 
 
-@dataclass
-class LinearReward:
-    theta: np.ndarray  # (n + 1, classes)
-    mean: np.ndarray  # (n,)
-    sd: np.ndarray  # (n,)
+@dataclass(kw_only=True)
+class Reward:
+    """What every saved reward has: the columns it reads and their standardisation. mean, sd: (n,);
+    features: the study features it reads; history: the two history columns follow them."""
+
+    mean: np.ndarray
+    sd: np.ndarray
     features: tuple[str, ...]
-    classes: int = 7
+    history: bool = False
+    classes: int = CLASSES
+    learner = ""
 
-    def features_of(self, vector: np.ndarray) -> np.ndarray:
-        """The study features of one hallway observation vector (twin.scenarios.hallway.observation), as the
-        dataset's columns."""
-        return features_of(vector, self.features)
+    def past(self, control_step: float) -> dataset_module.History | None:
+        """A fresh History for one episode at `control_step` s a step if this reward reads the past, else None."""
+        return dataset_module.History(control_step) if self.history else None
+
+    def features_of(self, vector: np.ndarray, past: dataset_module.History | None = None) -> np.ndarray:
+        """The reward's columns of one hallway observation vector (twin.scenarios.hallway.observation), as
+        the dataset's. past: the episode's History (from `past()`), which this call advances by the
+        observation; give every observation of the episode in order, once."""
+        columns = features_of(vector, self.features)
+        if not self.history:
+            return columns
+        if past is None:
+            raise TwinError("this reward reads the episode's past: give features_of the episode's History")
+        v = np.asarray(vector, dtype=np.float32)
+        return np.concatenate([columns, past.observe(v[observation.BLOCKED], v[observation.SPEAKING])])
 
     def rewards(self, X: np.ndarray) -> np.ndarray:
-        """R(s, a) for every row of X (raw features) and every sound: (rows, classes)."""
-        X = (np.atleast_2d(np.asarray(X, dtype=np.float64)) - self.mean) / self.sd
-        return np.hstack([X, np.ones((len(X), 1))]) @ self.theta
+        """R(s, a) for every row of X (raw columns) and every sound: (rows, classes)."""
+        return self._of_standardised((np.atleast_2d(np.asarray(X, dtype=np.float64)) - self.mean) / self.sd)
+
+    def log_policy(self, X: np.ndarray) -> np.ndarray:
+        """log pi(a | s) = R(s, a) - log sum_a' exp R(s, a') for every row of X: the demonstrator's policy
+        under the MaxEnt model (the study's Z_i), i.e. the reward with its level in each state removed.
+        MaxEnt IRL of one decision a state fixes R only up to a constant per state; summed over an episode
+        by a learner, that arbitrary constant rewards reaching states rather than choosing sounds."""
+        R = self.rewards(X)
+        top = R.max(axis=1, keepdims=True)
+        return R - top - np.log(np.exp(R - top).sum(axis=1, keepdims=True))
+
+    def _of_standardised(self, Z: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    def _weights(self) -> dict[str, np.ndarray]:
+        raise NotImplementedError
+
+    def _meta(self) -> dict[str, Any]:
+        return {}
 
     def save(self, folder: Path) -> None:
         folder = Path(folder)
         folder.mkdir(parents=True, exist_ok=True)
-        np.savez(folder / REWARD_NPZ, theta=self.theta, mean=self.mean, sd=self.sd)
-        (folder / REWARD_JSON).write_text(json.dumps({"scenario": SCENARIO, "learner": "linear",
-                                                      "features": list(self.features), "classes": self.classes,
-                                                      "columns": int(len(self.mean))}, indent=1) + "\n")
+        np.savez(folder / REWARD_NPZ, mean=self.mean, sd=self.sd, **self._weights())
+        (folder / REWARD_JSON).write_text(json.dumps({"scenario": SCENARIO, "learner": self.learner,
+                                                      "features": list(self.features), "history": self.history,
+                                                      "classes": self.classes, "columns": int(len(self.mean)),
+                                                      **self._meta()}, indent=1) + "\n")
+
+
+@dataclass(kw_only=True)
+class LinearReward(Reward):
+    theta: np.ndarray  # (n + 1, classes)
+    learner = "linear"
+
+    def _of_standardised(self, Z: np.ndarray) -> np.ndarray:
+        return np.hstack([Z, np.ones((len(Z), 1))]) @ self.theta
+
+    def _weights(self) -> dict[str, np.ndarray]:
+        return {"theta": self.theta}
+
+
+@dataclass(kw_only=True)
+class NetworkReward(Reward):
+    net: Any  # policies.irl.ann.RewardNet
+    learner = "ann"
+
+    def _of_standardised(self, Z: np.ndarray) -> np.ndarray:
+        import torch
+
+        self.net.eval()
+        with torch.no_grad():
+            return self.net(torch.from_numpy(Z.astype(np.float32))).numpy().astype(np.float64)
+
+    def _weights(self) -> dict[str, np.ndarray]:
+        return {f"net.{k}": v.numpy() for k, v in self.net.state_dict().items()}
+
+    def _meta(self) -> dict[str, Any]:
+        return {"layers": list(self.net.layers)}
 
 
 def features_of(vector: np.ndarray, features: tuple[str, ...]) -> np.ndarray:
@@ -60,46 +131,85 @@ def features_of(vector: np.ndarray, features: tuple[str, ...]) -> np.ndarray:
     return np.concatenate([parts[f] for f in dataset_module.FEATURES if f in features])
 
 
-def fit_whole(demos, l2: float = 1e-4, iterations: int = 200, seed: int = 0, oversampled: bool = True) -> LinearReward:
-    """The linear reward fitted on all of `demos` (7 sounds; randomly oversampled unless `oversampled` is False)."""
-    from policies.irl import linear
-
-    if demos.with_history:
-        raise TwinError("a reward for learners is fitted on the study's features only (leave out --history)")
+def fit_whole(demos, learner: str = "linear", epochs: int = 200, seed: int = 0, oversampled: bool = True,
+              l2: float = 1e-4) -> Reward:
+    """The reward fitted on all of `demos` over the 7 sounds (randomly oversampled unless `oversampled` is
+    False; with the history columns if `demos` has them). learner: 'linear' (epochs: L-BFGS-B iterations;
+    l2: its ridge term) or 'ann' (epochs: passes over the rows; seed: of its initial weights and batches)."""
+    if learner not in LEARNERS:
+        raise TwinError(f"a reward for learners is one of {', '.join(LEARNERS)}, got {learner!r}")
     mean = demos.X.mean(axis=0).astype(np.float64)
     sd = demos.X.std(axis=0).astype(np.float64)
     sd[sd < 1e-8] = 1.0
-    X = linear.with_bias(((demos.X - mean) / sd).astype(np.float64))
-    weights = copies(oversample(demos.y, seed), len(demos.y)) if oversampled else None
-    theta = linear.fit(X, demos.y, 7, weights, l2, iterations)
-    return LinearReward(theta, mean, sd, tuple(demos.features))
+    Z = (demos.X - mean) / sd
+    pool = oversample(demos.y, seed) if oversampled else np.arange(len(demos.y))
+    common = {"mean": mean, "sd": sd, "features": tuple(demos.features), "history": demos.with_history}
+    if learner == "linear":
+        from policies.irl import linear
+
+        weights = copies(pool, len(demos.y)) if oversampled else None
+        return LinearReward(theta=linear.fit(linear.with_bias(Z.astype(np.float64)), demos.y, CLASSES, weights, l2,
+                                             epochs), **common)
+    import torch
+
+    from policies.irl.ann import AnnReward
+
+    model = AnnReward(Z.shape[1], CLASSES, seed=seed)
+    X, y = torch.from_numpy(Z.astype(np.float32)), torch.from_numpy(demos.y)
+    for _ in range(epochs):
+        model.epoch(X, y, pool, size=len(demos.y))  # as study.cross_validate trains a fold
+    return NetworkReward(net=model.net, **common)
 
 
-def load(folder: Path) -> LinearReward:
+def load(folder: Path) -> Reward:
     """The reward `twin irl --out` saved in `folder`; a TwinError naming the problem otherwise."""
     folder = Path(folder)
     if not folder.is_dir():
-        raise TwinError(f"no reward folder {folder} (give the --out folder of twin irl hallway --reward linear)")
+        raise TwinError(f"no reward folder {folder} (give the --out folder of twin irl hallway --reward linear|ann)")
     meta_file, weights = folder / REWARD_JSON, folder / REWARD_NPZ
     if not meta_file.is_file() or not weights.is_file():
         raise TwinError(f"{folder} holds no fitted reward ({REWARD_JSON} and {REWARD_NPZ}; written by twin irl "
-                        f"hallway --reward linear with 7 classes)")
+                        f"hallway --reward linear|ann with 7 classes)")
     try:
         meta = json.loads(meta_file.read_text())
-        saved = np.load(weights)
-        theta, mean, sd = saved["theta"], saved["mean"], saved["sd"]
+        saved = dict(np.load(weights))
+        mean, sd = saved.pop("mean"), saved.pop("sd")
     except (ValueError, KeyError, OSError) as error:
         raise TwinError(f"{folder}: its reward is broken ({error})") from None
     if meta.get("scenario") != SCENARIO:
         raise TwinError(f"{folder} is a reward of the {meta.get('scenario')!r} scenario, not {SCENARIO}")
-    if meta.get("learner") != "linear" or meta.get("classes") != 7:
-        raise TwinError(f"{folder}: only the linear reward over the 7 sounds drives a learner, this is "
-                        f"{meta.get('learner')} over {meta.get('classes')} classes")
+    learner = meta.get("learner")
+    if learner not in LEARNERS or meta.get("classes") != CLASSES:
+        raise TwinError(f"{folder}: a learner is driven by the linear or ANN reward over the 7 sounds, this is "
+                        f"{learner} over {meta.get('classes')} classes")
     features = tuple(meta.get("features", ()))
     if any(f not in dataset_module.FEATURES for f in features) or not features:
         raise TwinError(f"{folder}: its features {list(features)} are not the study's")
-    columns = len(features_of(np.zeros(observation.SIZE), features))
-    if theta.shape != (columns + 1, 7) or mean.shape != (columns,) or sd.shape != (columns,):
-        raise TwinError(f"{folder}: its reward has {theta.shape[0] - 1} feature columns, the hallway env gives "
-                        f"{columns} for {', '.join(features)}")
-    return LinearReward(theta, mean, sd, features)
+    history = meta.get("history", False)
+    if not isinstance(history, bool):
+        raise TwinError(f"{folder}: its 'history' must be true or false, got {history!r}")
+    columns = len(features_of(np.zeros(observation.SIZE), features)) + (len(dataset_module.HISTORY_NAMES) if history
+                                                                       else 0)
+    if mean.shape != (columns,) or sd.shape != (columns,):
+        raise TwinError(f"{folder}: its reward has {len(mean)} feature columns, the hallway env gives "
+                        f"{columns} for {', '.join(features)}{' and the history' if history else ''}")
+    common = {"mean": mean, "sd": sd, "features": features, "history": history}
+    try:
+        return _weighted(learner, saved, meta, columns, common)
+    except (KeyError, RuntimeError, ValueError, TypeError) as error:
+        raise TwinError(f"{folder}: its {learner} reward's weights do not fit its {columns} columns "
+                        f"({str(error).splitlines()[0]})") from None
+
+
+def _weighted(learner: str, saved: dict, meta: dict, columns: int, common: dict) -> Reward:
+    if learner == "linear":
+        if saved["theta"].shape != (columns + 1, CLASSES):
+            raise ValueError(f"theta is {saved['theta'].shape}")
+        return LinearReward(theta=saved["theta"], **common)
+    import torch
+
+    from policies.irl.ann import RewardNet
+
+    net = RewardNet(columns, CLASSES, tuple(int(n) for n in meta["layers"]))
+    net.load_state_dict({k[len("net."):]: torch.from_numpy(v) for k, v in saved.items() if k.startswith("net.")})
+    return NetworkReward(net=net, **common)

@@ -7,9 +7,11 @@ motion comes from the scripted baseline (policies.scripted.hallway, which sees o
 flattening sound x motion into Discrete(35) would ask DQN to learn a motion the reward says nothing about.
 The scripted baseline's own sound is ignored.
 
-The agent's observation is the study's features of the step (the reward's columns), standardised as the
-reward standardises them; its reward at a step is R(s, a) of the sound a it chose in the state s it chose
-it in. The folder it writes:
+The agent's observation is the reward's columns of the step (the study's features, and the history if
+the reward has it), standardised as the reward standardises them; its reward at a step is R(s, a) of the
+sound a it chose in the state s it chose it in. A reward with history reads the episode's past (how long
+ago the path became blocked and the speaker started), which the env and the policy keep from the
+observations they have seen, as the dataset computed it. The folder it writes:
 
     agent.json    AgentInfo with algo "dqn" (so `twin run hallway --policy DIR` and `twin eval DIR` take it)
     config.toml   the hallway configuration it was trained with
@@ -39,46 +41,56 @@ SCENARIO = "hallway"
 
 class IrlSoundEnv(gymnasium.Wrapper):
     """The hallway env with DQN's sound, the baseline's motion and the IRL reward. env: a HallwayEnv;
-    reward: a policies.irl.reward.LinearReward."""
+    reward: a policies.irl.reward.Reward; log_policy: reward a step with log pi(a | s) (Reward.log_policy,
+    the IRL reward with its per-state level removed) rather than R(s, a)."""
 
-    def __init__(self, env, reward) -> None:
+    def __init__(self, env, reward, log_policy: bool = False) -> None:
         super().__init__(env)
         self.reward_model = reward
+        self.log_policy = log_policy
         self.action_space = gymnasium.spaces.Discrete(reward.classes)
         columns = len(reward.mean)
         self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (columns,), np.float32)
         self.baseline = HallwayBaseline(env.unwrapped.config)
-        self._vector: np.ndarray | None = None
+        self._past = reward.past(env.unwrapped.config.control_step)
+        self._state: np.ndarray | None = None  # the reward's columns of the last observation, unstandardised
 
-    def features(self, vector: np.ndarray) -> np.ndarray:
-        """The agent's observation of a hallway observation vector: its study features, standardised."""
-        return ((self.reward_model.features_of(vector) - self.reward_model.mean) / self.reward_model.sd
-                ).astype(np.float32)
+    def _observe(self) -> np.ndarray:
+        """The reward's columns of the env's new observation (advancing the episode's past), standardised."""
+        self._state = self.reward_model.features_of(self.env.unwrapped.last_observation.vector, self._past)
+        return standardised(self.reward_model, self._state)
 
-    def sound_reward(self, vector: np.ndarray, sound: int) -> float:
-        """R(s, sound) of the IRL reward in the state of observation vector `vector`."""
-        return float(self.reward_model.rewards(self.reward_model.features_of(vector)[None])[0, int(sound)])
+    def sound_reward(self, sound: int) -> float:
+        """R(s, sound) of the IRL reward (or log pi(sound | s)) in the state s of the last observation."""
+        score = self.reward_model.log_policy if self.log_policy else self.reward_model.rewards
+        return float(score(self._state[None])[0, int(sound)])
 
     def reset(self, **kwargs):
         _, info = self.env.reset(**kwargs)
         self.baseline.reset(0)
-        self._vector = self.env.unwrapped.last_observation.vector
-        return self.features(self._vector), info
+        if self._past is not None:
+            self._past.reset()
+        return self._observe(), info
 
     def step(self, action):
         sound = int(np.asarray(action).ravel()[0])
-        observation = self.env.unwrapped.last_observation
-        motion = self.baseline.act(observation)["motion"]
-        r = self.sound_reward(self._vector, sound)
+        motion = self.baseline.act(self.env.unwrapped.last_observation)["motion"]
+        r = self.sound_reward(sound)  # in the state it chose in
         _, task, terminated, truncated, info = self.env.step(np.array([sound, motion], dtype=np.int64))
         info["task_reward"] = task  # the hand-written reward, for reference only
-        self._vector = self.env.unwrapped.last_observation.vector
-        return self.features(self._vector), r, terminated, truncated, info
+        return self._observe(), r, terminated, truncated, info
+
+
+def standardised(reward, columns: np.ndarray) -> np.ndarray:
+    """The agent's observation: the reward's columns standardised as the reward standardises them."""
+    return ((columns - reward.mean) / reward.sd).astype(np.float32)
 
 
 def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: int = 0, config: str | None = None,
-          pedestrians: int | None = None, episode_steps: int | None = None, progress: bool = True) -> Path:
-    """Trains DQN on the reward in `reward_dir` for `steps` steps; returns the agent's folder."""
+          pedestrians: int | None = None, episode_steps: int | None = None, progress: bool = True,
+          log_policy: bool = False) -> Path:
+    """Trains DQN on the reward in `reward_dir` for `steps` steps (on log pi(a | s) with `log_policy`);
+    returns the agent's folder."""
     from stable_baselines3 import DQN
     from stable_baselines3.common.monitor import Monitor
 
@@ -92,7 +104,7 @@ def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: in
         hallway_config = configuration.replace(hallway_config, **changes)
     folder = Path(out or f"dqn-{SCENARIO}")
     folder.mkdir(parents=True, exist_ok=True)
-    env = Monitor(IrlSoundEnv(HallwayEnv(config=hallway_config), reward))
+    env = Monitor(IrlSoundEnv(HallwayEnv(config=hallway_config), reward, log_policy))
     env.reset(seed=seed)
     hyperparameters = {"learning_rate": 1e-3, "buffer_size": 50_000, "learning_starts": min(1_000, steps // 4),
                        "batch_size": 64, "gamma": 0.9, "train_freq": 4, "target_update_interval": 500,
@@ -112,6 +124,7 @@ def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: in
               steps=int(model.num_timesteps),
               wall_time_s=round(time.monotonic() - started, 1),
               hyperparameters={**hyperparameters, "reward": str(Path(reward_dir).resolve()),
+                               "step_reward": "log pi(a | s)" if log_policy else "R(s, a)",
                                "action": "sound Discrete(7); motion from the scripted baseline",
                                "episode_returns": returns}).save(folder)
     return folder
@@ -130,14 +143,17 @@ class DqnSoundPolicy(Policy):
         self.folder = Path(folder)
         self.reward = irl_reward.load(self.folder)
         self.baseline = HallwayBaseline(config)
+        self.past = self.reward.past(config.control_step)
         self.model = DQN.load(self.folder / "model.zip", device="cpu")
         if self.model.observation_space.shape != (len(self.reward.mean),):
             raise TwinError(f"{folder}: its model does not take its reward's {len(self.reward.mean)} features")
 
     def reset(self, seed: int) -> None:
         self.baseline.reset(seed)
+        if self.past is not None:
+            self.past.reset()
 
     def act(self, observation: Observation):
-        x = ((self.reward.features_of(observation.vector) - self.reward.mean) / self.reward.sd).astype(np.float32)
+        x = standardised(self.reward, self.reward.features_of(observation.vector, self.past))
         sound, _ = self.model.predict(x, deterministic=True)
         return {"sound": int(np.asarray(sound).ravel()[0]), "motion": self.baseline.act(observation)["motion"]}

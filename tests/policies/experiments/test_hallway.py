@@ -29,6 +29,8 @@ bc-3-adjusted = {learner = "bc", classes = 3, adjust = true, epochs = 3, folds =
 
 [reward]
 epochs = 5
+history = true
+log_policy = true
 
 [train]
 eval_episodes = 0
@@ -53,6 +55,31 @@ def test_the_shipped_hallway_plans_are_the_study_design():
         assert plan.study["reward"]["oversample"]  # the study's recipe
 
 
+def test_the_rewards_epochs_default_to_twin_irls_for_its_learner():
+    stages = {"linear": 200, "ann": 100}
+    for learner, epochs in stages.items():
+        text = PLAN.replace("[reward]\nepochs = 5\n", f'[reward]\nlearner = "{learner}"\n')
+        assert plans.from_mapping(plans.tomllib.loads(text)).study["reward"]["epochs"] == epochs
+
+
+def test_the_reward_options_added_later_leave_a_plans_fingerprint_alone_at_their_defaults():
+    def fingerprint(text):
+        return plans.from_mapping(plans.tomllib.loads(text)).fingerprint()
+
+    before = PLAN.replace("history = true\nlog_policy = true\n", "")  # a plan written before they existed
+    assert fingerprint(before) == fingerprint(before.replace("epochs = 5\n", "epochs = 5\nhistory = false\n"))
+    assert fingerprint(before) != fingerprint(PLAN) != fingerprint(PLAN.replace("log_policy = true", ""))
+
+
+def test_the_shipped_history_plan_is_the_twins_reward_beside_the_study():
+    plan = plans.load(REPO / "configs" / "experiments" / "hallway-history-local.toml")
+    assert {r.algo for r in plan.runs()} == {"dqn"} and len(plan.seeds) == 3
+    assert plan.study["reward"] == {"learner": "linear", "oversample": False, "epochs": 200, "history": True,
+                                    "log_policy": True}
+    for change in ("history features", "without the study's oversampling", "log pi(a | s)"):
+        assert any(change in d for d in plan.deviations), change  # each change from the study named
+
+
 LEARNING = PLAN.replace('algorithms = ["dqn", "ppo"]', 'algorithms = ["ppo"]').replace("dqn = 300\n", "") \
     .replace('kind = "hallway"', 'kind = "learning"').replace("[evaluation]\nepisodes = 1\n", "")
 
@@ -61,7 +88,9 @@ LEARNING = PLAN.replace('algorithms = ["dqn", "ppo"]', 'algorithms = ["ppo"]').r
     (PLAN.replace('linear-7 = {learner = "linear",', "linear-7 = {"), "irl.linear-7' names no learner"),
     (PLAN.replace("epochs = 5, folds = 2}", "epochs = 5, folds = 2, depth = 3}"), "unknown field 'depth'"),
     (PLAN.replace("classes = 3, adjust", "classes = 7, adjust"), "label adjustment is for 3 classes"),
-    (PLAN.replace("[reward]\n", '[reward]\nlearner = "ann"\n'), "the DQN's reward is the linear one"),
+    (PLAN.replace("[reward]\n", '[reward]\nlearner = "bc"\n'), "the DQN's reward is the linear or the ANN one"),
+    (PLAN.replace("history = true", 'history = "yes"'), "field 'reward.history' must be true or false"),
+    (PLAN.replace("log_policy = true", "log_policy = 1"), "field 'reward.log_policy' must be true or false"),
     (PLAN.replace("[demonstrations]\nepisodes = 4", "[demonstrations]\nepisodes = 1"),
      "demonstrations.episodes' must be within 2..100000"),
     (PLAN.replace("[evaluation]\n", "[evaluation]\nbaseline_episodes = 3\n"), "plays every policy"),
@@ -87,10 +116,14 @@ def test_a_hallway_plan_runs_every_stage_and_renders_without_redoing_any(tmp_pat
     assert results["irl"]["linear-7"]["final"]["macro_precision"]["mean"] is not None
     assert results["irl"]["bc-3-adjusted"]["options"]["adjust"] is True
     loop = results["closed_loop"]
-    assert {"demonstrator", "scripted", "random", "bc", "dqn-seed0", "ppo-seed1", "dqn (all)", "ppo (all)"} <= set(loop)
+    assert {"demonstrator", "scripted", "random", "bc", "reward", "dqn-seed0", "ppo-seed1", "dqn (all)",
+            "ppo (all)"} <= set(loop)
     assert loop["demonstrator"]["macro_precision"]["mean"] > 0.99  # its own sounds, against itself (within a step)
     assert loop["dqn (all)"]["episodes"] == 2
     assert json.loads((out / "runs" / "dqn-seed0" / "agent.json").read_text())["algo"] == "dqn"
+    assert json.loads((out / "runs" / "dqn-seed0" / "reward.json").read_text())["history"] is True  # sees the past
+    trained = json.loads((out / "runs" / "dqn-seed1" / "agent.json").read_text())["hyperparameters"]
+    assert trained["step_reward"] == "log pi(a | s)"
     assert json.loads((out / "bc" / "agent.json").read_text())["algo"] == "bc"
     assert loop["bc"]["macro_recall"]["mean"] > 0  # the forest plays sounds closed loop
     assert (out / "hallway-closed-loop.png").is_file() and (out / "irl-linear-7-macro-precision.png").is_file()

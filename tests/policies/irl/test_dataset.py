@@ -21,9 +21,25 @@ def test_held_labels_last_while_the_sound_plays():
 
 def test_history_counts_the_seconds_since_a_signal_rose():
     signal = np.array([0, 1, 1, 0, 1, 1, 1, 0, 0])
-    assert dataset.since_rise(signal, 3).tolist() == [3, 0, 1, 2, 0, 1, 2, 3, 3]
     both = dataset.history(signal, np.zeros(9), 0.5)  # capped at 10 s = 20 steps
     assert both[:, 0].tolist() == [10.0, 0.0, 0.5, 1.0, 0.0, 0.5, 1.0, 1.5, 2.0] and set(both[:, 1]) == {10.0}
+    capped = dataset.history(np.r_[1, np.zeros(24)], np.r_[np.zeros(3), 1, 1, np.zeros(20)], 0.5)
+    assert capped[[0, 19, 20, 24], 0].tolist() == [0.0, 9.5, 10.0, 10.0]  # saturates at HISTORY_CAP_S
+    assert capped[:, 1].tolist() == [10.0] * 3 + [min(10.0, 0.5 * k) for k in range(22)]  # since it rose, not fell
+    assert dataset.history(np.zeros(0), np.zeros(0), 0.5).shape == (0, 2)
+
+
+def test_history_online_is_the_recorded_history_again():
+    # a learner on a reward with history computes the columns step by step; they must be the fitted ones
+    rng = np.random.default_rng(3)
+    blocked, speaking = (rng.random(300) < 0.3).astype(np.float32), (rng.random(300) < 0.5).astype(np.float32)
+    past = dataset.History(0.1)
+    online = np.array([past.observe(b, s) for b, s in zip(blocked, speaking)])
+    past.reset()
+    again = np.array([past.observe(b, s) for b, s in zip(blocked, speaking)])
+    recorded = dataset.history(blocked, speaking, 0.1)
+    assert online.tobytes() == recorded.tobytes() == again.tobytes()
+    assert online.max() == np.float32(10.0) and 0.0 in online[:, 0]
 
 
 def test_features_and_labels_of_a_recording(small_dataset):

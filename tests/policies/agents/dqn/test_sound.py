@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
 import pytest
 
 from policies.agents.dqn.sound import IrlSoundEnv
-from policies.irl import reward
+from policies.irl import dataset, reward
 from tests.helpers import run_summary, run_twin
 from tests.policies.irl.test_reward import hand_made
 from twin.scenarios.hallway import observation
@@ -20,16 +21,44 @@ def test_the_wrapper_gives_the_irl_rewards_of_the_chosen_sound_on_a_hand_made_ob
     model = hand_made(3)
     env = IrlSoundEnv(HallwayEnv(steps=50, fmu=user_fmu), model)
     assert env.action_space.n == 7 and env.observation_space.shape == (507,)
+    env.reset(seed=0)
     vector = np.zeros(observation.SIZE, dtype=np.float32)
     vector[observation.BLOCKED], vector[observation.SPEAKING] = 1.0, 0.0
     vector[observation.ODOMETRY] = [3.0, 0.1, 0.0, 0.5, 0.0]
     vector[3] = 0.9  # a keypoint's score
+    env.unwrapped.last_observation = dataclasses.replace(env.unwrapped.last_observation, vector=vector)
     x = np.concatenate([vector[:500], [1.0, 0.0], [3.0, 0.1, 0.0, 0.5, 0.0]])
     z = (x - model.mean) / model.sd
+    assert np.allclose(env._observe(), z, atol=1e-5)
     for sound in range(7):
         expected = float(z @ model.theta[:-1, sound] + model.theta[-1, sound])
-        assert env.sound_reward(vector, sound) == pytest.approx(expected)
-    assert np.allclose(env.features(vector), z, atol=1e-5)
+        assert env.sound_reward(sound) == pytest.approx(expected)
+    env.log_policy = True  # twin dqn --log-policy: the same rewards less their log-partition
+    assert env.sound_reward(2) == pytest.approx(float(model.log_policy(x[None])[0, 2]))
+    env.close()
+
+
+def test_with_a_reward_with_history_the_agent_sees_the_past_the_dataset_computed(user_fmu):
+    from twin.scenarios.hallway.env import HallwayEnv
+
+    model = hand_made(3, history=True)
+    env = IrlSoundEnv(HallwayEnv(steps=60, fmu=user_fmu), model)
+    assert env.observation_space.shape == (509,)
+    seen, blocked, speaking = [], [], []
+    first, _ = env.reset(seed=0)
+    seen.append(first)
+    for step in range(60):
+        vector = env.unwrapped.last_observation.vector
+        blocked.append(vector[observation.BLOCKED])
+        speaking.append(vector[observation.SPEAKING])
+        observed, *_, terminated, truncated, _ = env.step(np.array([1 if step == 5 else 0]))  # one hello
+        seen.append(observed)
+        if terminated or truncated:
+            break
+    history = dataset.history(np.array(blocked), np.array(speaking), env.unwrapped.config.control_step)
+    columns = np.array(seen[:len(blocked)])[:, -2:] * model.sd[-2:] + model.mean[-2:]
+    assert np.allclose(columns, history, atol=1e-4)
+    assert sum(speaking) > 0 and history[:, 1].min() == 0.0  # the hello played, and its start was seen
     env.close()
 
 
@@ -61,3 +90,20 @@ def test_a_missing_reward_or_one_of_another_scenario_is_one_line_and_a_failure(t
     result = run_twin("dqn", "hallway", "--reward", str(tmp_path / "home"), "--steps", "10")
     assert result.returncode != 0 and "reward of the 'home' scenario" in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_a_rewards_greedy_sound_is_its_argmax_at_every_step():
+    from policies.agents.dqn.reference import greedy_sounds, summaries
+    from twin import config as configuration
+    from twin.scenarios.hallway.config import HallwayConfig
+
+    config = configuration.replace(HallwayConfig(), steps=60, pedestrians=1)
+    model = hand_made(3, history=True)
+    from twin.scenarios.user_behaviour import SOUNDS
+
+    for favoured in (0, SOUNDS.index("hello")):  # no_sound in every state; hello in every state
+        model.theta[:] = 0.0
+        model.theta[-1, favoured] = 1.0  # the bias row: this sound is the argmax everywhere
+        (summary,) = summaries(config, [1000], greedy_sounds(model))
+        played = {sound for sound, p in summary["sound_precision"].items() if p is not None}
+        assert played == {"no_sound", SOUNDS[favoured]}
