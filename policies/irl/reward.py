@@ -18,7 +18,7 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -43,7 +43,7 @@ class Reward:
     features: tuple[str, ...]
     history: bool = False
     classes: int = CLASSES
-    learner = ""
+    learner: ClassVar[str] = ""  # reward.json's name of the kind
 
     def past(self, control_step: float) -> dataset_module.History | None:
         """A fresh History for one episode at `control_step` s a step if this reward reads the past, else None."""
@@ -96,7 +96,7 @@ class Reward:
 @dataclass(kw_only=True)
 class LinearReward(Reward):
     theta: np.ndarray  # (n + 1, classes)
-    learner = "linear"
+    learner: ClassVar[str] = "linear"
 
     def _of_standardised(self, Z: np.ndarray) -> np.ndarray:
         return np.hstack([Z, np.ones((len(Z), 1))]) @ self.theta
@@ -108,7 +108,7 @@ class LinearReward(Reward):
 @dataclass(kw_only=True)
 class NetworkReward(Reward):
     net: Any  # policies.irl.ann.RewardNet
-    learner = "ann"
+    learner: ClassVar[str] = "ann"
 
     def _of_standardised(self, Z: np.ndarray) -> np.ndarray:
         import torch
