@@ -44,7 +44,7 @@ class ExperimentError(TwinError):
 
 
 def _train_run(run: Run, scenario: str, envs: int, cpus: float, curriculum: dict | None,
-               folder: str, study: dict | None = None) -> dict[str, Any]:
+               folder: str, study: dict[str, Any]) -> dict[str, Any]:
     """One run, in a Ray worker: trains (or continues) the agent in `folder` to the run's steps. study: the
     plan's analysis stages (Plan.study), which a DQN run's reward comes from."""
     import ray
