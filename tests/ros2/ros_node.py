@@ -60,6 +60,7 @@ class RosNode:
         self.attachments: dict[str, list[tuple[int, int, bytes]]] = defaultdict(list)
         self.bad_attachments = 0
         self.sent: dict[str, list[str]] = defaultdict(list)
+        self.sent_at: dict[str, list[float]] = defaultdict(list)  # time.time() of each, in the same order
         self._blocked_for = 0
         self._said_hello = False
         entity_ids = iter(range(1, 100))
@@ -110,6 +111,7 @@ class RosNode:
         else:
             self._publishers[topic].put(payload, attachment=attachment)
         self.sent[topic].append(getattr(message, "data", None) if message is not None else None)
+        self.sent_at[topic].append(time.time())
 
     def twist(self, forward: float):
         vector = TYPES.types["geometry_msgs/msg/Vector3"]

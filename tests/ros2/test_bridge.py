@@ -91,7 +91,13 @@ def test_a_ros_node_drives_the_hallway_robot(tmp_path, port, user_fmu):
     assert len(valid_sounds) - 1 <= report["received"]["/twin/sound"] <= len(valid_sounds)
     assert sum(report["sounds_sent"].values()) + report["sounds_superseded"] <= report["received"]["/twin/sound"]
     assert report["sounds_sent"]["hello"] == 1 and report["sounds_sent"]["request_assistance"] >= 1
-    assert 0 <= len(node.sent["/cmd_vel"]) - 2 - report["received"]["/cmd_vel"] <= 10
+    # The twin never waits for ROS, so on a loaded machine the node may lag: what it sent after the bridge
+    # wrote its report (and stopped counting) is not the bridge's to receive. Of the rest, at most a few in
+    # flight may be missing.
+    stopped = bridged.stat().st_mtime
+    twists = node.sent_at["/cmd_vel"][2:]  # after the two refused ones
+    in_time = sum(1 for t in twists if t < stopped)
+    assert in_time - 10 <= report["received"]["/cmd_vel"] <= len(twists), (in_time, len(twists))
     assert report["motions_received"]["go"] > 0 and report["motions_received"]["stop"] > 0
     assert sum(report["rejected"]["/cmd_vel"].values()) == 1
     assert list(report["rejected"]["/twin/sound"]) == ["no sound 'applause'; the sounds: no_sound, happy, hello, "
