@@ -251,7 +251,7 @@ def _cmd_irl(args) -> int:
     learner = "bc" if args.func is _cmd_bc else args.reward
     options = study.Options(learner=learner, classes=args.classes, adjust=args.adjust,
                             literal_adjust=args.literal_adjust, folds=args.folds,
-                            epochs=args.epochs or {"linear": 200, "ann": 100, "bc": 50}[learner], split=args.split,
+                            epochs=args.epochs or study.EPOCHS[learner], split=args.split,
                             oversample=not args.no_oversample, seed=args.seed)
     result = study.cross_validate(demos, options, progress=True)
     out = Path(args.out or f"irl-{args.scenario}-{learner}-{args.classes}{'-adjusted' if args.adjust else ''}")

@@ -74,7 +74,7 @@ def _cross_validate(plan: Plan, out: Path, name: str) -> str:
     options = dict(plan.study["irl"][name])
     demos = dataset.load(_dataset(out), with_history=options.pop("history", False))
     learner = options.pop("learner")
-    epochs = options.pop("epochs", {"linear": 200, "ann": 100, "bc": 50}[learner])
+    epochs = options.pop("epochs", study.EPOCHS[learner])
     result = study.cross_validate(demos, study.Options(learner=learner, epochs=epochs, seed=0, **options),
                                   progress=False)
     folder = Path(out) / "irl" / name
@@ -305,6 +305,24 @@ def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel)
                      + f" | {ci(c['macro_precision'], 3)} | {ci(c['macro_recall'], 3)} | {ci(c['collisions'])} | "
                        f"{c['goal_reached']}/{c['episodes']} | {ci(c['time_to_goal_s'], 1)} | "
                        f"{ci(c['task_return'])} |")
+    lines += ["", _verdict(results["closed_loop"])]
     if "closed_loop" in figures:
         lines += ["", f"![closed loop]({rel(figures['closed_loop'])})"]
     return lines + [""]
+
+
+def _verdict(loop: dict[str, Any]) -> str:
+    """Issue 15's closed-loop goal, said plainly: every event handled as often as the demonstrator, and sound
+    macro precision against it of at least 0.8."""
+    reference = loop.get("demonstrator")
+    learners = [n for n in loop if n.endswith("(all)")]
+    if reference is None or not learners:
+        return "**The closed-loop goal:** not evaluated yet."
+
+    def met(c):
+        return (c["macro_precision"]["mean"] is not None and c["macro_precision"]["mean"] >= 0.8
+                and all(c["handled"][e]["mean"] >= reference["handled"][e]["mean"] for e in EVENTS))
+
+    winners = [n for n in learners if met(loop[n])]
+    return ("**The closed-loop goal** (every event handled as often as the demonstrator, sound macro precision "
+            f"≥ 0.8) **is {'met by ' + ', '.join(winners) if winners else 'not met by any learner'}**.")

@@ -38,6 +38,7 @@ SPARSITIES = ("light", "moderate", "heavy")
 RECOGNITION = {"episodes": 16, "held_out": 8}  # scripted episodes the category belief is fitted and judged on
 RECOGNITION_PER_CLASS = 50  # the study's balanced sample: 50 instances of each of the five categories
 # Seed 000's results (section 5), to print beside ours.
+STUDY_HEAVY_COMPLETION = 0.7814  # the goal of issue 14: the study's completion at heavy sparsity
 STUDY = {"completion": {"light": "87.27-90.08 %", "moderate": "84 %", "heavy": "78.14 %"},
          "latency_s": {"navigation": 1.38, "question": 1.56, "delivery": 1.17}, "latency_median_s": 1.44,
          "score_sd": 0.031, "recall_request_help": 0.90}
@@ -274,6 +275,21 @@ def plot(results: dict[str, Any], folder: Path) -> dict[str, Path]:
     return figures
 
 
+def _verdict(results: dict[str, Any]) -> str:
+    """Whether the study's heavy-sparsity completion is reproduced by a learnt method, said plainly."""
+    learnt = {m: by["heavy"]["completion"]["mean"] for m, by in results["cells"].items()
+              if m not in BASELINES and by.get("heavy") and by["heavy"]["completion"]["mean"] is not None}
+    if not learnt:
+        return "**The study's heavy-sparsity completion:** no learnt method evaluated yet."
+    best = max(learnt, key=learnt.get)
+    scripted = results["cells"].get("scripted", {}).get("heavy")
+    against = f", the scripted robot's {100 * scripted['completion']['mean']:.1f} %" if scripted else ""
+    reached = learnt[best] >= STUDY_HEAVY_COMPLETION
+    return (f"**The study's heavy-sparsity completion ({STUDY['completion']['heavy']}) is "
+            f"{'reached' if reached else 'not reproduced'} at this budget:** the best learnt method ({best}) "
+            f"completes {100 * learnt[best]:.1f} %{against}.")
+
+
 def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel) -> list[str]:
     """The home sections of the write-up; rel: a figure's path as the page links it."""
     def pct(c):  # a completion rate and its interval, which cannot leave [0, 100] %
@@ -303,6 +319,7 @@ def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel)
                                        for v in cell["completion_by_seed"]) + ")"
             cells.append("n/a" if not cell else pct(cell["completion"]) + seeds)
         lines.append(f"| {method} | " + " | ".join(cells) + " |")
+    lines += ["", _verdict(results)]
     if "completion" in figures:
         lines += ["", f"![completion by sparsity]({rel(figures['completion'])})"]
     lines += ["", "Per task type (all sparsities' cells):", "", "| method | sparsity | " + " | ".join(TASKS)

@@ -222,7 +222,6 @@ HALLWAY_DEFAULTS = {"demonstrations": {"episodes": 122, "seed": 0},
                     "reward": {"learner": "linear", "oversample": True, "epochs": 200, "history": False,
                                "log_policy": False}}
 LATER_REWARD_OPTIONS = {"history": False, "log_policy": False}  # at these values, not in the fingerprint
-REWARD_EPOCHS = {"linear": 200, "ann": 100}  # twin irl's defaults: L-BFGS-B iterations, the ANN's epochs
 # a cross-validation's options (twin irl / twin bc): the allowed values, or the type
 IRL_OPTIONS = {"learner": ("linear", "ann", "bc"), "classes": (7, 3), "adjust": bool, "oversample": bool,
                "history": bool, "epochs": int, "folds": int, "split": ("episodes", "rows")}
@@ -239,7 +238,9 @@ def _hallway_stages(data: dict[str, Any], source: str) -> dict[str, Any]:
                 raise _unknown(f"{source}: [{section}]", key, HALLWAY_DEFAULTS[section])
         stages[section] = {**HALLWAY_DEFAULTS[section], **given}
         if section == "reward" and "epochs" not in given:
-            stages[section]["epochs"] = REWARD_EPOCHS.get(stages[section]["learner"], 200)
+            from policies.irl.study import EPOCHS  # twin irl's default for the learner
+
+            stages[section]["epochs"] = EPOCHS.get(stages[section]["learner"], EPOCHS["linear"])
     demos = stages["demonstrations"]
     _whole(2, 100_000)(demos["episodes"], f"{source}: field 'demonstrations.episodes'")
     _whole(0)(demos["seed"], f"{source}: field 'demonstrations.seed'")

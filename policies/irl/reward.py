@@ -138,9 +138,9 @@ def fit_whole(demos, learner: str = "linear", epochs: int = 200, seed: int = 0, 
     l2: its ridge term) or 'ann' (epochs: passes over the rows; seed: of its initial weights and batches)."""
     if learner not in LEARNERS:
         raise TwinError(f"a reward for learners is one of {', '.join(LEARNERS)}, got {learner!r}")
-    mean = demos.X.mean(axis=0).astype(np.float64)
-    sd = demos.X.std(axis=0).astype(np.float64)
-    sd[sd < 1e-8] = 1.0
+    from policies.irl.study import scale
+
+    mean, sd = (a.astype(np.float64) for a in scale(demos.X))
     Z = (demos.X - mean) / sd
     pool = oversample(demos.y, seed) if oversampled else np.arange(len(demos.y))
     common = {"mean": mean, "sd": sd, "features": tuple(demos.features), "history": demos.with_history}

@@ -21,6 +21,7 @@ from policies.irl.folds import SPLITS, copies, kfold, oversample
 from twin.errors import TwinError
 
 LEARNERS = ("linear", "ann", "bc")
+EPOCHS = {"linear": 200, "ann": 100, "bc": 50}  # each learner's default: L-BFGS-B iterations, epochs, trees
 ADJUST_ITERATIONS = 200  # L-BFGS-B iterations of the adjustment's logistic model, whatever the learner's epochs
 
 
@@ -65,11 +66,17 @@ class Options:
             raise TwinError(f"{demos.path} has {len(demos.y)} steps, too few for {self.folds} folds")
 
 
-def standardise(train: np.ndarray, *others: np.ndarray) -> list[np.ndarray]:
-    """Every array scaled by the training fold's column means and sds (constant columns: sd 1)."""
+def scale(train: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The training rows' column means and sds (constant columns: sd 1)."""
     mean = train.mean(axis=0)
     sd = train.std(axis=0)
     sd[sd < 1e-8] = 1.0
+    return mean, sd
+
+
+def standardise(train: np.ndarray, *others: np.ndarray) -> list[np.ndarray]:
+    """Every array scaled by the training fold's column means and sds (constant columns: sd 1)."""
+    mean, sd = scale(train)
     return [((a - mean) / sd).astype(np.float32) for a in (train, *others)]
 
 

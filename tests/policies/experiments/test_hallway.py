@@ -144,3 +144,17 @@ def test_the_paper_plan_dry_run_counts_its_runs_and_asks_for_the_dqn_speed():
     refused = run_twin("experiment", "run", plan, "--dry-run", "--rate", "ppo=50")
     assert refused.returncode == 1 and "no steps/s for dqn" in refused.stderr
     assert len(refused.stderr.strip().splitlines()) == 1
+
+
+def test_the_write_up_says_whether_the_closed_loop_goal_is_met():
+    from policies.experiments.hallway import _verdict
+
+    def policy(precision, handled):
+        return {"macro_precision": {"mean": precision}, "handled": {e: {"mean": h} for e, h in handled.items()}}
+
+    everything = {"block": 1.0, "guide": 1.0, "greet": 1.0}
+    loop = {"demonstrator": policy(1.0, everything), "dqn (all)": policy(0.85, everything),
+            "ppo (all)": policy(0.9, {**everything, "guide": 0.5})}
+    assert "is met by dqn (all)**" in _verdict(loop)
+    loop["dqn (all)"] = policy(0.79, everything)
+    assert "is not met by any learner" in _verdict(loop)

@@ -130,3 +130,14 @@ def test_a_home_plan_trains_plays_and_writes_up_and_renders_without_playing_agai
     run_twin("experiment", "render", str(out), check=True)
     assert {p.name: p.stat().st_mtime_ns for p in home.evaluations_folder(out).glob("*.json")} == played
     assert "## Behaviour-category recognition" in (out / "results.md").read_text()
+
+
+def test_the_write_up_says_whether_the_studys_heavy_completion_is_reproduced():
+    from policies.experiments.home import _verdict
+
+    def cells(**heavy):
+        return {"cells": {m: {"heavy": {"completion": {"mean": v}}} for m, v in heavy.items()}}
+
+    assert "not reproduced at this budget:** the best learnt method (full) completes 40.0 %, the scripted robot's " \
+           "77.8 %" in _verdict(cells(full=0.4, plain=0.1, scripted=0.778))
+    assert "(78.14 %) is reached" in _verdict(cells(full=0.8, scripted=0.778))
