@@ -120,9 +120,11 @@ def test_a_stalled_host_catches_up_within_a_few_ticks(tmp_path, user_fmu, name, 
         twin.wait_until_stepping()
         time.sleep(0.5)
         os.kill(host, signal.SIGSTOP)
+        stopped = time.monotonic()
         time.sleep(seconds)
         os.kill(host, signal.SIGCONT)
         continued = time.monotonic()
+        stalled = continued - stopped  # the sleep may overrun on a loaded machine
         err = twin.communicate(timeout=300)
         after = time.monotonic() - continued
     finally:
@@ -132,8 +134,9 @@ def test_a_stalled_host_catches_up_within_a_few_ticks(tmp_path, user_fmu, name, 
     assert result["status"] == "completed" and result["steps"] == (3000 if paced else 2500)
     assert not result["participants_lost"]
     misses = result["participant_misses"][name]
-    if paced:  # every tick of the stall missed (50 a second), and after SIGCONT only a few more
-        assert 50 * (seconds - 1) <= misses <= 50 * (seconds + 0.5) + 10, misses
+    if paced:  # every tick of the stall missed (50 a second), and after SIGCONT only those of the reconnection: its
+        # new Zenoh session took about 1 s when CI ran two workers (a host that never came back would miss ~1,400 more)
+        assert 50 * (seconds - 1) <= misses <= 50 * (stalled + 2), (misses, stalled)
         assert after < 60, after
     else:  # while it was stopped each tick waited a step timeout (1 s) and missed; after SIGCONT only a few more
         assert 1 <= misses <= seconds / 1.0 + 10, misses
