@@ -107,10 +107,10 @@ def _policy(text: str) -> str:
         if not text.removeprefix("service:").replace("-", "").replace("_", "").isalnum():
             raise argparse.ArgumentTypeError(f"a service name is letters, digits, - and _, got '{text}'")
         return text
-    if (Path(text) / "agent.json").is_file():
+    if any((Path(text) / name).is_file() for name in ("agent.json", "reward.json")):  # twin train/dqn, twin irl
         return str(Path(text).resolve())  # the policy may run in another process, elsewhere in the tree
-    raise argparse.ArgumentTypeError(f"expected scripted, random, external, service:NAME or a trained agent's folder, "
-                                     f"got '{text}'")
+    raise argparse.ArgumentTypeError(f"expected scripted, random, external, service:NAME, a trained agent's folder or "
+                                     f"a reward's (its argmax sound), got '{text}'")
 
 
 def _key_chunk(text: str) -> str:
@@ -236,7 +236,8 @@ def _cmd_record(args) -> int:
     from policies.irl import balance, dataset
     from policies.record import record
 
-    path = record(args.episodes, Path(args.out), args.seed, args.steps, args.pedestrians, args.config)
+    path = record(args.episodes, Path(args.out), args.seed, args.steps, args.pedestrians, args.config,
+                  policy=args.policy, beta=args.beta)
     for line in balance.lines(balance.ours(dataset.load(path))):
         print(line)
     print(path)  # last: the dataset's folder, for scripts
@@ -247,7 +248,8 @@ def _cmd_irl(args) -> int:
     from policies.irl import dataset, study
 
     features = tuple(f for f in dataset.FEATURES if f not in (args.without or []))
-    demos = dataset.load(Path(args.dataset), features=features, label=args.label, with_history=args.history)
+    demos = dataset.load([Path(d) for d in args.dataset], features=features, label=args.label,
+                         with_history=args.history)
     learner = "bc" if args.func is _cmd_bc else args.reward
     options = study.Options(learner=learner, classes=args.classes, adjust=args.adjust,
                             literal_adjust=args.literal_adjust, folds=args.folds,
@@ -272,7 +274,7 @@ def _cmd_dqn(args) -> int:
     from policies.agents.dqn.sound import train
 
     folder = train(args.reward, args.out, args.steps, args.seed, args.config, args.pedestrians, args.episode_steps,
-                   log_policy=args.log_policy)
+                   log_policy=args.log_policy, gamma=args.gamma)
     print(f"trained DQN (sound) on the IRL reward of {args.reward} for {args.steps} steps: {folder}")
     print(folder)  # last: the agent's folder, for scripts (twin eval DIR, twin run hallway --policy DIR)
     return 0
@@ -592,6 +594,10 @@ def _cmd_experiment_run(args) -> int:
             print(f"  {algo.upper()}: {rates[algo]:.1f} env steps/s per run ({how}) -> {hours:,.1f} core-hours")
         print(f"  total {e['total_core_hours']:,.1f} core-hours"
               + ("; the recording and the cross-validations come on top" if plan.analysis == "hallway" else "")
+              + (f", and DAgger's {plan.study['dagger']['rounds']} rounds (each {plan.study['dagger']['episodes']} "
+                 f"episodes recorded, a reward fitted"
+                 + (f", a DQN of {plan.budget['dqn']:,} steps trained" if plan.study["dagger"]["learner"] == "dqn"
+                    else "") + ")" if plan.study.get("dagger", {}).get("rounds") else "")
               + "; nothing was run (--dry-run)")
         return 0
     out = Path(args.out or f"experiments/{plan.name}")
@@ -770,6 +776,11 @@ def build_parser() -> argparse.ArgumentParser:
     record.add_argument("--steps", type=_positive_int, default=None, help="steps per episode")
     record.add_argument("--pedestrians", type=_pedestrians, default=None, help="people in the corridor, 1-5")
     record.add_argument("--config", default=None, help="hallway configuration file")
+    record.add_argument("--policy", type=_policy, default=None,
+                        help="a learner drives (anything `twin run hallway --policy` takes) and the demonstrator "
+                             "only labels its states: DAgger's aggregation (default: the demonstrator drives)")
+    record.add_argument("--beta", type=float, default=0.0,
+                        help="with --policy, the chance a step plays the demonstrator's sound instead (default 0)")
     record.set_defaults(func=_cmd_record)
 
     for name in ("irl", "bc"):
@@ -777,7 +788,8 @@ def build_parser() -> argparse.ArgumentParser:
                                                "study): a reward, cross-validated" if name == "irl" else
                                     "behaviour cloning of the sound choice (the baseline of twin irl), cross-validated")
         learn.add_argument("scenario", choices=["hallway"])
-        learn.add_argument("dataset", help="the dataset's folder, as `twin record hallway` printed it")
+        learn.add_argument("dataset", nargs="+", help="the dataset's folder, as `twin record hallway` printed it; "
+                                                      "several are aggregated (DAgger: twin record --policy)")
         if name == "irl":
             learn.add_argument("--reward", choices=["linear", "ann"], default="linear",
                                help="linear in the features (L-BFGS-B) or the study's ANN 64-28-64-128-64")
@@ -817,6 +829,7 @@ def build_parser() -> argparse.ArgumentParser:
     dqn.add_argument("--episode-steps", type=_positive_int, default=None, help="steps per training episode")
     dqn.add_argument("--log-policy", action="store_true",
                      help="reward a step with log pi(a|s), the IRL reward less its per-state level, not R(s,a)")
+    dqn.add_argument("--gamma", type=_probability, default=0.9, help="discount of the Bellman target (default 0.9)")
     dqn.add_argument("--out", default=None, help="the agent's folder (default dqn-hallway)")
     dqn.set_defaults(func=_cmd_dqn)
 

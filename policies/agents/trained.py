@@ -12,6 +12,7 @@ from statistics import fmean, pstdev
 
 from policies.agents.common.inference import act
 from policies.agents.store import AgentInfo, agent_context, is_agent, load_model
+from policies.irl import reward as irl_reward
 from twin.errors import TwinError
 from twin.policy.controller import Controller
 from twin.policy.core import Observation, Policy
@@ -34,9 +35,15 @@ class TrainedPolicy(Policy):
     @classmethod
     def make(cls, argument: str, request: PolicyRequest) -> Policy:
         """The `twin.policies` factory of `--policy DIR`."""
+        if not is_agent(argument) and irl_reward.is_reward(argument):  # a twin irl reward: its argmax sound
+            from policies.agents.dqn.sound import GreedyRewardPolicy
+
+            if request.scenario != irl_reward.SCENARIO:
+                raise TwinError(f"{argument} is a reward of the {irl_reward.SCENARIO} scenario, not {request.scenario}")
+            return GreedyRewardPolicy(Path(argument), request.config)
         if not is_agent(argument):
-            raise TwinError(f"unknown policy '{argument}': not scripted, random, external, service:NAME or the "
-                            f"folder of a trained agent (twin train --out)")
+            raise TwinError(f"unknown policy '{argument}': not scripted, random, external, service:NAME, the "
+                            f"folder of a trained agent (twin train --out) or of a reward (twin irl --out)")
         info = AgentInfo.load(Path(argument))
         if info.algo == "bc":  # the cloned sound forest (a hallway plan's closed-loop baseline)
             from policies.agents.bc.sound import BcSoundPolicy

@@ -11,13 +11,21 @@ offline, DQN on the learned reward and the closed-loop comparison, each stage as
                        step reward is log pi(a | s), twin dqn --log-policy); the cloned forest
                        (policies.agents.bc), fitted on the whole dataset's study features alike, plays
                        beside them
+    [dagger]           rounds = 0: DAgger's aggregation (Ross et al. 2011) before the runs train. Each round
+                       a learner drives `episodes` episodes (learner = "reward": the last reward's argmax
+                       sound; "dqn": a DQN trained on it, seed 0, the plan's DQN budget), the demonstrator
+                       labels the states it visits (twin record --policy, beta: the chance a step plays
+                       the demonstrator's sound), and the reward is fitted again on the demonstrations
+                       and every round so far; the runs learn on the last
     algorithms         "dqn" (on that reward: twin dqn) and "ppo" (on the hand-written reward: twin train)
     [evaluation]       episodes = N: every trained agent and the demonstrator, scripted and random robots,
                        the cloned forest and the reward's own argmax sound, closed loop on the same seeds
                        (EVAL_SEED on)
 
 The output folder adds demonstrations/ (the Minari dataset), reward/, bc/, irl/NAME/ (results.json and the
-per-epoch figures, the study's Figures 13-17) and evaluations/NAME.json to an experiment's. `prepare`
+per-epoch figures, the study's Figures 13-17), dagger/ (round-K/: a round's dataset; reward-K/: the reward
+fitted on the demonstrations and rounds 1..K, the last being reward/; dqn-K/ with learner "dqn") and
+evaluations/NAME.json to an experiment's. `prepare`
 records and fits what is missing before the runs train, `evaluate` plays what is missing after; both keep
 what they did, so `--resume` and `twin experiment render` redo nothing.
 """
@@ -37,6 +45,7 @@ from policies.experiments.plan import Plan
 from twin.scenarios.user_behaviour import EVENTS
 
 EVAL_SEED = 1000  # closed-loop evaluation episodes' first seed (the demonstrations are recorded from 0 on)
+DAGGER_SEED = 10_000  # DAgger's round K drives the episodes seeded K * DAGGER_SEED on
 # bc: the cloned forest in bc/ (prepare fits it); reward: the DQN's reward's own argmax sound, no learning
 BASELINES = ("demonstrator", "scripted", "random", "bc", "reward")
 # Seed 001's figures (section 4.3): 3-class macro precision after the adjustment passes 0.4; no_sound 92 %.
@@ -58,14 +67,54 @@ def _record(plan: Plan, out: Path) -> None:
            config_path=str(_config_file(out)), progress=False)
 
 
-def _fit_reward(plan: Plan, out: Path) -> str:
-    from policies.irl import dataset, reward
+def _round_dataset(out: Path, k: int) -> Path:
+    from policies.record import DATASET_ID
 
-    r = plan.study["reward"]
-    demos = dataset.load(_dataset(out), with_history=r["history"])
-    folder = Path(out) / "reward"
-    reward.fit_whole(demos, r["learner"], r["epochs"], seed=0, oversampled=r["oversample"]).save(folder)
-    return str(folder)
+    return Path(out) / "dagger" / f"round-{k}" / DATASET_ID
+
+
+def _round_reward(plan: Plan, out: Path, k: int) -> Path:
+    """The reward fitted on the demonstrations and DAgger's rounds 1..k; the last round's is the runs' reward/."""
+    return Path(out) / ("reward" if k == plan.study["dagger"]["rounds"] else f"dagger/reward-{k}")
+
+
+def _fit_reward(plan: Plan, out: Path) -> str:
+    """The runs' reward: fitted on the demonstrations, then, each of [dagger]'s rounds, on them and the
+    states the last reward's learner visited, labelled by the demonstrator. What is saved already is kept."""
+    from policies.irl import dataset, reward
+    from policies.record import record
+
+    r, d = plan.study["reward"], plan.study["dagger"]
+    datasets = [_dataset(out)]
+    for k in range(d["rounds"] + 1):
+        if k:
+            datasets.append(_round_dataset(out, k))
+            if not (datasets[-1] / "data").is_dir():
+                folder = datasets[-1].parent.parent
+                shutil.rmtree(folder, ignore_errors=True)  # a recording stopped half-way is no dataset
+                record(d["episodes"], folder, k * DAGGER_SEED, config_path=str(_config_file(out)), progress=False,
+                       policy=str(_round_learner(plan, out, k - 1)), beta=d["beta"])
+        folder = _round_reward(plan, out, k)
+        if not (folder / reward.REWARD_JSON).is_file():
+            demos = dataset.load(datasets, with_history=r["history"])
+            reward.fit_whole(demos, r["learner"], r["epochs"], seed=0, oversampled=r["oversample"]).save(folder)
+    return str(_round_reward(plan, out, d["rounds"]))
+
+
+def _round_learner(plan: Plan, out: Path, k: int) -> Path:
+    """Who drives DAgger's round k + 1: reward-k itself (its argmax sound), or a DQN trained on it."""
+    folder = _round_reward(plan, out, k)
+    if plan.study["dagger"]["learner"] == "reward":
+        return folder
+    from policies.agents.dqn.sound import train
+    from policies.agents.store import AgentInfo, is_agent
+
+    agent = Path(out) / "dagger" / f"dqn-{k}"
+    if not (is_agent(agent) and AgentInfo.load(agent).steps >= plan.budget["dqn"]):
+        shutil.rmtree(agent, ignore_errors=True)
+        train(str(folder), str(agent), plan.budget["dqn"], seed=0, config=str(_config_file(out)), progress=False,
+              log_policy=plan.study["reward"]["log_policy"])
+    return agent
 
 
 def _cross_validate(plan: Plan, out: Path, name: str) -> str:
@@ -116,7 +165,8 @@ def prepare(plan: Plan, out: Path, address: str | None = None, progress: bool = 
     with ray_session(address):
         if not (_dataset(out) / "data").is_dir():
             map_calls([("demonstrations", _record, (plan, out))], "recording", progress=progress)
-        calls = [] if (out / "reward" / "reward.json").is_file() else [("reward", _fit_reward, (plan, out))]
+        calls = [] if (out / "reward" / "reward.json").is_file() else [("reward", _fit_reward, (plan, out))]  # first:
+        # with DAgger's rounds the longest
         calls += [] if (out / "bc" / "agent.json").is_file() else [("bc", _clone, (plan, out))]
         calls += [(name, _cross_validate, (plan, out, name)) for name in plan.study["irl"]
                   if not (out / "irl" / name / "results.json").is_file()]
@@ -130,19 +180,20 @@ def _play(plan: Plan, out: Path, who: str, path: str) -> str:
 
     torch.set_num_threads(1)
     episodes = plan.evaluation["episodes"]
-    if who in ("demonstrator", "reward"):
-        from policies.agents.dqn.reference import demonstrator_sounds, greedy_sounds, summaries
-        from policies.irl import reward
+    if who == "demonstrator":
+        from policies.agents.dqn.reference import summaries
         from twin import scenarios
 
-        config = scenarios.get("hallway").configure(str(_config_file(out)))
-        sounds = demonstrator_sounds if who == "demonstrator" else greedy_sounds(reward.load(out / "reward"))
-        runs = summaries(config, [EVAL_SEED + n for n in range(episodes)], sounds)
+        runs = summaries(scenarios.get("hallway").configure(str(_config_file(out))),
+                         [EVAL_SEED + n for n in range(episodes)])
     else:
         from policies.agents.evaluate import evaluate
 
-        folder = {"bc": out / "bc", "scripted": None, "random": None}.get(who, out / "runs" / who)
-        result = evaluate(folder, episodes, seed=EVAL_SEED, policy=None if folder else who, progress=False,
+        # a reward's argmax sound (GreedyRewardPolicy), a baseline robot, or a trained agent
+        rewards = {f"reward-{k}": _round_reward(plan, out, k) for k in range(plan.study["dagger"]["rounds"])}
+        policy = str({"reward": out / "reward", **rewards}.get(who, who))
+        folder = {"bc": out / "bc"}.get(who, None if who in _baselines(plan) else out / "runs" / who)
+        result = evaluate(folder, episodes, seed=EVAL_SEED, policy=None if folder else policy, progress=False,
                           scenario="hallway", config=None if folder else str(_config_file(out)))
         runs = result["runs"]
     keys = ("events_presented", "events_handled", "sound_precision", "sound_recall", "collisions", "time_to_goal_s",
@@ -152,9 +203,14 @@ def _play(plan: Plan, out: Path, who: str, path: str) -> str:
     return path
 
 
+def _baselines(plan: Plan) -> list[str]:
+    """What plays beside the trained runs: BASELINES and, with DAgger, each earlier round's reward's argmax."""
+    return [*BASELINES, *(f"reward-{k}" for k in range(plan.study["dagger"]["rounds"]))]
+
+
 def _evaluations(plan: Plan, out: Path) -> dict[str, Path]:
     folder = Path(out) / "evaluations"
-    return {who: folder / f"{who}.json" for who in [*BASELINES, *(r.name for r in plan.runs())]}
+    return {who: folder / f"{who}.json" for who in [*_baselines(plan), *(r.name for r in plan.runs())]}
 
 
 def _kept(path: Path, plan: Plan) -> bool:
@@ -168,7 +224,7 @@ def evaluate(plan: Plan, out: Path, address: str | None = None, progress: bool =
     out = Path(out)
     trained = trained_runs(plan, out)
     calls = [(who, _play, (plan, out, who, str(path))) for who, path in _evaluations(plan, out).items()
-             if not _kept(path, plan) and (who in BASELINES or who in trained)]
+             if not _kept(path, plan) and (who in _baselines(plan) or who in trained)]
     if calls:
         _write_config(plan, out)
         with ray_session(address):
@@ -209,11 +265,15 @@ def analyse(plan: Plan, out: Path) -> dict[str, Any]:
         else:
             results["missing"].append(f"irl/{name}")
     groups: dict[str, list[dict]] = {}
+    rounds: dict[str, dict] = {}  # DAgger's: each round's reward's argmax, closed loop
     for who, path in _evaluations(plan, out).items():
         if not _kept(path, plan):
             results["missing"].append(f"evaluations/{who}")
             continue
         summaries = json.loads(path.read_text())["summaries"]
+        if who.startswith("reward-"):
+            rounds[who] = _closed_loop(summaries)
+            continue
         series = who if who in BASELINES else who.rsplit("-seed", 1)[0]
         groups.setdefault(series, []).append(summaries)
         if who not in BASELINES:
@@ -221,6 +281,12 @@ def analyse(plan: Plan, out: Path) -> dict[str, Any]:
     for series, lists in groups.items():  # a method over its seeds' episodes together
         results["closed_loop"][f"{series} (all)" if series not in BASELINES else series] = \
             _closed_loop([s for g in lists for s in g])
+    d = plan.study["dagger"]
+    if d["rounds"]:
+        names = [*(f"reward-{k}" for k in range(d["rounds"])), "reward"]
+        results["dagger"] = [{"round": k, "episodes": plan.study["demonstrations"]["episodes"] + k * d["episodes"],
+                              "closed_loop": rounds.get(name) or results["closed_loop"].get(name)}
+                             for k, name in enumerate(names)]
     return results
 
 
@@ -233,6 +299,10 @@ def plot(results: dict[str, Any], folder: Path) -> dict[str, Path]:
             figures[f"irl/{name}/{curve.stem}"] = Path(folder) / f"irl-{name}-{curve.name}"
             if curve.resolve() != figures[f"irl/{name}/{curve.stem}"].resolve():
                 shutil.copy(curve, figures[f"irl/{name}/{curve.stem}"])
+    rounds = [r for r in results.get("dagger", []) if r["closed_loop"]]
+    if rounds:
+        figures["dagger"] = Path(folder) / "hallway-dagger.png"
+        _plot_rounds(rounds, figures["dagger"])
     rows = {name: c for name, c in results["closed_loop"].items() if name in BASELINES or name.endswith("(all)")}
     if not rows:
         return figures
@@ -255,6 +325,26 @@ def plot(results: dict[str, Any], folder: Path) -> dict[str, Path]:
     figures["closed_loop"] = Path(folder) / "hallway-closed-loop.png"
     save_figure(figure, figures["closed_loop"])
     return figures
+
+
+def _plot_rounds(rounds: list[dict], path: Path) -> None:
+    """DAgger's rounds: the events the round's reward's argmax handles and its sound macro precision."""
+    plt = pyplot()
+    figure, ax = plt.subplots(figsize=(6, 4))
+    x = [r["round"] for r in rounds]
+    for event in EVENTS:
+        ax.plot(x, [r["closed_loop"]["handled"][event]["mean"] for r in rounds], marker="o", label=f"{event} handled")
+    precision = [r["closed_loop"]["macro_precision"] for r in rounds]
+    ax.errorbar(x, [c["mean"] for c in precision], capsize=3, color="black", label="sound macro precision",
+                yerr=[[0 if c["ci"] is None else c["mean"] - c["ci"][0] for c in precision],
+                      [0 if c["ci"] is None else c["ci"][1] - c["mean"] for c in precision]])
+    ax.axhline(0.8, color="tab:red", ls="--", lw=0.8)
+    ax.set_xticks(x)
+    ax.set_xlabel("DAgger round (0: the demonstrations alone)")
+    ax.set_ylabel("the reward's argmax, closed loop")
+    ax.set_ylim(-0.05, 1.05)
+    ax.legend(fontsize=8)
+    save_figure(figure, path)
 
 
 def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel) -> list[str]:
@@ -306,9 +396,33 @@ def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel)
                        f"{c['goal_reached']}/{c['episodes']} | {ci(c['time_to_goal_s'], 1)} | "
                        f"{ci(c['task_return'])} |")
     lines += ["", _verdict(results["closed_loop"])]
+    if results.get("dagger"):
+        lines += ["", *_dagger_markdown(plan, results["dagger"], figures, rel)]
     if "closed_loop" in figures:
         lines += ["", f"![closed loop]({rel(figures['closed_loop'])})"]
     return lines + [""]
+
+
+def _dagger_markdown(plan: Plan, rounds: list[dict], figures: dict[str, Path], rel) -> list[str]:
+    d = plan.study["dagger"]
+    driver = "the last round's reward's argmax sound" if d["learner"] == "reward" else \
+        "a DQN trained on the last round's reward (seed 0, the plan's DQN budget)"
+    lines = ["## DAgger: the demonstrator labels the learner's states", "",
+             f"Each of {d['rounds']} rounds (Ross, Gordon & Bagnell 2011), {driver} drove {d['episodes']} episodes "
+             f"(seeds from {DAGGER_SEED:,} × the round on; beta {d['beta']:g}: the chance a step played the "
+             "demonstrator's sound), the demonstrator labelled every state it visited, and the reward was fitted "
+             "again on the demonstrations and every round so far (`dagger/`); the DQN runs learn on the last "
+             "(`reward/`). Each round's reward's own argmax sound, closed loop on the evaluation seeds:", "",
+             "| round | episodes fitted on | " + " | ".join(EVENTS) + " | sound macro precision | macro recall |",
+             "|---|---|" + "---|" * (len(EVENTS) + 2)]
+    for r in rounds:
+        c = r["closed_loop"]
+        cells = [ci(c["handled"][e]) for e in EVENTS] + [ci(c["macro_precision"], 3), ci(c["macro_recall"], 3)] \
+            if c else ["not played yet"] * (len(EVENTS) + 2)
+        lines.append(f"| {r['round']} | {r['episodes']} | " + " | ".join(cells) + " |")
+    if "dagger" in figures:
+        lines += ["", f"![DAgger rounds]({rel(figures['dagger'])})"]
+    return lines
 
 
 def _verdict(loop: dict[str, Any]) -> str:

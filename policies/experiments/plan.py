@@ -215,12 +215,15 @@ class Plan:
         if "reward" in data.get("study", {}):  # and a reward without the options added later, alike
             reward = {k: v for k, v in data["study"]["reward"].items() if LATER_REWARD_OPTIONS.get(k, ...) != v}
             data["study"] = {**data["study"], "reward": reward}
+            if not data["study"]["dagger"]["rounds"]:  # and without DAgger's rounds (added later)
+                data["study"] = {k: v for k, v in data["study"].items() if k != "dagger"}
         return hashlib.sha256(json.dumps(data, sort_keys=True, default=list).encode()).hexdigest()
 
 
 HALLWAY_DEFAULTS = {"demonstrations": {"episodes": 122, "seed": 0},
                     "reward": {"learner": "linear", "oversample": True, "epochs": 200, "history": False,
-                               "log_policy": False}}
+                               "log_policy": False},
+                    "dagger": {"rounds": 0, "episodes": 30, "learner": "reward", "beta": 0.0}}
 LATER_REWARD_OPTIONS = {"history": False, "log_policy": False}  # at these values, not in the fingerprint
 # a cross-validation's options (twin irl / twin bc): the allowed values, or the type
 IRL_OPTIONS = {"learner": ("linear", "ann", "bc"), "classes": (7, 3), "adjust": bool, "oversample": bool,
@@ -228,10 +231,10 @@ IRL_OPTIONS = {"learner": ("linear", "ann", "bc"), "classes": (7, 3), "adjust": 
 
 
 def _hallway_stages(data: dict[str, Any], source: str) -> dict[str, Any]:
-    """The hallway analysis' stages ([demonstrations], [irl], [reward]: policies.experiments.hallway),
-    checked, with their defaults."""
+    """The hallway analysis' stages ([demonstrations], [irl], [reward], [dagger]:
+    policies.experiments.hallway), checked, with their defaults."""
     stages: dict[str, Any] = {}
-    for section in ("demonstrations", "reward"):
+    for section in ("demonstrations", "reward", "dagger"):
         given = _table(data, section, source)
         for key in given:
             if key not in HALLWAY_DEFAULTS[section]:
@@ -252,6 +255,15 @@ def _hallway_stages(data: dict[str, Any], source: str) -> dict[str, Any]:
     _bool(reward["history"], f"{source}: field 'reward.history'")
     _bool(reward["log_policy"], f"{source}: field 'reward.log_policy'")
     _whole(1, 100_000)(reward["epochs"], f"{source}: field 'reward.epochs'")
+    dagger = stages["dagger"]
+    _whole(0, 100)(dagger["rounds"], f"{source}: field 'dagger.rounds'")
+    _whole(1, 100_000)(dagger["episodes"], f"{source}: field 'dagger.episodes'")
+    if dagger["learner"] not in ("reward", "dqn"):
+        raise PlanError(f"{source}: field 'dagger.learner': a round is driven by the last reward's argmax sound "
+                        f"(\"reward\") or by a DQN trained on it (\"dqn\"), got {dagger['learner']!r}")
+    if isinstance(dagger["beta"], bool) or not isinstance(dagger["beta"], (int, float)) \
+            or not 0.0 <= dagger["beta"] <= 1.0:
+        raise PlanError(f"{source}: field 'dagger.beta' must be a number within [0, 1], got {dagger['beta']!r}")
     stages["irl"] = {}
     for name, options in _table(data, "irl", source).items():
         where = f"{source}: field 'irl.{name}'"
@@ -284,8 +296,8 @@ def _show(value) -> str:
 
 
 SECTIONS = {"experiment", "budget", "config", "train", "curriculum", "conditions", "variants", "evaluation",
-            "analysis", "demonstrations", "irl", "reward"}
-HALLWAY_SECTIONS = ("demonstrations", "irl", "reward")  # the hallway analysis' stages
+            "analysis", "demonstrations", "irl", "reward", "dagger"}
+HALLWAY_SECTIONS = ("demonstrations", "irl", "reward", "dagger")  # the hallway analysis' stages
 EXPERIMENT_FIELDS = {"name", "scenario", "description", "deviations", "algorithms", "seeds", "envs", "cpus_per_run"}
 
 
@@ -486,6 +498,9 @@ def from_mapping(data: dict[str, Any], source: str = "plan", text: str = "") -> 
     study: dict[str, Any] = {}
     if kind == "hallway":
         study = _hallway_stages(data, source)
+        if study["dagger"]["rounds"] and study["dagger"]["learner"] == "dqn" and "dqn" not in algorithms:
+            raise PlanError(f"{source}: field 'dagger.learner': \"dqn\" trains on the plan's DQN budget; put \"dqn\" "
+                            f"in experiment.algorithms")
     elif any(section in data for section in HALLWAY_SECTIONS):
         raise PlanError(f"{source}: [{next(s for s in HALLWAY_SECTIONS if s in data)}] is a stage of the hallway "
                         f"analysis; this plan's is {kind!r}")

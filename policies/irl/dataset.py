@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import json
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -120,8 +121,9 @@ def feature_names(features: tuple[str, ...], with_history: bool = False) -> list
 
 @dataclass
 class Demonstrations:
-    """X: (steps, features) float32; y: (steps,) sound index; episode: (steps,) the episode of each row;
-    event: (steps,) ground-truth event (0 none, 1 block, 2 guide, 3 greet), for reporting only."""
+    """X: (steps, features) float32; y: (steps,) sound index; episode: (steps,) the episode of each row,
+    numbered on across the datasets; event: (steps,) ground-truth event (0 none, 1 block, 2 guide, 3 greet),
+    for reporting only; paths: the datasets, in order."""
 
     X: np.ndarray
     y: np.ndarray
@@ -129,12 +131,17 @@ class Demonstrations:
     event: np.ndarray
     features: tuple[str, ...]
     label: str
-    path: Path
+    paths: tuple[Path, ...]
     with_history: bool = False
 
     @property
     def episodes(self) -> int:
         return int(len(np.unique(self.episode)))
+
+    @property
+    def name(self) -> str:
+        """The datasets' folders, for messages and reports."""
+        return " + ".join(str(p) for p in self.paths)
 
 
 def _dataset_id(metadata: dict, path: Path) -> tuple[str, int]:
@@ -189,14 +196,15 @@ def _check_space(serialised, path: Path) -> None:
                             f"set does not match the env")
 
 
-def load(path: Path, features: tuple[str, ...] = tuple(FEATURES), label: str = "held",
+def load(paths: Path | Sequence[Path], features: tuple[str, ...] = tuple(FEATURES), label: str = "held",
          control_step: float = HallwayConfig().control_step, with_history: bool = False) -> Demonstrations:
-    """The dataset at `path` as a feature matrix and labels.
+    """The dataset at `paths` (one folder, or several aggregated, as DAgger does) as a feature matrix and labels.
 
-    features: which of FEATURES make the columns (the study's all four by default; leave one out for an
-    ablation); label: 'held' (the study's per-frame label) or 'decision' (the demonstrator's one step);
-    control_step: the recording's seconds per step (for how long a sound is held); with_history: two more
-    columns, `history` (an extension of the study's features).
+    The label of a step is the demonstrator's sound (the info `sound_label`; where a dataset has none, the
+    sound played, which the demonstrator chose). features: which of FEATURES make the columns (the study's
+    all four by default; leave one out for an ablation); label: 'held' (the study's per-frame label) or
+    'decision' (the demonstrator's one step); control_step: the recording's seconds per step (for how long
+    a sound is held); with_history: two more columns, `history` (an extension of the study's features).
     """
     unknown = [f for f in features if f not in FEATURES]
     if unknown or not features:
@@ -204,18 +212,37 @@ def load(path: Path, features: tuple[str, ...] = tuple(FEATURES), label: str = "
                         f"{', '.join(FEATURES)}")
     if label not in LABELS:
         raise TwinError(f"label must be one of {', '.join(LABELS)}, got {label!r}")
-    path = Path(path)
-    check_metadata(path)
+    paths = [Path(paths)] if isinstance(paths, (str, Path)) else [Path(p) for p in paths]
+    if not paths:
+        raise TwinError("no dataset given")
     blocks, labels, episodes, events = [], [], [], []
-    steps = hold_steps(control_step)
+    for path in paths:
+        check_metadata(path)
+        for columns, decisions, event in _episodes(path, features, control_step, with_history):
+            blocks.append(columns)
+            labels.append(held_labels(decisions, hold_steps(control_step)) if label == "held" else decisions)
+            episodes.append(np.full(len(decisions), len(episodes)))
+            events.append(event)
+    if not blocks:
+        raise TwinError(f"{' + '.join(map(str, paths))}: empty (the episodes have no steps)")
+    return Demonstrations(X=np.concatenate(blocks), y=np.concatenate(labels), episode=np.concatenate(episodes),
+                          event=np.concatenate(events), features=tuple(f for f in FEATURES if f in features),
+                          label=label, paths=tuple(paths), with_history=with_history)
+
+
+def _episodes(path: Path, features: tuple[str, ...], control_step: float, with_history: bool):
+    """Each non-empty episode of the dataset at `path`: (feature columns, the demonstrator's decisions, events)."""
     with h5py.File(path / "data" / "main_data.hdf5", "r") as data:
         names = sorted((k for k in data if k.startswith("episode_")), key=lambda k: int(k.split("_")[1]))
         if not names:
             raise TwinError(f"{path} is empty (no episodes in its data)")
-        for number, name in enumerate(names):
+        for name in names:
             group = data[name]
             try:
-                decisions = np.asarray(group["actions"][:, 0], dtype=np.int64)
+                steps = len(group["actions"])
+                infos = group["infos"]
+                decisions = np.asarray(infos["sound_label"][:steps] if "sound_label" in infos
+                                       else group["actions"][:, 0], dtype=np.int64)
                 columns = []
                 for key, shape in FEATURES.items():
                     if key not in features:
@@ -225,24 +252,15 @@ def load(path: Path, features: tuple[str, ...] = tuple(FEATURES), label: str = "
                         raise TwinError(f"{path}: {name}'s '{key}' has shape {values.shape[1:]}, twin/Hallway-v0's "
                                         f"has {shape}; the feature set does not match the env")
                     # The observation before each decision is its state (observations hold one more, the last).
-                    columns.append(values[:len(decisions)].reshape(len(decisions), -1))
+                    columns.append(values[:steps].reshape(steps, -1))
                 if with_history:
-                    columns.append(history(np.asarray(group["observations"]["blocked_path"][:len(decisions), 0]),
-                                           np.asarray(group["observations"]["speaking"][:len(decisions), 0]),
-                                           control_step))
-                event = np.asarray(group["infos"]["event"][:len(decisions)], dtype=np.int64)
+                    columns.append(history(np.asarray(group["observations"]["blocked_path"][:steps, 0]),
+                                           np.asarray(group["observations"]["speaking"][:steps, 0]), control_step))
+                event = np.asarray(infos["event"][:steps], dtype=np.int64)
             except KeyError as error:
                 raise TwinError(f"{path}: {name} lacks {error.args[0]!r}; not a twin record hallway episode") from None
-            if len(decisions) == 0:
+            if steps == 0:
                 continue
             if decisions.min() < 0 or decisions.max() >= len(SOUNDS):
                 raise TwinError(f"{path}: {name} has sound labels outside 0-{len(SOUNDS) - 1}")
-            blocks.append(np.concatenate(columns, axis=1).astype(np.float32))
-            labels.append(held_labels(decisions, steps) if label == "held" else decisions)
-            episodes.append(np.full(len(decisions), number))
-            events.append(event)
-    if not blocks:
-        raise TwinError(f"{path} is empty (its episodes have no steps)")
-    return Demonstrations(X=np.concatenate(blocks), y=np.concatenate(labels), episode=np.concatenate(episodes),
-                          event=np.concatenate(events), features=tuple(f for f in FEATURES if f in features),
-                          label=label, path=path, with_history=with_history)
+            yield np.concatenate(columns, axis=1).astype(np.float32), decisions, event

@@ -161,6 +161,10 @@ def fit_whole(demos, learner: str = "linear", epochs: int = 200, seed: int = 0, 
     return NetworkReward(net=model.net, **common)
 
 
+def is_reward(folder) -> bool:
+    return (Path(folder) / REWARD_JSON).is_file()
+
+
 def load(folder: Path) -> Reward:
     """The reward `twin irl --out` saved in `folder`; a TwinError naming the problem otherwise."""
     folder = Path(folder)

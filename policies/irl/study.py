@@ -60,10 +60,10 @@ class Options:
         if self.folds < 2:
             raise TwinError(f"--folds must be at least 2, got {self.folds}")
         if self.split == "episodes" and demos.episodes < self.folds:
-            raise TwinError(f"{demos.path} has {demos.episodes} episodes, too few for {self.folds} folds of whole "
+            raise TwinError(f"{demos.name} has {demos.episodes} episodes, too few for {self.folds} folds of whole "
                             f"episodes (record more, or --split rows)")
         if self.split == "rows" and len(demos.y) < self.folds:
-            raise TwinError(f"{demos.path} has {len(demos.y)} steps, too few for {self.folds} folds")
+            raise TwinError(f"{demos.name} has {len(demos.y)} steps, too few for {self.folds} folds")
 
 
 def scale(train: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -187,7 +187,7 @@ def _summary(demos, options, truth, names, curves, last, seconds) -> dict:
             [scores.macro_precision(labels.group(y), labels.group(p), 3) for y, p in last])
     counts = np.bincount(truth, minlength=len(names))
     return {
-        "dataset": str(demos.path), "episodes": demos.episodes, "steps": int(len(truth)),
+        "dataset": demos.name, "episodes": demos.episodes, "steps": int(len(truth)),
         "features": list(demos.features) + (["history"] if demos.with_history else []),
         "feature_count": int(demos.X.shape[1]), "label": demos.label,
         "options": asdict(options), "classes": list(names),

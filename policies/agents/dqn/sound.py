@@ -88,9 +88,10 @@ def standardised(reward, columns: np.ndarray) -> np.ndarray:
 
 def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: int = 0, config: str | None = None,
           pedestrians: int | None = None, episode_steps: int | None = None, progress: bool = True,
-          log_policy: bool = False) -> Path:
-    """Trains DQN on the reward in `reward_dir` for `steps` steps (on log pi(a | s) with `log_policy`);
-    returns the agent's folder."""
+          log_policy: bool = False, gamma: float = 0.9) -> Path:
+    """Trains DQN on the reward in `reward_dir` for `steps` steps (on log pi(a | s) with `log_policy`;
+    gamma: the discount of its Bellman target, the study's equation in section 4.4); returns the agent's
+    folder."""
     from stable_baselines3 import DQN
     from stable_baselines3.common.monitor import Monitor
 
@@ -107,7 +108,7 @@ def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: in
     env = Monitor(IrlSoundEnv(HallwayEnv(config=hallway_config), reward, log_policy))
     env.reset(seed=seed)
     hyperparameters = {"learning_rate": 1e-3, "buffer_size": 50_000, "learning_starts": min(1_000, steps // 4),
-                       "batch_size": 64, "gamma": 0.9, "train_freq": 4, "target_update_interval": 500,
+                       "batch_size": 64, "gamma": gamma, "train_freq": 4, "target_update_interval": 500,
                        "exploration_fraction": 0.3, "exploration_final_eps": 0.02, "net_arch": [128, 64]}
     kwargs = {k: v for k, v in hyperparameters.items() if k != "net_arch"}
     model = DQN("MlpPolicy", env, seed=seed, device="cpu", verbose=0,
@@ -157,3 +158,23 @@ class DqnSoundPolicy(Policy):
         x = standardised(self.reward, self.reward.features_of(observation.vector, self.past))
         sound, _ = self.model.predict(x, deterministic=True)
         return {"sound": int(np.asarray(sound).ravel()[0]), "motion": self.baseline.act(observation)["motion"]}
+
+
+class GreedyRewardPolicy(Policy):
+    """A reward folder (twin irl --out) as a policy: its own choice argmax_a R(s, a) at every step, no
+    learning, the scripted baseline's motion. What a learner on the reward would do if its sound did not
+    change what comes next; and the cheapest learner to drive DAgger's rounds (twin record --policy)."""
+
+    def __init__(self, folder: Path, config) -> None:
+        self.reward = irl_reward.load(Path(folder))
+        self.baseline = HallwayBaseline(config)
+        self.past = self.reward.past(config.control_step)
+
+    def reset(self, seed: int) -> None:
+        self.baseline.reset(seed)
+        if self.past is not None:
+            self.past.reset()
+
+    def act(self, observation: Observation):
+        scores = self.reward.rewards(self.reward.features_of(observation.vector, self.past)[None])
+        return {"sound": int(np.argmax(scores)), "motion": self.baseline.act(observation)["motion"]}

@@ -32,6 +32,11 @@ epochs = 5
 history = true
 log_policy = true
 
+[dagger]
+rounds = 1
+episodes = 1
+learner = "dqn"
+
 [train]
 eval_episodes = 0
 
@@ -66,9 +71,13 @@ def test_the_reward_options_added_later_leave_a_plans_fingerprint_alone_at_their
     def fingerprint(text):
         return plans.from_mapping(plans.tomllib.loads(text)).fingerprint()
 
-    before = PLAN.replace("history = true\nlog_policy = true\n", "")  # a plan written before they existed
+    dagger = "[dagger]\nrounds = 1\nepisodes = 1\nlearner = \"dqn\"\n"
+    before = PLAN.replace("history = true\nlog_policy = true\n", "").replace(dagger, "")  # written before them
     assert fingerprint(before) == fingerprint(before.replace("epochs = 5\n", "epochs = 5\nhistory = false\n"))
-    assert fingerprint(before) != fingerprint(PLAN) != fingerprint(PLAN.replace("log_policy = true", ""))
+    assert fingerprint(before) == fingerprint(before.replace("[train]", "[dagger]\nrounds = 0\n\n[train]"))
+    no_dagger = PLAN.replace(dagger, "")
+    assert fingerprint(before) != fingerprint(no_dagger) != fingerprint(no_dagger.replace("log_policy = true", ""))
+    assert fingerprint(no_dagger) != fingerprint(PLAN)
 
 
 def test_the_shipped_history_plan_is_the_twins_reward_beside_the_study():
@@ -94,6 +103,14 @@ LEARNING = PLAN.replace('algorithms = ["dqn", "ppo"]', 'algorithms = ["ppo"]').r
     (PLAN.replace("[demonstrations]\nepisodes = 4", "[demonstrations]\nepisodes = 1"),
      "demonstrations.episodes' must be within 2..100000"),
     (PLAN.replace("[evaluation]\n", "[evaluation]\nbaseline_episodes = 3\n"), "plays every policy"),
+    (PLAN.replace("rounds = 1", "rounds = -1"), "field 'dagger.rounds' must be within 0..100"),
+    (PLAN.replace('learner = "dqn"\n\n[train]', 'learner = "bc"\n\n[train]'),
+     "a round is driven by the last reward's argmax sound"),
+    (PLAN.replace("episodes = 1\nlearner", "episodes = 1\nbeta = 2\nlearner"),
+     "field 'dagger.beta' must be a number within"),
+    (PLAN.replace('algorithms = ["dqn", "ppo"]', 'algorithms = ["ppo"]').replace("dqn = 300\n", ""),
+     "put \"dqn\" in experiment.algorithms"),
+    (PLAN.replace("rounds = 1", "round = 1"), r"\[dagger\]: unknown field 'round' \(did you mean 'rounds'\?\)"),
     (PLAN.replace('kind = "hallway"', 'kind = "learning"'), "holds 'dqn'"),
     (LEARNING, r"\[demonstrations\] is a stage of the hallway analysis"),
     (LEARNING[:LEARNING.index("[demonstrations]")] + "[evaluation]\nepisodes = 1\n"
@@ -127,13 +144,23 @@ def test_a_hallway_plan_runs_every_stage_and_renders_without_redoing_any(tmp_pat
     assert json.loads((out / "bc" / "agent.json").read_text())["algo"] == "bc"
     assert loop["bc"]["macro_recall"]["mean"] > 0  # the forest plays sounds closed loop
     assert (out / "hallway-closed-loop.png").is_file() and (out / "irl-linear-7-macro-precision.png").is_file()
+    # DAgger's round: the DQN on the demonstrations' reward drove, the demonstrator labelled, reward/ refitted
+    meta = json.loads((out / "dagger" / "round-1" / "twin" / "hallway-demonstrator-v0" / "data" / "metadata.json")
+                      .read_text())
+    assert meta["total_episodes"] == 1 and str(out / "dagger" / "dqn-0") in meta["algorithm_name"]
+    assert [r["round"] for r in results["dagger"]] == [0, 1] and [r["episodes"] for r in results["dagger"]] == [4, 5]
+    assert all(r["closed_loop"]["episodes"] == 1 for r in results["dagger"])
+    assert (out / "hallway-dagger.png").is_file()
     kept = {p: p.stat().st_mtime_ns for p in [*out.glob("evaluations/*.json"), *out.glob("irl/*/results.json"),
-                                              out / "reward" / "reward.json", out / "bc" / "forest.pkl"]}
+                                              out / "reward" / "reward.json", out / "bc" / "forest.pkl",
+                                              out / "dagger" / "reward-0" / "reward.json",
+                                              out / "dagger" / "dqn-0" / "model.zip"]}
     run_twin("experiment", "render", str(out), check=True)
     run_twin("experiment", "run", str(path), "--out", str(out), "--resume", timeout=600, check=True)
     assert {p: p.stat().st_mtime_ns for p in kept} == kept
     text = (out / "results.md").read_text()
     assert "## Closed loop: DQN on the learned reward" in text and "| dqn (all) |" in text
+    assert "## DAgger: the demonstrator labels the learner's states" in text and "| 1 | 5 |" in text
 
 
 def test_the_paper_plan_dry_run_counts_its_runs_and_asks_for_the_dqn_speed():

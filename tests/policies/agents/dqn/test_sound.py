@@ -92,18 +92,18 @@ def test_a_missing_reward_or_one_of_another_scenario_is_one_line_and_a_failure(t
     assert len(result.stderr.strip().splitlines()) == 1
 
 
-def test_a_rewards_greedy_sound_is_its_argmax_at_every_step():
-    from policies.agents.dqn.reference import greedy_sounds, summaries
-    from twin import config as configuration
-    from twin.scenarios.hallway.config import HallwayConfig
-
-    config = configuration.replace(HallwayConfig(), steps=60, pedestrians=1)
-    model = hand_made(3, history=True)
+def test_a_reward_folder_as_a_policy_plays_its_argmax_sound_at_every_step(tmp_path, user_fmu):
+    """`twin run hallway --policy REWARD_DIR`: the reward's own choice, no learning (GreedyRewardPolicy)."""
     from twin.scenarios.user_behaviour import SOUNDS
 
+    model = hand_made(3, history=True)
     for favoured in (0, SOUNDS.index("hello")):  # no_sound in every state; hello in every state
         model.theta[:] = 0.0
         model.theta[-1, favoured] = 1.0  # the bias row: this sound is the argmax everywhere
-        (summary,) = summaries(config, [1000], greedy_sounds(model))
+        model.save(tmp_path / SOUNDS[favoured])
+        summary = run_summary(tmp_path, "hallway", "--policy", str(tmp_path / SOUNDS[favoured]), "--steps", "60",
+                              "--pedestrians", "1", "--seed", "1000")
         played = {sound for sound, p in summary["sound_precision"].items() if p is not None}
-        assert played == {"no_sound", SOUNDS[favoured]}
+        assert played == {"no_sound", SOUNDS[favoured]}  # hello at every step the speaker is free
+    result = run_twin("run", "reaching", "--policy", str(tmp_path / "hello"), "--steps", "5")
+    assert result.returncode != 0 and "is a reward of the hallway scenario, not reaching" in result.stderr
