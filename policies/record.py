@@ -32,7 +32,7 @@ from policies.scripted.hallway import HallwayBaseline
 from twin import config as configuration
 from twin.errors import TwinError
 from twin.policy.core import Policy
-from twin.policy.factory import PolicyRequest, make_policy
+from twin.policy.factory import PolicyRequest, make_policy, policy_kind
 from twin.scenarios.hallway.demonstrator import Demonstrator
 from twin.scenarios.hallway.env import HallwayEnv
 from twin.scenarios.hallway.scenario import HallwayScenario
@@ -74,6 +74,9 @@ def record(episodes: int, out: Path, seed: int = 0, steps: int | None = None, pe
         raise TwinError(f"--beta must be within [0, 1], got {beta}")
     if beta and policy is None:
         raise TwinError("--beta mixes the demonstrator into a --policy's steps; give the policy")
+    if policy is not None and policy_kind(policy)[0] in ("external", "service"):
+        raise TwinError(f"--policy {policy}: the recording steps its policy in this process (a trained agent's or a "
+                        f"reward's folder, scripted, random)")
     out = Path(out).resolve()
     if (out / DATASET_ID).exists():
         raise TwinError(f"{out / DATASET_ID} already exists; choose another --out or remove it")

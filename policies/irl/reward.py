@@ -45,9 +45,10 @@ class Reward:
     classes: int = CLASSES
     learner: ClassVar[str] = ""  # reward.json's name of the kind
 
-    def past(self, control_step: float) -> dataset_module.History | None:
-        """A fresh History for one episode at `control_step` s a step if this reward reads the past, else None."""
-        return dataset_module.History(control_step) if self.history else None
+    def past(self, control_step: float) -> dataset_module.History:
+        """A fresh History for one episode at `control_step` s a step (features_of ignores it if this reward
+        does not read the past)."""
+        return dataset_module.History(control_step)
 
     def features_of(self, vector: np.ndarray, past: dataset_module.History | None = None) -> np.ndarray:
         """The reward's columns of one hallway observation vector (twin.scenarios.hallway.observation), as

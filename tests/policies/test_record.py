@@ -48,3 +48,6 @@ def test_a_learner_drives_and_the_demonstrator_labels_its_states(tmp_path, user_
     assert np.array_equal(demos.y[:600], labels)  # learnt from the labels, not from what was played
     bad = run_twin(*common, "--policy", "random", "--beta", "1.5", "--out", str(tmp_path / "bad"))
     assert bad.returncode == 1 and bad.stderr.strip() == "twin: error: --beta must be within [0, 1], got 1.5"
+    remote = run_twin(*common, "--policy", "service:lab", "--out", str(tmp_path / "remote"))
+    assert remote.returncode == 1 and "steps its policy in this process" in remote.stderr
+    assert len(remote.stderr.strip().splitlines()) == 1

@@ -68,8 +68,7 @@ class IrlSoundEnv(gymnasium.Wrapper):
     def reset(self, **kwargs):
         _, info = self.env.reset(**kwargs)
         self.baseline.reset(0)
-        if self._past is not None:
-            self._past.reset()
+        self._past.reset()
         return self._observe(), info
 
     def step(self, action):
@@ -135,46 +134,41 @@ def is_dqn(info: AgentInfo) -> bool:
     return info.algo == "dqn"
 
 
-class DqnSoundPolicy(Policy):
-    """The trained sound DQN in a run: its greedy sound, the scripted baseline's motion."""
-
-    def __init__(self, folder: Path, config) -> None:
-        from stable_baselines3 import DQN
-
-        self.folder = Path(folder)
-        self.reward = irl_reward.load(self.folder)
-        self.baseline = HallwayBaseline(config)
-        self.past = self.reward.past(config.control_step)
-        self.model = DQN.load(self.folder / "model.zip", device="cpu")
-        if self.model.observation_space.shape != (len(self.reward.mean),):
-            raise TwinError(f"{folder}: its model does not take its reward's {len(self.reward.mean)} features")
-
-    def reset(self, seed: int) -> None:
-        self.baseline.reset(seed)
-        if self.past is not None:
-            self.past.reset()
-
-    def act(self, observation: Observation):
-        x = standardised(self.reward, self.reward.features_of(observation.vector, self.past))
-        sound, _ = self.model.predict(x, deterministic=True)
-        return {"sound": int(np.asarray(sound).ravel()[0]), "motion": self.baseline.act(observation)["motion"]}
-
-
 class GreedyRewardPolicy(Policy):
     """A reward folder (twin irl --out) as a policy: its own choice argmax_a R(s, a) at every step, no
     learning, the scripted baseline's motion. What a learner on the reward would do if its sound did not
     change what comes next; and the cheapest learner to drive DAgger's rounds (twin record --policy)."""
 
     def __init__(self, folder: Path, config) -> None:
-        self.reward = irl_reward.load(Path(folder))
+        self.folder = Path(folder)
+        self.reward = irl_reward.load(self.folder)
         self.baseline = HallwayBaseline(config)
         self.past = self.reward.past(config.control_step)
 
     def reset(self, seed: int) -> None:
         self.baseline.reset(seed)
-        if self.past is not None:
-            self.past.reset()
+        self.past.reset()
+
+    def sound(self, columns: np.ndarray) -> int:
+        """The sound for the reward's columns of this step."""
+        return int(np.argmax(self.reward.rewards(columns[None])))
 
     def act(self, observation: Observation):
-        scores = self.reward.rewards(self.reward.features_of(observation.vector, self.past)[None])
-        return {"sound": int(np.argmax(scores)), "motion": self.baseline.act(observation)["motion"]}
+        return {"sound": self.sound(self.reward.features_of(observation.vector, self.past)),
+                "motion": self.baseline.act(observation)["motion"]}
+
+
+class DqnSoundPolicy(GreedyRewardPolicy):
+    """The trained sound DQN in a run: its greedy sound, the scripted baseline's motion."""
+
+    def __init__(self, folder: Path, config) -> None:
+        from stable_baselines3 import DQN
+
+        super().__init__(folder, config)
+        self.model = DQN.load(self.folder / "model.zip", device="cpu")
+        if self.model.observation_space.shape != (len(self.reward.mean),):
+            raise TwinError(f"{folder}: its model does not take its reward's {len(self.reward.mean)} features")
+
+    def sound(self, columns: np.ndarray) -> int:
+        sound, _ = self.model.predict(standardised(self.reward, columns), deterministic=True)
+        return int(np.asarray(sound).ravel()[0])

@@ -22,7 +22,8 @@ def test_shares_of_a_dataset():
     keypoints[1, 1, 5, 3] = 0.4    # a second one in step 1
     X = np.concatenate([keypoints.reshape(4, -1), np.array([[1], [0], [0], [0]]), np.zeros((4, 6))], axis=1)
     demos = Demonstrations(X=X, y=np.array([0, 0, 2, 5]), episode=np.zeros(4, dtype=int), event=np.zeros(4, dtype=int),
-                           features=("keypoints", "blocked_path", "speaking", "odometry"), label="held", path=Path("."))
+                           features=("keypoints", "blocked_path", "speaking", "odometry"), label="held",
+                           paths=(Path("."),))
     ours = balance.ours(demos)
     assert ours["sounds"]["no_sound"] == 0.5 and ours["sounds"]["hello"] == 0.25
     assert ours["at_least_people"][:3] == pytest.approx([1.0, 1 / 3, 0.0])

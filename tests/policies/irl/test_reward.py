@@ -36,7 +36,7 @@ def test_a_saved_reward_loads_and_gives_the_same_rewards(tmp_path, history):
     model = hand_made(history=history)
     model.save(tmp_path)
     loaded = reward.load(tmp_path)
-    assert loaded.history is history and (loaded.past(0.1) is not None) is history
+    assert loaded.history is history
     X = np.random.default_rng(1).normal(size=(3, len(model.mean)))
     expected = np.hstack([(X - model.mean) / model.sd, np.ones((3, 1))]) @ model.theta
     assert np.allclose(loaded.rewards(X), expected)
