@@ -165,8 +165,8 @@ def prepare(plan: Plan, out: Path, address: str | None = None, progress: bool = 
     with ray_session(address):
         if not (_dataset(out) / "data").is_dir():
             map_calls([("demonstrations", _record, (plan, out))], "recording", progress=progress)
-        calls = [] if (out / "reward" / "reward.json").is_file() else [("reward", _fit_reward, (plan, out))]  # first:
-        # with DAgger's rounds the longest
+        # the reward first: with DAgger's rounds it is the longest call
+        calls = [] if (out / "reward" / "reward.json").is_file() else [("reward", _fit_reward, (plan, out))]
         calls += [] if (out / "bc" / "agent.json").is_file() else [("bc", _clone, (plan, out))]
         calls += [(name, _cross_validate, (plan, out, name)) for name in plan.study["irl"]
                   if not (out / "irl" / name / "results.json").is_file()]
@@ -373,10 +373,11 @@ def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel)
     for key, path in figures.items():
         if key.startswith("irl/"):
             lines.append(f"![{key[4:].replace('/', ': ')}]({rel(path)})")
-    r = plan.study["reward"]
+    r, rounds = plan.study["reward"], plan.study["dagger"]["rounds"]
+    fitted_on = f"demonstrations and DAgger's {rounds} rounds (below)" if rounds else "whole dataset"
     lines += ["", "## Closed loop: DQN on the learned reward", "",
               f"The DQN runs learn on the {'linear' if r['learner'] == 'linear' else 'ANN'} reward fitted on the "
-              f"whole dataset ({r['epochs']} {'iterations' if r['learner'] == 'linear' else 'epochs'}, "
+              f"{fitted_on} ({r['epochs']} {'iterations' if r['learner'] == 'linear' else 'epochs'}, "
               f"{'oversampled' if r['oversample'] else 'not oversampled'}"
               f"{', with the two history features' if r['history'] else ''}; `reward/`"
               f"{'; the step reward is its log pi(a | s)' if r['log_policy'] else ''}), choosing the sound while "
