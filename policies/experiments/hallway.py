@@ -190,9 +190,11 @@ def _play(plan: Plan, out: Path, who: str, path: str) -> str:
         from policies.agents.evaluate import evaluate
 
         # a reward's argmax sound (GreedyRewardPolicy), a baseline robot, or a trained agent
-        rewards = {f"reward-{k}": _round_reward(plan, out, k) for k in range(plan.study["dagger"]["rounds"])}
+        rounds = range(plan.study["dagger"]["rounds"])
+        rewards = {f"reward-{k}": _round_reward(plan, out, k) for k in rounds}
         policy = str({"reward": out / "reward", **rewards}.get(who, who))
-        folder = {"bc": out / "bc"}.get(who, None if who in _baselines(plan) else out / "runs" / who)
+        agents = {"bc": out / "bc", **{f"dqn-{k}": out / "dagger" / f"dqn-{k}" for k in rounds}}
+        folder = agents.get(who, None if who in _baselines(plan) else out / "runs" / who)
         result = evaluate(folder, episodes, seed=EVAL_SEED, policy=None if folder else policy, progress=False,
                           scenario="hallway", config=None if folder else str(_config_file(out)))
         runs = result["runs"]
@@ -204,8 +206,11 @@ def _play(plan: Plan, out: Path, who: str, path: str) -> str:
 
 
 def _baselines(plan: Plan) -> list[str]:
-    """What plays beside the trained runs: BASELINES and, with DAgger, each earlier round's reward's argmax."""
-    return [*BASELINES, *(f"reward-{k}" for k in range(plan.study["dagger"]["rounds"]))]
+    """What plays beside the trained runs: BASELINES and, with DAgger, each earlier round's reward's argmax
+    (reward-K) and, if DQNs drove, each round's DQN (dqn-K)."""
+    d = plan.study["dagger"]
+    return [*BASELINES, *(f"reward-{k}" for k in range(d["rounds"])),
+            *(f"dqn-{k}" for k in range(d["rounds"] if d["learner"] == "dqn" else 0))]
 
 
 def _evaluations(plan: Plan, out: Path) -> dict[str, Path]:
@@ -265,13 +270,13 @@ def analyse(plan: Plan, out: Path) -> dict[str, Any]:
         else:
             results["missing"].append(f"irl/{name}")
     groups: dict[str, list[dict]] = {}
-    rounds: dict[str, dict] = {}  # DAgger's: each round's reward's argmax, closed loop
+    rounds: dict[str, dict] = {}  # DAgger's: each round's reward's argmax and DQN, closed loop
     for who, path in _evaluations(plan, out).items():
         if not _kept(path, plan):
             results["missing"].append(f"evaluations/{who}")
             continue
         summaries = json.loads(path.read_text())["summaries"]
-        if who.startswith("reward-"):
+        if who in _baselines(plan) and who not in BASELINES:
             rounds[who] = _closed_loop(summaries)
             continue
         series = who if who in BASELINES else who.rsplit("-seed", 1)[0]
@@ -283,10 +288,12 @@ def analyse(plan: Plan, out: Path) -> dict[str, Any]:
             _closed_loop([s for g in lists for s in g])
     d = plan.study["dagger"]
     if d["rounds"]:
-        names = [*(f"reward-{k}" for k in range(d["rounds"])), "reward"]
+        last = {"reward": results["closed_loop"].get("reward"), "dqn": results["closed_loop"].get("dqn-seed0")}
         results["dagger"] = [{"round": k, "episodes": plan.study["demonstrations"]["episodes"] + k * d["episodes"],
-                              "closed_loop": rounds.get(name) or results["closed_loop"].get(name)}
-                             for k, name in enumerate(names)]
+                              "closed_loop": rounds.get(f"reward-{k}") if k < d["rounds"] else last["reward"],
+                              "dqn": (rounds.get(f"dqn-{k}") if k < d["rounds"] else last["dqn"])
+                              if d["learner"] == "dqn" else None}
+                             for k in range(d["rounds"] + 1)]
     return results
 
 
@@ -299,8 +306,8 @@ def plot(results: dict[str, Any], folder: Path) -> dict[str, Path]:
             figures[f"irl/{name}/{curve.stem}"] = Path(folder) / f"irl-{name}-{curve.name}"
             if curve.resolve() != figures[f"irl/{name}/{curve.stem}"].resolve():
                 shutil.copy(curve, figures[f"irl/{name}/{curve.stem}"])
-    rounds = [r for r in results.get("dagger", []) if r["closed_loop"]]
-    if rounds:
+    rounds = results.get("dagger", [])
+    if any(r["closed_loop"] or r["dqn"] for r in rounds):
         figures["dagger"] = Path(folder) / "hallway-dagger.png"
         _plot_rounds(rounds, figures["dagger"])
     rows = {name: c for name, c in results["closed_loop"].items() if name in BASELINES or name.endswith("(all)")}
@@ -328,22 +335,27 @@ def plot(results: dict[str, Any], folder: Path) -> dict[str, Path]:
 
 
 def _plot_rounds(rounds: list[dict], path: Path) -> None:
-    """DAgger's rounds: the events the round's reward's argmax handles and its sound macro precision."""
+    """DAgger's rounds: the events the round's reward's argmax (and DQN, if DQNs drove) handles, and its
+    sound macro precision with its 95 % interval."""
     plt = pyplot()
-    figure, ax = plt.subplots(figsize=(6, 4))
-    x = [r["round"] for r in rounds]
-    for event in EVENTS:
-        ax.plot(x, [r["closed_loop"]["handled"][event]["mean"] for r in rounds], marker="o", label=f"{event} handled")
-    precision = [r["closed_loop"]["macro_precision"] for r in rounds]
-    ax.errorbar(x, [c["mean"] for c in precision], capsize=3, color="black", label="sound macro precision",
-                yerr=[[0 if c["ci"] is None else c["mean"] - c["ci"][0] for c in precision],
-                      [0 if c["ci"] is None else c["ci"][1] - c["mean"] for c in precision]])
-    ax.axhline(0.8, color="tab:red", ls="--", lw=0.8)
-    ax.set_xticks(x)
-    ax.set_xlabel("DAgger round (0: the demonstrations alone)")
-    ax.set_ylabel("the reward's argmax, closed loop")
-    ax.set_ylim(-0.05, 1.05)
-    ax.legend(fontsize=8)
+    panels = [(key, title) for key, title in (("closed_loop", "the reward's argmax"), ("dqn", "its DQN, seed 0"))
+              if any(r.get(key) for r in rounds)]
+    figure, axes = plt.subplots(1, len(panels), figsize=(6 * len(panels), 4), squeeze=False)
+    for ax, (key, title) in zip(axes[0], panels):
+        played = [r for r in rounds if r.get(key)]
+        x = [r["round"] for r in played]
+        for event in EVENTS:
+            ax.plot(x, [r[key]["handled"][event]["mean"] for r in played], marker="o", label=f"{event} handled")
+        precision = [r[key]["macro_precision"] for r in played]
+        ax.errorbar(x, [c["mean"] for c in precision], capsize=3, color="black", label="sound macro precision",
+                    yerr=[[0 if c["ci"] is None else c["mean"] - c["ci"][0] for c in precision],
+                          [0 if c["ci"] is None else c["ci"][1] - c["mean"] for c in precision]])
+        ax.axhline(0.8, color="tab:red", ls="--", lw=0.8)
+        ax.set_xticks([r["round"] for r in rounds])
+        ax.set_xlabel("DAgger round (0: the demonstrations alone)")
+        ax.set_title(f"{title}, closed loop", fontsize=10)
+        ax.set_ylim(-0.05, 1.05)
+        ax.legend(fontsize=8)
     save_figure(figure, path)
 
 
@@ -413,14 +425,17 @@ def _dagger_markdown(plan: Plan, rounds: list[dict], figures: dict[str, Path], r
              f"(seeds from {DAGGER_SEED:,} × the round on; beta {d['beta']:g}: the chance a step played the "
              "demonstrator's sound), the demonstrator labelled every state it visited, and the reward was fitted "
              "again on the demonstrations and every round so far (`dagger/`); the DQN runs learn on the last "
-             "(`reward/`). Each round's reward's own argmax sound, closed loop on the evaluation seeds:", "",
-             "| round | episodes fitted on | " + " | ".join(EVENTS) + " | sound macro precision | macro recall |",
-             "|---|---|" + "---|" * (len(EVENTS) + 2)]
+             "(`reward/`). Closed loop on the evaluation seeds, each round's reward's own argmax sound"
+             + (" and the DQN trained on it (seed 0; the last round's is the run dqn-seed0)" if d["learner"] == "dqn"
+                else "") + ":", ""]
+    who = [("closed_loop", "argmax")] + ([("dqn", "DQN")] if d["learner"] == "dqn" else [])
+    lines += ["| round | episodes fitted on | " + " | ".join(f"{name}: {e}" for _, name in who for e in EVENTS)
+              + " | " + " | ".join(f"{name}: sound macro precision" for _, name in who) + " |",
+              "|---|---|" + "---|" * (len(who) * (len(EVENTS) + 1))]
     for r in rounds:
-        c = r["closed_loop"]
-        cells = [ci(c["handled"][e]) for e in EVENTS] + [ci(c["macro_precision"], 3), ci(c["macro_recall"], 3)] \
-            if c else ["not played yet"] * (len(EVENTS) + 2)
-        lines.append(f"| {r['round']} | {r['episodes']} | " + " | ".join(cells) + " |")
+        handled = [ci(r[key]["handled"][e]) if r[key] else "not played" for key, _ in who for e in EVENTS]
+        precision = [ci(r[key]["macro_precision"], 3) if r[key] else "not played" for key, _ in who]
+        lines.append(f"| {r['round']} | {r['episodes']} | " + " | ".join(handled + precision) + " |")
     if "dagger" in figures:
         lines += ["", f"![DAgger rounds]({rel(figures['dagger'])})"]
     return lines

@@ -149,7 +149,7 @@ def test_a_hallway_plan_runs_every_stage_and_renders_without_redoing_any(tmp_pat
                       .read_text())
     assert meta["total_episodes"] == 1 and str(out / "dagger" / "dqn-0") in meta["algorithm_name"]
     assert [r["round"] for r in results["dagger"]] == [0, 1] and [r["episodes"] for r in results["dagger"]] == [4, 5]
-    assert all(r["closed_loop"]["episodes"] == 1 for r in results["dagger"])
+    assert all(r["closed_loop"]["episodes"] == r["dqn"]["episodes"] == 1 for r in results["dagger"])  # both played
     assert (out / "hallway-dagger.png").is_file()
     kept = {p: p.stat().st_mtime_ns for p in [*out.glob("evaluations/*.json"), *out.glob("irl/*/results.json"),
                                               out / "reward" / "reward.json", out / "bc" / "forest.pkl",
