@@ -409,10 +409,10 @@ def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel)
                        f"{c['goal_reached']}/{c['episodes']} | {ci(c['time_to_goal_s'], 1)} | "
                        f"{ci(c['task_return'])} |")
     lines += ["", _verdict(results["closed_loop"])]
-    if results.get("dagger"):
-        lines += ["", *_dagger_markdown(plan, results["dagger"], figures, rel)]
     if "closed_loop" in figures:
         lines += ["", f"![closed loop]({rel(figures['closed_loop'])})"]
+    if results.get("dagger"):
+        lines += ["", *_dagger_markdown(plan, results["dagger"], figures, rel)]
     return lines + [""]
 
 
