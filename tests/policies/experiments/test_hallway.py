@@ -20,6 +20,9 @@ seeds = 2
 dqn = 300
 ppo = 64
 
+[config]
+steps = 300  # every event comes in the first 30 s
+
 [demonstrations]
 episodes = 4
 
