@@ -227,9 +227,9 @@ def evaluate(plan: Plan, out: Path, address: str | None = None, progress: bool =
     from policies.experiments.engine import map_calls, ray_session, trained_runs
 
     out = Path(out)
-    trained = trained_runs(plan, out)
+    trained, baselines = trained_runs(plan, out), _baselines(plan)
     calls = [(who, _play, (plan, out, who, str(path))) for who, path in _evaluations(plan, out).items()
-             if not _kept(path, plan) and (who in _baselines(plan) or who in trained)]
+             if not _kept(path, plan) and (who in baselines or who in trained)]
     if calls:
         _write_config(plan, out)
         with ray_session(address):
@@ -271,12 +271,13 @@ def analyse(plan: Plan, out: Path) -> dict[str, Any]:
             results["missing"].append(f"irl/{name}")
     groups: dict[str, list[dict]] = {}
     rounds: dict[str, dict] = {}  # DAgger's: each round's reward's argmax and DQN, closed loop
+    dagger = set(_baselines(plan)) - set(BASELINES)
     for who, path in _evaluations(plan, out).items():
         if not _kept(path, plan):
             results["missing"].append(f"evaluations/{who}")
             continue
         summaries = json.loads(path.read_text())["summaries"]
-        if who in _baselines(plan) and who not in BASELINES:
+        if who in dagger:
             rounds[who] = _closed_loop(summaries)
             continue
         series = who if who in BASELINES else who.rsplit("-seed", 1)[0]
