@@ -274,7 +274,7 @@ def _cmd_dqn(args) -> int:
     from policies.agents.dqn.sound import train
 
     folder = train(args.reward, args.out, args.steps, args.seed, args.config, args.pedestrians, args.episode_steps,
-                   log_policy=args.log_policy, gamma=args.gamma)
+                   step_reward=args.step_reward, gamma=args.gamma, warm_start_from=args.warm_start)
     print(f"trained DQN (sound) on the IRL reward of {args.reward} for {args.steps} steps: {folder}")
     print(folder)  # last: the agent's folder, for scripts (twin eval DIR, twin run hallway --policy DIR)
     return 0
@@ -827,9 +827,17 @@ def build_parser() -> argparse.ArgumentParser:
     dqn.add_argument("--config", default=None, help="hallway configuration file")
     dqn.add_argument("--pedestrians", type=_pedestrians, default=None, help="people in the corridor, 1-5")
     dqn.add_argument("--episode-steps", type=_positive_int, default=None, help="steps per training episode")
-    dqn.add_argument("--log-policy", action="store_true",
-                     help="reward a step with log pi(a|s), the IRL reward less its per-state level, not R(s,a)")
+    step_reward = dqn.add_mutually_exclusive_group()
+    step_reward.add_argument("--log-policy", dest="step_reward", action="store_const", const="log_policy",
+                             default="reward", help="reward a step with log pi(a|s), the IRL reward less its "
+                                                    "log-partition in the state, not R(s,a)")
+    step_reward.add_argument("--advantage", dest="step_reward", action="store_const", const="advantage",
+                             help="reward a step with R(s,a) - max_a' R(s,a'): the reward's own sound scores 0 "
+                                  "in every state")
     dqn.add_argument("--gamma", type=_probability, default=0.9, help="discount of the Bellman target (default 0.9)")
+    dqn.add_argument("--warm-start", nargs="+", default=(), metavar="DATASET",
+                     help="fit the Q-network to the reward of every sound at these datasets' states first (the "
+                          "twin record folders the reward was fitted on)")
     dqn.add_argument("--out", default=None, help="the agent's folder (default dqn-hallway)")
     dqn.set_defaults(func=_cmd_dqn)
 

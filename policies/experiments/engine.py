@@ -58,7 +58,7 @@ def _train_run(run: Run, scenario: str, envs: int, cpus: float, curriculum: dict
     started = time.perf_counter()
     eval_episodes = run.train.get("eval_episodes", 0)
     if run.algo == "dqn":  # the hallway study's DQN on the plan's learned reward (policies.experiments.hallway)
-        _train_dqn(run, scenario, folder_path, study["reward"]["log_policy"])
+        _train_dqn(run, scenario, folder_path, study)
     elif is_agent(folder_path):
         if AgentInfo.load(folder_path).steps < run.steps:
             resume(folder_path, run.steps, progress=False, eval_episodes=eval_episodes)
@@ -80,21 +80,17 @@ def _train_run(run: Run, scenario: str, envs: int, cpus: float, curriculum: dict
             "wall_time_s": info.wall_time_s, "task_time_s": time.perf_counter() - started}
 
 
-def _train_dqn(run: Run, scenario: str, folder: Path, log_policy: bool) -> None:
-    """A DQN run on the reward the plan fitted (OUT/reward). It has no saves to continue from: a run stopped
-    half-way trains again from its start."""
-    from policies.agents.dqn.sound import train as train_dqn
+def _train_dqn(run: Run, scenario: str, folder: Path, study: dict[str, Any]) -> None:
+    """A DQN run on the reward the plan fitted (OUT/reward; policies.experiments.hallway.train_dqn)."""
+    from policies.experiments import hallway
 
-    if is_agent(folder) and AgentInfo.load(folder).steps >= run.steps:
-        return
-    shutil.rmtree(folder, ignore_errors=True)
     cls = scenarios.get(scenario)
     config_file = folder.parent / f".{run.name}.config.toml"
     config_file.write_text(configuration.dump(configuration.replace(cls.config_class(), **run.config), cls.name,
                                               cls.title))
     try:
-        train_dqn(str(folder.parent.parent / "reward"), str(folder), run.steps, run.seed, str(config_file),
-                  progress=False, log_policy=log_policy)
+        hallway.train_dqn(study, folder.parent.parent, study["dagger"]["rounds"], folder, run.steps, run.seed,
+                          config_file)
     finally:
         config_file.unlink(missing_ok=True)
 

@@ -7,8 +7,11 @@ offline, DQN on the learned reward and the closed-loop comparison, each stage as
                                epochs, folds, split = "episodes"|"rows"}
     [reward]           the reward the plan's DQN runs learn on, fitted on the whole dataset (learner =
                        "linear"|"ann", oversample = true|false, epochs, history = true|false: the two
-                       history columns, which the DQN then sees too; log_policy = true|false: the DQN's
-                       step reward is log pi(a | s), twin dqn --log-policy); the cloned forest
+                       history columns, which the DQN then sees too; log_policy = true: the DQN's
+                       step reward is log pi(a | s), twin dqn --log-policy; advantage = true: it is
+                       R(s, a) - max_a' R(s, a'), twin dqn --advantage; warm_start = true: the DQNs
+                       are fitted to the reward at the states it was fitted on first, twin dqn
+                       --warm-start); the cloned forest
                        (policies.agents.bc), fitted on the whole dataset's study features alike, plays
                        beside them
     [dagger]           rounds = 0: DAgger's aggregation (Ross et al. 2011) before the runs train. Each round
@@ -41,7 +44,7 @@ import numpy as np
 
 from policies.experiments.analysis import mean_ci
 from policies.experiments.figures import ci, pyplot, save_figure
-from policies.experiments.plan import Plan
+from policies.experiments.plan import Plan, step_reward
 from twin.scenarios.user_behaviour import EVENTS
 
 EVAL_SEED = 1000  # closed-loop evaluation episodes' first seed (the demonstrations are recorded from 0 on)
@@ -49,6 +52,9 @@ DAGGER_SEED = 10_000  # DAgger's round K drives the episodes seeded K * DAGGER_S
 # bc: the cloned forest in bc/ (prepare fits it); reward: the DQN's reward's own argmax sound, no learning
 BASELINES = ("demonstrator", "scripted", "random", "bc", "reward")
 # Seed 001's figures (section 4.3): 3-class macro precision after the adjustment passes 0.4; no_sound 92 %.
+# the write-up's words for the DQN's step reward (plan.step_reward)
+STEP_REWARD_PHRASES = {"reward": "", "log_policy": "; the step reward is its log pi(a | s)",
+                       "advantage": "; the step reward is its advantage R(s, a) - max_a' R(s, a')"}
 STUDY = {"macro_precision_3_adjusted": "> 0.4", "no_sound": 0.919}
 
 
@@ -73,9 +79,15 @@ def _round_dataset(out: Path, k: int) -> Path:
     return Path(out) / "dagger" / f"round-{k}" / DATASET_ID
 
 
-def _round_reward(plan: Plan, out: Path, k: int) -> Path:
-    """The reward fitted on the demonstrations and DAgger's rounds 1..k; the last round's is the runs' reward/."""
-    return Path(out) / ("reward" if k == plan.study["dagger"]["rounds"] else f"dagger/reward-{k}")
+def _round_reward(study: dict[str, Any], out: Path, k: int) -> Path:
+    """The reward fitted on the demonstrations and DAgger's rounds 1..k (study: Plan.study); the last round's
+    is the runs' reward/."""
+    return Path(out) / ("reward" if k == study["dagger"]["rounds"] else f"dagger/reward-{k}")
+
+
+def _reward_datasets(out: Path, k: int) -> list[Path]:
+    """What reward-k is fitted on: the demonstrations and DAgger's rounds 1..k."""
+    return [_dataset(out)] + [_round_dataset(out, j) for j in range(1, k + 1)]
 
 
 def _fit_reward(plan: Plan, out: Path) -> str:
@@ -85,36 +97,42 @@ def _fit_reward(plan: Plan, out: Path) -> str:
     from policies.record import record
 
     r, d = plan.study["reward"], plan.study["dagger"]
-    datasets = [_dataset(out)]
     for k in range(d["rounds"] + 1):
-        if k:
-            datasets.append(_round_dataset(out, k))
-            if not (datasets[-1] / "data").is_dir():
-                folder = datasets[-1].parent.parent
-                shutil.rmtree(folder, ignore_errors=True)  # a recording stopped half-way is no dataset
-                record(d["episodes"], folder, k * DAGGER_SEED, config_path=str(_config_file(out)), progress=False,
-                       policy=str(_round_learner(plan, out, k - 1)), beta=d["beta"])
-        folder = _round_reward(plan, out, k)
+        datasets = _reward_datasets(out, k)
+        if k and not (datasets[-1] / "data").is_dir():
+            folder = datasets[-1].parent.parent
+            shutil.rmtree(folder, ignore_errors=True)  # a recording stopped half-way is no dataset
+            record(d["episodes"], folder, k * DAGGER_SEED, config_path=str(_config_file(out)), progress=False,
+                   policy=str(_round_learner(plan, out, k - 1)), beta=d["beta"])
+        folder = _round_reward(plan.study, out, k)
         if not (folder / reward.REWARD_JSON).is_file():
             demos = dataset.load(datasets, with_history=r["history"])
             reward.fit_whole(demos, r["learner"], r["epochs"], seed=0, oversampled=r["oversample"]).save(folder)
-    return str(_round_reward(plan, out, d["rounds"]))
+    return str(_round_reward(plan.study, out, d["rounds"]))
 
 
 def _round_learner(plan: Plan, out: Path, k: int) -> Path:
     """Who drives DAgger's round k + 1: reward-k itself (its argmax sound), or a DQN trained on it."""
-    folder = _round_reward(plan, out, k)
     if plan.study["dagger"]["learner"] == "reward":
-        return folder
+        return _round_reward(plan.study, out, k)
+    agent = Path(out) / "dagger" / f"dqn-{k}"
+    train_dqn(plan.study, out, k, agent, plan.budget["dqn"], seed=0, config=_config_file(out))
+    return agent
+
+
+def train_dqn(study: dict[str, Any], out: Path, k: int, agent: Path, steps: int, seed: int, config: Path) -> None:
+    """A DQN on reward-k (the runs' reward/ when k is the last round) into `agent`, with the plan's step
+    reward, warm-started (with [reward] warm_start) on the datasets that reward was fitted on. One of
+    `steps` there already is kept; it has no saves to continue from, so a stopped one trains again."""
     from policies.agents.dqn.sound import train
     from policies.agents.store import AgentInfo, is_agent
 
-    agent = Path(out) / "dagger" / f"dqn-{k}"
-    if not (is_agent(agent) and AgentInfo.load(agent).steps >= plan.budget["dqn"]):
-        shutil.rmtree(agent, ignore_errors=True)
-        train(str(folder), str(agent), plan.budget["dqn"], seed=0, config=str(_config_file(out)), progress=False,
-              log_policy=plan.study["reward"]["log_policy"])
-    return agent
+    if is_agent(agent) and AgentInfo.load(agent).steps >= steps:
+        return
+    shutil.rmtree(agent, ignore_errors=True)
+    warm = _reward_datasets(out, k) if study["reward"]["warm_start"] else ()
+    train(str(_round_reward(study, out, k)), str(agent), steps, seed=seed, config=str(config), progress=False,
+          step_reward=step_reward(study["reward"]), warm_start_from=warm)
 
 
 def _cross_validate(plan: Plan, out: Path, name: str) -> str:
@@ -191,7 +209,7 @@ def _play(plan: Plan, out: Path, who: str, path: str) -> str:
 
         # a reward's argmax sound (GreedyRewardPolicy), a baseline robot, or a trained agent
         rounds = range(plan.study["dagger"]["rounds"])
-        rewards = {f"reward-{k}": _round_reward(plan, out, k) for k in rounds}
+        rewards = {f"reward-{k}": _round_reward(plan.study, out, k) for k in rounds}
         policy = str({"reward": out / "reward", **rewards}.get(who, who))
         agents = {"bc": out / "bc", **{f"dqn-{k}": out / "dagger" / f"dqn-{k}" for k in rounds}}
         folder = agents.get(who, None if who in _baselines(plan) else out / "runs" / who)
@@ -393,7 +411,7 @@ def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel)
               f"{fitted_on} ({r['epochs']} {'iterations' if r['learner'] == 'linear' else 'epochs'}, "
               f"{'oversampled' if r['oversample'] else 'not oversampled'}"
               f"{', with the two history features' if r['history'] else ''}; `reward/`"
-              f"{'; the step reward is its log pi(a | s)' if r['log_policy'] else ''}), choosing the sound while "
+              f"{STEP_REWARD_PHRASES[step_reward(r)]}), choosing the sound while "
               "the scripted baseline moves; PPO runs, if the plan has them, learn on the hand-written reward; bc is "
               "the cloned forest fitted on the whole dataset (as oversampled as the reward), the same motion; "
               "reward is that reward's own argmax sound at every step, no learning (what a learner on it would do "

@@ -222,9 +222,17 @@ class Plan:
 
 HALLWAY_DEFAULTS = {"demonstrations": {"episodes": 122, "seed": 0},
                     "reward": {"learner": "linear", "oversample": True, "epochs": 200, "history": False,
-                               "log_policy": False},
+                               "log_policy": False, "advantage": False, "warm_start": False},
                     "dagger": {"rounds": 0, "episodes": 30, "learner": "reward", "beta": 0.0}}
-LATER_REWARD_OPTIONS = {"history": False, "log_policy": False}  # at these values, not in the fingerprint
+# at these values, not in the fingerprint
+LATER_REWARD_OPTIONS = {"history": False, "log_policy": False, "advantage": False, "warm_start": False}
+
+
+def step_reward(reward: dict[str, Any]) -> str:
+    """The DQN's step reward, a key of policies.agents.dqn.sound.STEP_REWARDS, from a plan's [reward]."""
+    return "log_policy" if reward["log_policy"] else "advantage" if reward["advantage"] else "reward"
+
+
 # a cross-validation's options (twin irl / twin bc): the allowed values, or the type
 IRL_OPTIONS = {"learner": ("linear", "ann", "bc"), "classes": (7, 3), "adjust": bool, "oversample": bool,
                "history": bool, "epochs": int, "folds": int, "split": ("episodes", "rows")}
@@ -254,6 +262,11 @@ def _hallway_stages(data: dict[str, Any], source: str) -> dict[str, Any]:
     _bool(reward["oversample"], f"{source}: field 'reward.oversample'")
     _bool(reward["history"], f"{source}: field 'reward.history'")
     _bool(reward["log_policy"], f"{source}: field 'reward.log_policy'")
+    _bool(reward["advantage"], f"{source}: field 'reward.advantage'")
+    _bool(reward["warm_start"], f"{source}: field 'reward.warm_start'")
+    if reward["log_policy"] and reward["advantage"]:
+        raise PlanError(f"{source}: fields 'reward.log_policy' and 'reward.advantage': the DQN's step reward is one "
+                        "of them, not both")
     _whole(1, 100_000)(reward["epochs"], f"{source}: field 'reward.epochs'")
     dagger = stages["dagger"]
     _whole(0, 100)(dagger["rounds"], f"{source}: field 'dagger.rounds'")

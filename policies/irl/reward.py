@@ -75,6 +75,14 @@ class Reward:
         top = R.max(axis=1, keepdims=True)
         return R - top - np.log(np.exp(R - top).sum(axis=1, keepdims=True))
 
+    def advantage(self, X: np.ndarray) -> np.ndarray:
+        """R(s, a) - max_a' R(s, a') for every row of X: the reward with its level in each state set so that
+        its own choice scores 0 and every other sound less. Summed by a learner, no state is worth more
+        than another when the learner chooses as the reward does, so it has no reason to steer the world
+        (log pi instead makes the states where the demonstrator is uncertain cost)."""
+        R = self.rewards(X)
+        return R - R.max(axis=1, keepdims=True)
+
     def _of_standardised(self, Z: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 

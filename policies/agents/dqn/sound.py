@@ -8,10 +8,11 @@ flattening sound x motion into Discrete(35) would ask DQN to learn a motion the 
 The scripted baseline's own sound is ignored.
 
 The agent's observation is the reward's columns of the step (the study's features, and the history if
-the reward has it), standardised as the reward standardises them; its reward at a step is R(s, a) of the
-sound a it chose in the state s it chose it in. A reward with history reads the episode's past (how long
-ago the path became blocked and the speaker started), which the env and the policy keep from the
-observations they have seen, as the dataset computed it. The folder it writes:
+the reward has it), standardised as the reward standardises them; its reward at a step scores the sound a
+it chose in the state s it chose it in (STEP_REWARDS: R(s, a), log pi(a | s) or the advantage). A reward
+with history reads the episode's past (how long ago the path became blocked and the speaker started),
+which the env and the policy keep from the observations they have seen, as the dataset computed it.
+The folder it writes:
 
     agent.json    AgentInfo with algo "dqn" (so `twin run hallway --policy DIR` and `twin eval DIR` take it)
     config.toml   the hallway configuration it was trained with
@@ -23,6 +24,7 @@ from __future__ import annotations
 
 import shutil
 import time
+from collections.abc import Sequence
 from pathlib import Path
 
 import gymnasium
@@ -37,17 +39,25 @@ from twin.errors import TwinError
 from twin.policy.core import Observation, Policy
 
 SCENARIO = "hallway"
+# The step reward's choices: MaxEnt IRL of one decision a state fixes R(s, a) only up to a level per state
+# (policies.irl.reward), and each choice sets that level differently.
+STEP_REWARDS = {
+    "reward": "R(s, a)",  # the fitted level: a learner summing it is paid for reaching states
+    "log_policy": "log pi(a | s)",  # level -log Z(s): states where the demonstrator is uncertain cost
+    "advantage": "R(s, a) - max_a' R(s, a')",  # level -max: the reward's own sound scores 0 in every state
+}
 
 
 class IrlSoundEnv(gymnasium.Wrapper):
     """The hallway env with DQN's sound, the baseline's motion and the IRL reward. env: a HallwayEnv;
-    reward: a policies.irl.reward.Reward; log_policy: reward a step with log pi(a | s) (Reward.log_policy,
-    the IRL reward with its per-state level removed) rather than R(s, a)."""
+    reward: a policies.irl.reward.Reward; step_reward: a key of STEP_REWARDS, how a step is scored."""
 
-    def __init__(self, env, reward, log_policy: bool = False) -> None:
+    def __init__(self, env, reward, step_reward: str = "reward") -> None:
         super().__init__(env)
+        if step_reward not in STEP_REWARDS:
+            raise TwinError(f"no step reward {step_reward!r}; the step rewards: {', '.join(STEP_REWARDS)}")
         self.reward_model = reward
-        self.log_policy = log_policy
+        self.step_reward = step_reward
         self.action_space = gymnasium.spaces.Discrete(reward.classes)
         columns = len(reward.mean)
         self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (columns,), np.float32)
@@ -61,8 +71,8 @@ class IrlSoundEnv(gymnasium.Wrapper):
         return standardised(self.reward_model, self._state)
 
     def sound_reward(self, sound: int) -> float:
-        """R(s, sound) of the IRL reward (or log pi(sound | s)) in the state s of the last observation."""
-        score = self.reward_model.log_policy if self.log_policy else self.reward_model.rewards
+        """The step reward of `sound` (STEP_REWARDS[self.step_reward]) in the state s of the last observation."""
+        score = getattr(self.reward_model, {"reward": "rewards"}.get(self.step_reward, self.step_reward))
         return float(score(self._state[None])[0, int(sound)])
 
     def reset(self, **kwargs):
@@ -85,18 +95,59 @@ def standardised(reward, columns: np.ndarray) -> np.ndarray:
     return ((columns - reward.mean) / reward.sd).astype(np.float32)
 
 
+def warm_start(model, reward, step_reward: str, X: np.ndarray, epochs: int = 10, batch: int = 256) -> dict:
+    """Fits the DQN's Q-network, before it learns, to the step reward of every sound at every state in X
+    (the reward's raw columns of the recordings it was fitted on): Q(s, a) <- r(s, a) under DQN's own
+    (Huber) loss, then copies it to the target network. DQN's own experience scores only the sound it
+    chose; in the rare states where a sound other than no_sound is right (a request 1.5 s into a block),
+    ε-greedy seldom tries it, and the network's guess there decides. The reward, though, scores every sound in
+    every recorded state. With the advantage step reward this is Q*'s fixed point itself (every state
+    worth 0 under the reward's choice); with the others it is Q's first term. A pretraining on
+    demonstrations in the manner of DQfD (Hester et al. 2018), with the learned reward's values as the
+    supervision rather than a margin on the demonstrated action. epochs: passes over X (10: on the ANN
+    reward's 190,800 rows the loss falls from 2.9 to 0.28, and the fitted network alone handles 4 of 10 blocks
+    rather than 2 after 3 passes, about 40 s); batch: rows a gradient step. Returns the fit's losses."""
+    import torch
+
+    score = getattr(reward, {"reward": "rewards"}.get(step_reward, step_reward))
+    states = torch.as_tensor(standardised(reward, X))
+    targets = torch.as_tensor(score(X), dtype=torch.float32)
+    q_net = model.q_net
+    optimiser = torch.optim.Adam(q_net.parameters(), lr=1e-3)
+    generator = torch.Generator().manual_seed(int(model.seed or 0))
+    losses = []
+    for _ in range(epochs):
+        order = torch.randperm(len(states), generator=generator)
+        total = 0.0
+        for start in range(0, len(states), batch):
+            rows = order[start:start + batch]
+            loss = torch.nn.functional.smooth_l1_loss(q_net(states[rows]), targets[rows])  # DQN's own loss
+            optimiser.zero_grad()
+            loss.backward()
+            optimiser.step()
+            total += loss.item() * len(rows)
+        losses.append(total / len(states))
+    model.q_net_target.load_state_dict(q_net.state_dict())
+    return {"rows": len(states), "first_epoch_loss": round(losses[0], 4), "last_epoch_loss": round(losses[-1], 4)}
+
+
 def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: int = 0, config: str | None = None,
           pedestrians: int | None = None, episode_steps: int | None = None, progress: bool = True,
-          log_policy: bool = False, gamma: float = 0.9) -> Path:
-    """Trains DQN on the reward in `reward_dir` for `steps` steps (on log pi(a | s) with `log_policy`;
-    gamma: the discount of its Bellman target, the study's equation in section 4.4); returns the agent's
-    folder."""
+          step_reward: str = "reward", gamma: float = 0.9, warm_start_from: Sequence[Path] = ()) -> Path:
+    """Trains DQN on the reward in `reward_dir` for `steps` steps (step_reward: a key of STEP_REWARDS;
+    gamma: the discount of its Bellman target, the study's equation in section 4.4; warm_start_from:
+    datasets to fit the Q-network to the reward on first, `warm_start`); returns the agent's folder."""
     from stable_baselines3 import DQN
     from stable_baselines3.common.monitor import Monitor
 
     from twin.scenarios.hallway.env import HallwayEnv
 
     reward = irl_reward.load(Path(reward_dir))
+    warm_states = None
+    if warm_start_from:  # read first: a wrong dataset fails before the twin starts
+        from policies.irl import dataset
+
+        warm_states = dataset.load(list(warm_start_from), features=reward.features, with_history=reward.history).X
     cls = scenarios.get(SCENARIO)
     hallway_config = cls.configure(config) if config else cls.config_class()
     changes = {k: v for k, v in (("pedestrians", pedestrians), ("steps", episode_steps)) if v is not None}
@@ -104,7 +155,7 @@ def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: in
         hallway_config = configuration.replace(hallway_config, **changes)
     folder = Path(out or f"dqn-{SCENARIO}")
     folder.mkdir(parents=True, exist_ok=True)
-    env = Monitor(IrlSoundEnv(HallwayEnv(config=hallway_config), reward, log_policy))
+    env = Monitor(IrlSoundEnv(HallwayEnv(config=hallway_config), reward, step_reward))
     env.reset(seed=seed)
     hyperparameters = {"learning_rate": 1e-3, "buffer_size": 50_000, "learning_starts": min(1_000, steps // 4),
                        "batch_size": 64, "gamma": gamma, "train_freq": 4, "target_update_interval": 500,
@@ -113,6 +164,7 @@ def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: in
     model = DQN("MlpPolicy", env, seed=seed, device="cpu", verbose=0,
                 policy_kwargs={"net_arch": hyperparameters["net_arch"]}, **kwargs)
     started = time.monotonic()
+    warm = None if warm_states is None else warm_start(model, reward, step_reward, warm_states)
     model.learn(total_timesteps=steps, progress_bar=False)
     env.close()
     model.save(folder / "model.zip")
@@ -124,8 +176,10 @@ def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: in
               steps=int(model.num_timesteps),
               wall_time_s=round(time.monotonic() - started, 1),
               hyperparameters={**hyperparameters, "reward": str(Path(reward_dir).resolve()),
-                               "step_reward": "log pi(a | s)" if log_policy else "R(s, a)",
+                               "step_reward": STEP_REWARDS[step_reward],
                                "action": "sound Discrete(7); motion from the scripted baseline",
+                               "warm_start": None if warm is None else
+                               {**warm, "datasets": [str(Path(d).resolve()) for d in warm_start_from]},
                                "episode_returns": returns}).save(folder)
     return folder
 

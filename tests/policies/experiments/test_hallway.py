@@ -34,6 +34,7 @@ bc-3-adjusted = {learner = "bc", classes = 3, adjust = true, epochs = 3, folds =
 epochs = 5
 history = true
 log_policy = true
+warm_start = true
 
 [dagger]
 rounds = 1
@@ -75,19 +76,24 @@ def test_the_reward_options_added_later_leave_a_plans_fingerprint_alone_at_their
         return plans.from_mapping(plans.tomllib.loads(text)).fingerprint()
 
     dagger = "[dagger]\nrounds = 1\nepisodes = 1\nlearner = \"dqn\"\n"
-    before = PLAN.replace("history = true\nlog_policy = true\n", "").replace(dagger, "")  # written before them
+    before = PLAN.replace("history = true\nlog_policy = true\nwarm_start = true\n", "")  # written before them
+    before = before.replace(dagger, "")
     assert fingerprint(before) == fingerprint(before.replace("epochs = 5\n", "epochs = 5\nhistory = false\n"))
     assert fingerprint(before) == fingerprint(before.replace("[train]", "[dagger]\nrounds = 0\n\n[train]"))
     no_dagger = PLAN.replace(dagger, "")
     assert fingerprint(before) != fingerprint(no_dagger) != fingerprint(no_dagger.replace("log_policy = true", ""))
-    assert fingerprint(no_dagger) != fingerprint(PLAN)
+    assert fingerprint(no_dagger) != fingerprint(PLAN) != fingerprint(PLAN.replace("warm_start = true\n", ""))
+    assert fingerprint(PLAN) == fingerprint(PLAN.replace("log_policy = true", "log_policy = true\nadvantage = false"))
+    advantage = PLAN.replace("log_policy = true", "advantage = true")
+    assert fingerprint(advantage) != fingerprint(PLAN.replace("log_policy = true\n", ""))
+    assert plans.step_reward(plans.from_text(advantage).study["reward"]) == "advantage"
 
 
 def test_the_shipped_history_plan_is_the_twins_reward_beside_the_study():
     plan = plans.load(REPO / "configs" / "experiments" / "hallway-history-local.toml")
     assert {r.algo for r in plan.runs()} == {"dqn"} and len(plan.seeds) == 3
     assert plan.study["reward"] == {"learner": "linear", "oversample": False, "epochs": 200, "history": True,
-                                    "log_policy": True}
+                                    "log_policy": True, "advantage": False, "warm_start": False}
     for change in ("history features", "without the study's oversampling", "log pi(a | s)"):
         assert any(change in d for d in plan.deviations), change  # each change from the study named
 
@@ -103,6 +109,9 @@ LEARNING = PLAN.replace('algorithms = ["dqn", "ppo"]', 'algorithms = ["ppo"]').r
     (PLAN.replace("[reward]\n", '[reward]\nlearner = "bc"\n'), "the DQN's reward is the linear or the ANN one"),
     (PLAN.replace("history = true", 'history = "yes"'), "field 'reward.history' must be true or false"),
     (PLAN.replace("log_policy = true", "log_policy = 1"), "field 'reward.log_policy' must be true or false"),
+    (PLAN.replace("warm_start = true", "warm_start = 1"), "field 'reward.warm_start' must be true or false"),
+    (PLAN.replace("log_policy = true", "log_policy = true\nadvantage = true"),
+     "'reward.log_policy' and 'reward.advantage': the DQN's step reward is one of them, not both"),
     (PLAN.replace("[demonstrations]\nepisodes = 4", "[demonstrations]\nepisodes = 1"),
      "demonstrations.episodes' must be within 2..100000"),
     (PLAN.replace("[evaluation]\n", "[evaluation]\nbaseline_episodes = 3\n"), "plays every policy"),
@@ -144,6 +153,14 @@ def test_a_hallway_plan_runs_every_stage_and_renders_without_redoing_any(tmp_pat
     assert json.loads((out / "runs" / "dqn-seed0" / "reward.json").read_text())["history"] is True  # sees the past
     trained = json.loads((out / "runs" / "dqn-seed1" / "agent.json").read_text())["hyperparameters"]
     assert trained["step_reward"] == "log pi(a | s)"
+    dataset = "twin/hallway-demonstrator-v0"
+    assert trained["warm_start"]["datasets"] == [str(out / "demonstrations" / dataset),
+                                                 str(out / "dagger" / "round-1" / dataset)]  # what reward/ saw
+    first = json.loads((out / "dagger" / "dqn-0" / "agent.json").read_text())["hyperparameters"]["warm_start"]
+    from policies.irl.dataset import load
+
+    assert first["datasets"] == [str(out / "demonstrations" / dataset)]
+    assert first["rows"] == len(load(out / "demonstrations" / dataset).y)  # every state of the demonstrations
     assert json.loads((out / "bc" / "agent.json").read_text())["algo"] == "bc"
     assert loop["bc"]["macro_recall"]["mean"] > 0  # the forest plays sounds closed loop
     assert (out / "hallway-closed-loop.png").is_file() and (out / "irl-linear-7-macro-precision.png").is_file()

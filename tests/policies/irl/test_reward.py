@@ -93,6 +93,15 @@ def test_the_log_policy_is_the_reward_less_its_level_in_each_state():
     assert not np.allclose(shifted.rewards(X), R) and np.allclose(shifted.log_policy(X), log_pi)
 
 
+def test_the_advantage_scores_the_rewards_own_choice_zero_in_every_state():
+    model = hand_made(4)
+    X = np.random.default_rng(7).normal(size=(6, len(model.mean))) * 50
+    R, A = model.rewards(X), model.advantage(X)
+    assert np.allclose(A.max(axis=1), 0.0) and (A <= 0).all()
+    assert (A.argmax(axis=1) == R.argmax(axis=1)).all() and np.allclose(R - A, (R - A)[:, :1])
+    assert np.allclose(A, model.log_policy(X) - model.log_policy(X).max(axis=1, keepdims=True))
+
+
 def test_a_reward_with_history_reads_the_episodes_past_step_by_step():
     model = hand_made(history=True)
     past = model.past(0.1)

@@ -5,10 +5,12 @@ from __future__ import annotations
 import dataclasses
 import json
 
+import gymnasium
 import numpy as np
 import pytest
+import torch
 
-from policies.agents.dqn.sound import IrlSoundEnv
+from policies.agents.dqn.sound import IrlSoundEnv, standardised, warm_start
 from policies.irl import dataset, reward
 from tests.helpers import run_summary, run_twin
 from tests.policies.irl.test_reward import hand_made
@@ -33,8 +35,11 @@ def test_the_wrapper_gives_the_irl_rewards_of_the_chosen_sound_on_a_hand_made_ob
     for sound in range(7):
         expected = float(z @ model.theta[:-1, sound] + model.theta[-1, sound])
         assert env.sound_reward(sound) == pytest.approx(expected)
-    env.log_policy = True  # twin dqn --log-policy: the same rewards less their log-partition
+    env.step_reward = "log_policy"  # twin dqn --log-policy: the same rewards less their log-partition
     assert env.sound_reward(2) == pytest.approx(float(model.log_policy(x[None])[0, 2]))
+    env.step_reward = "advantage"  # twin dqn --advantage: less the best sound's reward
+    best = max(float(z @ model.theta[:-1, a] + model.theta[-1, a]) for a in range(7))
+    assert env.sound_reward(2) == pytest.approx(float(z @ model.theta[:-1, 2] + model.theta[-1, 2]) - best)
     env.close()
 
 
@@ -60,6 +65,44 @@ def test_with_a_reward_with_history_the_agent_sees_the_past_the_dataset_computed
     assert np.allclose(columns, history, atol=1e-4)
     assert sum(speaking) > 0 and history[:, 1].min() == 0.0  # the hello played, and its start was seen
     env.close()
+
+
+class _States(gymnasium.Env):
+    """Only the spaces of the DQN's env (the reward's columns, seven sounds), for a DQN built without the twin."""
+
+    def __init__(self, columns: int) -> None:
+        self.observation_space = gymnasium.spaces.Box(-np.inf, np.inf, (columns,), np.float32)
+        self.action_space = gymnasium.spaces.Discrete(7)
+
+
+@pytest.mark.parametrize("step_reward", ["advantage", "log_policy"])
+def test_the_warm_start_fits_the_q_network_to_the_step_reward_of_every_sound(step_reward):
+    from stable_baselines3 import DQN
+
+    model = hand_made(3)
+    model.theta *= 0.05  # rewards of a few units, as the fitted rewards' (the hand-made one's are tens)
+    rng = np.random.default_rng(8)
+    X = model.mean + model.sd * rng.normal(size=(3_000, len(model.mean)))
+    dqn = DQN("MlpPolicy", _States(len(model.mean)), seed=0, device="cpu", policy_kwargs={"net_arch": [128, 64]})
+    fit = warm_start(dqn, model, step_reward, X, epochs=20)
+    assert fit["rows"] == 3_000 and fit["last_epoch_loss"] < fit["first_epoch_loss"] / 5
+    target = getattr(model, step_reward)(X)
+    with torch.no_grad():
+        q = dqn.q_net(torch.as_tensor(standardised(model, X))).numpy()
+        assert torch.equal(dqn.q_net_target(torch.as_tensor(standardised(model, X[:5]))), dqn.q_net(
+            torch.as_tensor(standardised(model, X[:5]))))  # the target network starts from the fit too
+    assert np.mean(np.abs(q - target)) < 0.1 * np.mean(np.abs(target))
+    assert np.mean(q.argmax(axis=1) == target.argmax(axis=1)) > 0.9  # it chooses as the reward does
+
+
+def test_a_warm_start_from_no_dataset_is_one_line_and_a_failure(tmp_path):
+    hand_made().save(tmp_path / "reward")
+    (tmp_path / "empty").mkdir()
+    for folder, message in (("missing", "no dataset folder"), ("empty", "is not a Minari dataset")):
+        result = run_twin("dqn", "hallway", "--reward", str(tmp_path / "reward"), "--steps", "10", "--warm-start",
+                          str(tmp_path / folder), "--out", str(tmp_path / "agent"))
+        assert result.returncode != 0 and message in result.stderr
+        assert len(result.stderr.strip().splitlines()) == 1 and not (tmp_path / "agent").exists()
 
 
 @pytest.mark.slow
