@@ -81,16 +81,15 @@ def _train_run(run: Run, scenario: str, envs: int, cpus: float, curriculum: dict
 
 
 def _train_dqn(run: Run, scenario: str, folder: Path, study: dict[str, Any]) -> None:
-    """A DQN run on the reward the plan fitted (OUT/reward; policies.experiments.hallway.train_dqn)."""
-    from policies.experiments import hallway
+    """A DQN run on the reward the plan fitted (OUT/reward; policies.experiments.hallway_rewards.train_dqn)."""
+    from policies.experiments.hallway_rewards import train_dqn
 
     cls = scenarios.get(scenario)
     config_file = folder.parent / f".{run.name}.config.toml"
     config_file.write_text(configuration.dump(configuration.replace(cls.config_class(), **run.config), cls.name,
                                               cls.title))
     try:
-        hallway.train_dqn(study, folder.parent.parent, study["dagger"]["rounds"], folder, run.steps, run.seed,
-                          config_file)
+        train_dqn(study, folder.parent.parent, study["dagger"]["rounds"], folder, run.steps, run.seed, config_file)
     finally:
         config_file.unlink(missing_ok=True)
 

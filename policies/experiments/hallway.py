@@ -44,6 +44,7 @@ import numpy as np
 
 from policies.experiments.analysis import mean_ci
 from policies.experiments.figures import ci, pyplot, save_figure
+from policies.experiments.hallway_rewards import demonstrations, reward_datasets, round_reward, train_dqn
 from policies.experiments.plan import Plan, step_reward
 from twin.scenarios.user_behaviour import EVENTS
 
@@ -58,12 +59,6 @@ STEP_REWARD_PHRASES = {"reward": "", "log_policy": "; the step reward is its log
 STUDY = {"macro_precision_3_adjusted": "> 0.4", "no_sound": 0.919}
 
 
-def _dataset(out: Path) -> Path:
-    from policies.record import DATASET_ID
-
-    return Path(out) / "demonstrations" / DATASET_ID
-
-
 def _record(plan: Plan, out: Path) -> None:
     from policies.record import record
 
@@ -71,23 +66,6 @@ def _record(plan: Plan, out: Path) -> None:
     shutil.rmtree(folder, ignore_errors=True)  # a recording stopped half-way is no dataset
     record(plan.study["demonstrations"]["episodes"], folder, plan.study["demonstrations"]["seed"],
            config_path=str(_config_file(out)), progress=False)
-
-
-def _round_dataset(out: Path, k: int) -> Path:
-    from policies.record import DATASET_ID
-
-    return Path(out) / "dagger" / f"round-{k}" / DATASET_ID
-
-
-def _round_reward(study: dict[str, Any], out: Path, k: int) -> Path:
-    """The reward fitted on the demonstrations and DAgger's rounds 1..k (study: Plan.study); the last round's
-    is the runs' reward/."""
-    return Path(out) / ("reward" if k == study["dagger"]["rounds"] else f"dagger/reward-{k}")
-
-
-def _reward_datasets(out: Path, k: int) -> list[Path]:
-    """What reward-k is fitted on: the demonstrations and DAgger's rounds 1..k."""
-    return [_dataset(out)] + [_round_dataset(out, j) for j in range(1, k + 1)]
 
 
 def _fit_reward(plan: Plan, out: Path) -> str:
@@ -98,48 +76,33 @@ def _fit_reward(plan: Plan, out: Path) -> str:
 
     r, d = plan.study["reward"], plan.study["dagger"]
     for k in range(d["rounds"] + 1):
-        datasets = _reward_datasets(out, k)
+        datasets = reward_datasets(out, k)
         if k and not (datasets[-1] / "data").is_dir():
             folder = datasets[-1].parent.parent
             shutil.rmtree(folder, ignore_errors=True)  # a recording stopped half-way is no dataset
             record(d["episodes"], folder, k * DAGGER_SEED, config_path=str(_config_file(out)), progress=False,
                    policy=str(_round_learner(plan, out, k - 1)), beta=d["beta"])
-        folder = _round_reward(plan.study, out, k)
+        folder = round_reward(plan.study, out, k)
         if not (folder / reward.REWARD_JSON).is_file():
             demos = dataset.load(datasets, with_history=r["history"])
             reward.fit_whole(demos, r["learner"], r["epochs"], seed=0, oversampled=r["oversample"]).save(folder)
-    return str(_round_reward(plan.study, out, d["rounds"]))
+    return str(round_reward(plan.study, out, d["rounds"]))
 
 
 def _round_learner(plan: Plan, out: Path, k: int) -> Path:
     """Who drives DAgger's round k + 1: reward-k itself (its argmax sound), or a DQN trained on it."""
     if plan.study["dagger"]["learner"] == "reward":
-        return _round_reward(plan.study, out, k)
+        return round_reward(plan.study, out, k)
     agent = Path(out) / "dagger" / f"dqn-{k}"
     train_dqn(plan.study, out, k, agent, plan.budget["dqn"], seed=0, config=_config_file(out))
     return agent
-
-
-def train_dqn(study: dict[str, Any], out: Path, k: int, agent: Path, steps: int, seed: int, config: Path) -> None:
-    """A DQN on reward-k (the runs' reward/ when k is the last round) into `agent`, with the plan's step
-    reward, warm-started (with [reward] warm_start) on the datasets that reward was fitted on. One of
-    `steps` there already is kept; it has no saves to continue from, so a stopped one trains again."""
-    from policies.agents.dqn.sound import train
-    from policies.agents.store import AgentInfo, is_agent
-
-    if is_agent(agent) and AgentInfo.load(agent).steps >= steps:
-        return
-    shutil.rmtree(agent, ignore_errors=True)
-    warm = _reward_datasets(out, k) if study["reward"]["warm_start"] else ()
-    train(str(_round_reward(study, out, k)), str(agent), steps, seed=seed, config=str(config), progress=False,
-          step_reward=step_reward(study["reward"]), warm_start_from=warm)
 
 
 def _cross_validate(plan: Plan, out: Path, name: str) -> str:
     from policies.irl import dataset, study
 
     options = dict(plan.study["irl"][name])
-    demos = dataset.load(_dataset(out), with_history=options.pop("history", False))
+    demos = dataset.load(demonstrations(out), with_history=options.pop("history", False))
     learner = options.pop("learner")
     epochs = options.pop("epochs", study.EPOCHS[learner])
     result = study.cross_validate(demos, study.Options(learner=learner, epochs=epochs, seed=0, **options),
@@ -153,7 +116,7 @@ def _cross_validate(plan: Plan, out: Path, name: str) -> str:
 def _clone(plan: Plan, out: Path) -> str:
     from policies.agents.bc.sound import fit
 
-    return str(fit(_dataset(out), Path(out) / "bc", seed=0, oversampled=plan.study["reward"]["oversample"],
+    return str(fit(demonstrations(out), Path(out) / "bc", seed=0, oversampled=plan.study["reward"]["oversample"],
                    config=str(_config_file(out))))
 
 
@@ -181,7 +144,7 @@ def prepare(plan: Plan, out: Path, address: str | None = None, progress: bool = 
     out = Path(out)
     _write_config(plan, out)
     with ray_session(address):
-        if not (_dataset(out) / "data").is_dir():
+        if not (demonstrations(out) / "data").is_dir():
             map_calls([("demonstrations", _record, (plan, out))], "recording", progress=progress)
         # the reward first: with DAgger's rounds it is the longest call
         calls = [] if (out / "reward" / "reward.json").is_file() else [("reward", _fit_reward, (plan, out))]
@@ -209,7 +172,7 @@ def _play(plan: Plan, out: Path, who: str, path: str) -> str:
 
         # a reward's argmax sound (GreedyRewardPolicy), a baseline robot, or a trained agent
         rounds = range(plan.study["dagger"]["rounds"])
-        rewards = {f"reward-{k}": _round_reward(plan.study, out, k) for k in rounds}
+        rewards = {f"reward-{k}": round_reward(plan.study, out, k) for k in rounds}
         policy = str({"reward": out / "reward", **rewards}.get(who, who))
         agents = {"bc": out / "bc", **{f"dqn-{k}": out / "dagger" / f"dqn-{k}" for k in rounds}}
         folder = agents.get(who, None if who in _baselines(plan) else out / "runs" / who)
@@ -411,7 +374,9 @@ def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel)
               f"{fitted_on} ({r['epochs']} {'iterations' if r['learner'] == 'linear' else 'epochs'}, "
               f"{'oversampled' if r['oversample'] else 'not oversampled'}"
               f"{', with the two history features' if r['history'] else ''}; `reward/`"
-              f"{STEP_REWARD_PHRASES[step_reward(r)]}), choosing the sound while "
+              f"{STEP_REWARD_PHRASES[step_reward(r)]}"
+              f"{'; each Q-network first fitted to it at every state it was fitted on' if r['warm_start'] else ''}"
+              "), choosing the sound while "
               "the scripted baseline moves; PPO runs, if the plan has them, learn on the hand-written reward; bc is "
               "the cloned forest fitted on the whole dataset (as oversampled as the reward), the same motion; "
               "reward is that reward's own argmax sound at every step, no learning (what a learner on it would do "

@@ -72,8 +72,7 @@ class IrlSoundEnv(gymnasium.Wrapper):
 
     def sound_reward(self, sound: int) -> float:
         """The step reward of `sound` (STEP_REWARDS[self.step_reward]) in the state s of the last observation."""
-        score = getattr(self.reward_model, {"reward": "rewards"}.get(self.step_reward, self.step_reward))
-        return float(score(self._state[None])[0, int(sound)])
+        return float(step_scores(self.reward_model, self.step_reward)(self._state[None])[0, int(sound)])
 
     def reset(self, **kwargs):
         _, info = self.env.reset(**kwargs)
@@ -90,6 +89,11 @@ class IrlSoundEnv(gymnasium.Wrapper):
         return self._observe(), r, terminated, truncated, info
 
 
+def step_scores(reward, step_reward: str):
+    """The reward's method that gives STEP_REWARDS[step_reward] of every sound for rows of raw columns."""
+    return {"reward": reward.rewards, "log_policy": reward.log_policy, "advantage": reward.advantage}[step_reward]
+
+
 def standardised(reward, columns: np.ndarray) -> np.ndarray:
     """The agent's observation: the reward's columns standardised as the reward standardises them."""
     return ((columns - reward.mean) / reward.sd).astype(np.float32)
@@ -98,20 +102,22 @@ def standardised(reward, columns: np.ndarray) -> np.ndarray:
 def warm_start(model, reward, step_reward: str, X: np.ndarray, epochs: int = 10, batch: int = 256) -> dict:
     """Fits the DQN's Q-network, before it learns, to the step reward of every sound at every state in X
     (the reward's raw columns of the recordings it was fitted on): Q(s, a) <- r(s, a) under DQN's own
-    (Huber) loss, then copies it to the target network. DQN's own experience scores only the sound it
-    chose; in the rare states where a sound other than no_sound is right (a request 1.5 s into a block),
-    ε-greedy seldom tries it, and the network's guess there decides. The reward, though, scores every sound in
-    every recorded state. With the advantage step reward this is Q*'s fixed point itself (every state
-    worth 0 under the reward's choice); with the others it is Q's first term. A pretraining on
-    demonstrations in the manner of DQfD (Hester et al. 2018), with the learned reward's values as the
-    supervision rather than a margin on the demonstrated action. epochs: passes over X (10: on the ANN
-    reward's 190,800 rows the loss falls from 2.9 to 0.28, and the fitted network alone handles 4 of 10 blocks
-    rather than 2 after 3 passes, about 40 s); batch: rows a gradient step. Returns the fit's losses."""
+    (Huber) loss, then copies it to the target network.
+
+    DQN's own experience scores only the sound it chose; in the rare states where a sound other than
+    no_sound is right (a request 1.5 s into a block), ε-greedy seldom tries it, and the network's guess
+    there decides. The reward, though, scores every sound in every recorded state. With the advantage step
+    reward the fit's target is Q*'s fixed point itself (every state worth 0 under the reward's choice);
+    with the others it is Q's first term. A pretraining on demonstrations in the manner of DQfD (Hester et
+    al. 2018), supervised by the learned reward rather than by a margin on the demonstrated action.
+
+    epochs: passes over X (10: on an ANN reward's 190,800 rows the loss fell from 2.9 to 0.28, and the
+    fitted network alone handled 4 of 10 blocks where 3 passes handled 2; about 40 s); batch: rows a
+    gradient step. Returns the rows and the first and last pass's mean loss."""
     import torch
 
-    score = getattr(reward, {"reward": "rewards"}.get(step_reward, step_reward))
     states = torch.as_tensor(standardised(reward, X))
-    targets = torch.as_tensor(score(X), dtype=torch.float32)
+    targets = torch.as_tensor(step_scores(reward, step_reward)(X), dtype=torch.float32)
     q_net = model.q_net
     optimiser = torch.optim.Adam(q_net.parameters(), lr=1e-3)
     generator = torch.Generator().manual_seed(int(model.seed or 0))
