@@ -57,7 +57,7 @@ def _train_run(run: Run, scenario: str, envs: int, cpus: float, curriculum: dict
     (folder_path / STOP_FILE).unlink(missing_ok=True)  # left by a driver stopped before this run took it
     started = time.perf_counter()
     eval_episodes = run.train.get("eval_episodes", 0)
-    if run.algo == "dqn":  # the hallway study's DQN on the plan's learned reward (policies.experiments.hallway)
+    if run.algo == "dqn":  # the hallway study's DQN on the plan's learned reward (hallway_rewards)
         _train_dqn(run, scenario, folder_path, study)
     elif is_agent(folder_path):
         if AgentInfo.load(folder_path).steps < run.steps:

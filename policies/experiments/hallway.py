@@ -52,10 +52,10 @@ EVAL_SEED = 1000  # closed-loop evaluation episodes' first seed (the demonstrati
 DAGGER_SEED = 10_000  # DAgger's round K drives the episodes seeded K * DAGGER_SEED on
 # bc: the cloned forest in bc/ (prepare fits it); reward: the DQN's reward's own argmax sound, no learning
 BASELINES = ("demonstrator", "scripted", "random", "bc", "reward")
-# Seed 001's figures (section 4.3): 3-class macro precision after the adjustment passes 0.4; no_sound 92 %.
 # the write-up's words for the DQN's step reward (plan.step_reward)
 STEP_REWARD_PHRASES = {"reward": "", "log_policy": "; the step reward is its log pi(a | s)",
                        "advantage": "; the step reward is its advantage R(s, a) - max_a' R(s, a')"}
+# Seed 001's figures (section 4.3): 3-class macro precision after the adjustment passes 0.4; no_sound 92 %.
 STUDY = {"macro_precision_3_adjusted": "> 0.4", "no_sound": 0.919}
 
 
