@@ -344,7 +344,10 @@ def train(options: TrainOptions) -> Path:
         if options.belief:
             shutil.copyfile(options.belief, belief)
         else:
-            fit_belief(options.scenario, episodes=options.belief_episodes, held_out=2, seed=options.seed).save(belief)
+            # On the run's own configuration: a belief of the default episodes would be a belief of another
+            # corridor or home (another length, people count, decision period) than the one the agent learns in.
+            fit_belief(options.scenario, episodes=options.belief_episodes, held_out=2, seed=options.seed,
+                       config=str(out / "config.toml")).save(belief)
     params = hyperparameters(options, task, options.steps)
     safe = demos = None
     if options.safe_kl is not None or options.warm_start:
@@ -401,6 +404,8 @@ def training_rate(scenario: str, algo: str, steps: int, envs: int, seed: int = 0
     default one, with its intent belief, fitted first on two short episodes outside the measured time."""
     import tempfile
 
+    from stable_baselines3.common import logger as sb3_logger
+
     cls = scenarios.get(scenario)
     config = cls.configure(None, seed=seed)
     task = cls.make_task(config)
@@ -417,6 +422,7 @@ def training_rate(scenario: str, algo: str, steps: int, envs: int, seed: int = 0
         env = vector_env(options, config, belief, None, envs)
         try:
             model = _model(options, task, env, params, info)
+            model.set_logger(sb3_logger.configure(folder, []))  # SB3's default leaves an empty /tmp/SB3-* a run
             ticks = sum(env.get_attr("ticks_run"))
             started = time.perf_counter()
             model.learn(steps)

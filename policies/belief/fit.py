@@ -44,20 +44,22 @@ class _Logger(Observer):
 
 
 def record(scenario: str, seed: int, target: str = "intent", steps: int | None = None,
-           flags: dict[str, Any] | None = None) -> Episode:
-    """One episode of the scripted policy, logged tick by tick; flags: run flags (e.g. p_right)."""
-    options = RunOptions(scenario=scenario, seed=seed, steps=steps, **(flags or {}))
+           flags: dict[str, Any] | None = None, config: str | None = None) -> Episode:
+    """One episode of the scripted policy, logged tick by tick; flags: run flags (e.g. p_right); config: a
+    configuration file (None: the scenario's defaults)."""
+    options = RunOptions(scenario=scenario, config=config, seed=seed, steps=steps, **(flags or {}))
     _, config = configure(options)
     logger = _Logger(intents_for(scenario, config, target))
     run_scenario(options, quiet=True, observers=[logger])
     return Episode(np.array(logger.vectors), np.array(logger.truth, dtype=int), dict(flags or {}))
 
 
-def _episodes(scenario: str, seeds, target: str, steps: int | None, label: str) -> list[Episode]:
+def _episodes(scenario: str, seeds, target: str, steps: int | None, label: str, config: str | None = None
+              ) -> list[Episode]:
     conditions = scenarios.get(scenario).task.belief_conditions
     episodes = []
     for i, seed in enumerate(tqdm(list(seeds), desc=f"{label} episodes", unit="episode", leave=False)):
-        episodes.append(record(scenario, seed, target, steps, conditions[i % len(conditions)]))
+        episodes.append(record(scenario, seed, target, steps, conditions[i % len(conditions)], config))
     return episodes
 
 
@@ -68,10 +70,10 @@ def _features(scenario: str, episode: Episode, target: str) -> list[np.ndarray |
     return [intents.features(v) for v in episode.vectors]
 
 
-def held_out_episodes(scenario: str, target: str, held_out: int, seed: int = 0, steps: int | None = None
-                      ) -> list[Episode]:
+def held_out_episodes(scenario: str, target: str, held_out: int, seed: int = 0, steps: int | None = None,
+                      config: str | None = None) -> list[Episode]:
     """The episodes fit_belief judges a belief on (seeds 10,000 on from its own)."""
-    return _episodes(scenario, range(seed + 10_000, seed + 10_000 + held_out), target, steps, "held-out")
+    return _episodes(scenario, range(seed + 10_000, seed + 10_000 + held_out), target, steps, "held-out", config)
 
 
 def believed(belief: IntentBelief, episodes: list[Episode], seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -110,11 +112,12 @@ def evaluate(belief: IntentBelief, episodes: list[Episode], prior_guess: int, se
 
 
 def fit_belief(scenario: str, target: str = "intent", episodes: int = 16, held_out: int = 4, seed: int = 0,
-               steps: int | None = None, epochs: int = 100, filter_options: dict[str, Any] | None = None
-               ) -> IntentBelief:
-    """Records, fits and evaluates a belief; its metrics (accuracies, confusion) travel with it."""
-    train = _episodes(scenario, range(seed, seed + episodes), target, steps, "logging")
-    test = held_out_episodes(scenario, target, held_out, seed, steps)
+               steps: int | None = None, epochs: int = 100, filter_options: dict[str, Any] | None = None,
+               config: str | None = None) -> IntentBelief:
+    """Records, fits and evaluates a belief; its metrics (accuracies, confusion) travel with it. config: the
+    configuration file its episodes run (None: the scenario's defaults); steps overrides its episode length."""
+    train = _episodes(scenario, range(seed, seed + episodes), target, steps, "logging", config)
+    test = held_out_episodes(scenario, target, held_out, seed, steps, config)
     pairs = [(f, t) for e in train for f, t in zip(_features(scenario, e, target), e.truth) if f is not None]
     x = np.array([f for f, _ in pairs])
     y = np.array([t for _, t in pairs], dtype=int)

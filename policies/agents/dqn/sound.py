@@ -144,6 +144,7 @@ def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: in
     gamma: the discount of its Bellman target, the study's equation in section 4.4; warm_start_from:
     datasets to fit the Q-network to the reward on first, `warm_start`); returns the agent's folder."""
     from stable_baselines3 import DQN
+    from stable_baselines3.common import logger as sb3_logger
     from stable_baselines3.common.monitor import Monitor
 
     from twin.scenarios.hallway.env import HallwayEnv
@@ -169,6 +170,7 @@ def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: in
     kwargs = {k: v for k, v in hyperparameters.items() if k != "net_arch"}
     model = DQN("MlpPolicy", env, seed=seed, device="cpu", verbose=0,
                 policy_kwargs={"net_arch": hyperparameters["net_arch"]}, **kwargs)
+    model.set_logger(sb3_logger.configure(str(folder), []))  # SB3's default leaves an empty /tmp/SB3-* a run
     started = time.monotonic()
     warm = None if warm_states is None else warm_start(model, reward, step_reward, warm_states)
     model.learn(total_timesteps=steps, progress_bar=False)

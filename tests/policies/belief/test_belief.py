@@ -105,3 +105,17 @@ def test_a_file_that_is_no_belief_is_a_clear_error(tmp_path, user_fmu):
     bad.write_text("not a model")
     result = run_twin("train", "home", "--belief", str(bad), "--steps", "10", "--out", str(tmp_path / "run"))
     assert result.returncode != 0 and "is not a belief model" in result.stderr and "Traceback" not in result.stderr
+
+
+def test_a_belief_is_fitted_on_the_configuration_it_is_given(tmp_path, user_fmu):
+    """twin train fits the belief on the run's config.toml: its episodes are the run's (here 40 steps, where
+    the default is 900), not the scenario's defaults."""
+    from policies.belief.fit import fit_belief
+    from twin import config as configuration
+    from twin import scenarios
+
+    cls = scenarios.get("hallway")
+    path = tmp_path / "config.toml"
+    path.write_text(configuration.dump(configuration.replace(cls.config_class(), steps=40), cls.name, cls.title))
+    belief = fit_belief("hallway", episodes=2, held_out=1, epochs=1, config=str(path))
+    assert belief.metrics["train_ticks"] == 2 * 40 and belief.metrics["ticks"] == 40
