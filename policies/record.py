@@ -88,7 +88,7 @@ def record(episodes: int, out: Path, seed: int = 0, steps: int | None = None, pe
     try:
         for episode in tqdm(range(episodes), desc="recording", unit="episode",
                             disable=not progress if progress is not None else None):
-            buffers.append(_episode(env, seed + episode, Demonstrator(config.control_step),
+            buffers.append(_episode(env, seed + episode, Demonstrator.of(config),
                                     learner or HallwayBaseline(config), episode, learner is None,
                                     lambda: beta > 0 and mix.random() < beta))
         actor = ("hallway demonstrator (the study's researcher's sound choice)" if policy is None else

@@ -3,7 +3,15 @@
 import pytest
 
 from tests.helpers import run_summary
-from twin.scenarios.hallway.demonstrator import ASIDE, BLOCKING, GREETING, STEPPING_ASIDE, Demonstrator
+from twin.scenarios.hallway.demonstrator import (
+    ASIDE,
+    BLOCKING,
+    GREETING,
+    GUIDING,
+    STEPPING_ASIDE,
+    STOPPED,
+    Demonstrator,
+)
 from twin.scenarios.hallway.metrics import match
 
 EVENTS = ("block", "guide", "greet")
@@ -59,17 +67,64 @@ def user(state, x=5.0, stop=False, greets=0):
             "hallway.sudden_stop": stop, "hallway.events_handled_greet": greets}
 
 
-def test_demonstrator_labels_the_events_like_the_studys_researcher():
-    robot = {"pose_x": 4.0, "pose_y": 0.0}
-    d = Demonstrator(0.1)
+@pytest.mark.parametrize("answers", ["onset", "state"])
+def test_demonstrator_labels_the_events_like_the_studys_researcher(answers):
+    """Its own run, in either mode: each sound it plays is heard the next step (`sound_started`)."""
+    d = Demonstrator(0.1, answers)
+    robot = OwnRun(d)
     assert d.label(user(GREETING), robot) == 2  # hello
     labels = [d.label(user(9, greets=1), robot) for _ in range(25)]
     assert labels.count(6) == 1 and labels.index(6) == 19  # thankyou-bye 2 s later
-    d = Demonstrator(0.1)
+    d = Demonstrator(0.1, answers)
+    robot = OwnRun(d)
     assert d.label(user(BLOCKING, x=8.0), robot) == 0  # not met yet
     assert d.label(user(BLOCKING, x=5.5), robot) == 4  # oh_surprised_block on meeting
     labels = [d.label(user(BLOCKING, x=5.5), robot) for _ in range(60)]
     assert [i for i, s in enumerate(labels) if s == 5] == [14, 54]  # request_assistance at 1.5 s, then every 4 s
     d.label(user(STEPPING_ASIDE, x=5.5), robot)
     assert d.label(user(ASIDE, x=5.5), robot) == 6
-    assert Demonstrator(0.1).label(user(7, stop=True), robot) == 3  # oops
+    d = Demonstrator(0.1, answers)
+    robot = OwnRun(d)
+    assert d.label(user(GUIDING, stop=True), robot) == 3  # oops
+    assert [d.label(user(STOPPED), robot) for _ in range(30)] == [0] * 30  # heard: nothing more due
+
+
+class OwnRun(dict):
+    """The world's outputs in the demonstrator's own run: the robot at x = 4, and the sound it chose at the
+    last step as the sound that began then (its speaker is free whenever it speaks)."""
+
+    def __init__(self, demonstrator):
+        super().__init__(pose_x=4.0, pose_y=0.0)
+        label = demonstrator.label
+        demonstrator.label = lambda user, world: self.played(label(user, world))
+        self.last = 0
+
+    def get(self, key, default=None):
+        return self.last if key == "sound_started" else super().get(key, default)
+
+    def played(self, sound):
+        self.last = sound
+        return sound
+
+
+def test_the_state_demonstrator_answers_what_the_person_has_not_heard():
+    """States a learner leads to: its hello or oops began a step too early and was lost, its one request left
+    the person in the way. "onset" labels them no_sound; "state" the sound still due."""
+    robot = {"pose_x": 4.0, "pose_y": 0.0, "sound_started": 0}  # nothing the person heard
+    for answers, greeting, stop, block in (("onset", [2, 0, 0, 0], [3] + [0] * 35, [14, 54]),
+                                           ("state", [2, 2, 2, 2], [3] * 29 + [0] * 7, [*range(14, 20), 59])):
+        d = Demonstrator(0.1, answers)
+        assert [d.label(user(GREETING), robot) for _ in range(4)] == greeting
+        d = Demonstrator(0.1, answers)
+        assert [d.label(user(STOPPED, stop=i == 0), robot) for i in range(36)] == stop  # within the 3 s window
+        d = Demonstrator(0.1, answers)
+        d.label(user(BLOCKING, x=5.5), robot)
+        heard = [{**robot, "sound_started": 5 if i == 20 else 0} for i in range(60)]  # one request, at 2.0 s
+        labels = [d.label(user(BLOCKING, x=5.5), world) for world in heard]
+        assert [i for i, s in enumerate(labels) if s == 5] == block  # "state": 4 s after the one heard
+    d = Demonstrator(0.1, "state")
+    d.label(user(GUIDING, stop=True), robot)
+    excused = [d.label(user(STOPPED), {**robot, "sound_started": 3 if i == 4 else 0}) for i in range(10)]
+    assert excused == [3] * 4 + [0] * 6  # an oops heard at the fifth step of the stop: no more
+    with pytest.raises(ValueError, match="answers must be one of onset, state"):
+        Demonstrator(0.1, "always")

@@ -21,7 +21,7 @@ from twin.scenarios.hallway.demonstrator import Demonstrator
 
 def demonstrator_sounds(config) -> Callable[[object], int]:
     """The demonstrator's sound at each step of one episode (env -> sound)."""
-    demonstrator = Demonstrator(config.control_step)
+    demonstrator = Demonstrator.of(config)
     return lambda env: demonstrator.label(env.master.outputs["user"], env.master.outputs["world"])
 
 

@@ -83,6 +83,9 @@ class HallwayConfig:
                                                "process, s", minimum=0.001)
     sound_window_s: float = setting(1.5, "metrics", "a sound counts as the demonstrator's if played within this "
                                                     "many s of it", minimum=0.0)
+    demonstrator: str = setting("onset", "metrics", "when the demonstrator (the reference and the teacher) plays "
+                                "a due sound: 'onset', as the event begins; 'state', also while the event is "
+                                "still unanswered", choices=("onset", "state"))
 
     def __post_init__(self) -> None:
         if self.goal_x >= self.length - 0.5 or self.goal_x <= self.start_x:

@@ -42,7 +42,7 @@ def reward(previous: dict, user: dict, world: dict, goal_x: float) -> float:
 class HallwayMetrics(Metrics):
     def __init__(self, config) -> None:
         self.config = config
-        self.demonstrator = Demonstrator(config.control_step)
+        self.demonstrator = Demonstrator.of(config)
         self.played: dict[int, list[int]] = {i: [] for i in range(len(SOUNDS))}
         self.labels: dict[int, list[int]] = {i: [] for i in range(len(SOUNDS))}
         self.collisions = 0
