@@ -67,44 +67,33 @@ def user(state, x=5.0, stop=False, greets=0):
             "hallway.sudden_stop": stop, "hallway.events_handled_greet": greets}
 
 
+def own_run(answers):
+    """The demonstrator in its own run, as a function of the FMU's outputs: the robot at x = 4, and each sound
+    it chose beginning at once (`sound_started` the next step: its speaker is free whenever it speaks)."""
+    demonstrator, last = Demonstrator(0.1, answers), [0]
+
+    def label(outputs):
+        last[0] = demonstrator.label(outputs, {"pose_x": 4.0, "pose_y": 0.0, "sound_started": last[0]})
+        return last[0]
+    return label
+
+
 @pytest.mark.parametrize("answers", ["onset", "state"])
 def test_demonstrator_labels_the_events_like_the_studys_researcher(answers):
-    """Its own run, in either mode: each sound it plays is heard the next step (`sound_started`)."""
-    d = Demonstrator(0.1, answers)
-    robot = OwnRun(d)
-    assert d.label(user(GREETING), robot) == 2  # hello
-    labels = [d.label(user(9, greets=1), robot) for _ in range(25)]
+    label = own_run(answers)
+    assert label(user(GREETING)) == 2  # hello
+    labels = [label(user(9, greets=1)) for _ in range(25)]
     assert labels.count(6) == 1 and labels.index(6) == 19  # thankyou-bye 2 s later
-    d = Demonstrator(0.1, answers)
-    robot = OwnRun(d)
-    assert d.label(user(BLOCKING, x=8.0), robot) == 0  # not met yet
-    assert d.label(user(BLOCKING, x=5.5), robot) == 4  # oh_surprised_block on meeting
-    labels = [d.label(user(BLOCKING, x=5.5), robot) for _ in range(60)]
+    label = own_run(answers)
+    assert label(user(BLOCKING, x=8.0)) == 0  # not met yet
+    assert label(user(BLOCKING, x=5.5)) == 4  # oh_surprised_block on meeting
+    labels = [label(user(BLOCKING, x=5.5)) for _ in range(60)]
     assert [i for i, s in enumerate(labels) if s == 5] == [14, 54]  # request_assistance at 1.5 s, then every 4 s
-    d.label(user(STEPPING_ASIDE, x=5.5), robot)
-    assert d.label(user(ASIDE, x=5.5), robot) == 6
-    d = Demonstrator(0.1, answers)
-    robot = OwnRun(d)
-    assert d.label(user(GUIDING, stop=True), robot) == 3  # oops
-    assert [d.label(user(STOPPED), robot) for _ in range(30)] == [0] * 30  # heard: nothing more due
-
-
-class OwnRun(dict):
-    """The world's outputs in the demonstrator's own run: the robot at x = 4, and the sound it chose at the
-    last step as the sound that began then (its speaker is free whenever it speaks)."""
-
-    def __init__(self, demonstrator):
-        super().__init__(pose_x=4.0, pose_y=0.0)
-        label = demonstrator.label
-        demonstrator.label = lambda user, world: self.played(label(user, world))
-        self.last = 0
-
-    def get(self, key, default=None):
-        return self.last if key == "sound_started" else super().get(key, default)
-
-    def played(self, sound):
-        self.last = sound
-        return sound
+    label(user(STEPPING_ASIDE, x=5.5))
+    assert label(user(ASIDE, x=5.5)) == 6
+    label = own_run(answers)
+    assert label(user(GUIDING, stop=True)) == 3  # oops
+    assert [label(user(STOPPED)) for _ in range(30)] == [0] * 30  # heard: nothing more due
 
 
 def test_the_state_demonstrator_answers_what_the_person_has_not_heard():
