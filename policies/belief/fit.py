@@ -48,8 +48,8 @@ def record(scenario: str, seed: int, target: str = "intent", steps: int | None =
     """One episode of the scripted policy, logged tick by tick; flags: run flags (e.g. p_right); config: a
     configuration file (None: the scenario's defaults)."""
     options = RunOptions(scenario=scenario, config=config, seed=seed, steps=steps, **(flags or {}))
-    _, config = configure(options)
-    logger = _Logger(intents_for(scenario, config, target))
+    _, configured = configure(options)
+    logger = _Logger(intents_for(scenario, configured, target))
     run_scenario(options, quiet=True, observers=[logger])
     return Episode(np.array(logger.vectors), np.array(logger.truth, dtype=int), dict(flags or {}))
 
