@@ -162,6 +162,10 @@ def test_a_hallway_plan_runs_every_stage_and_renders_without_redoing_any(tmp_pat
     assert first["datasets"] == [str(out / "demonstrations" / dataset)]
     assert first["rows"] == len(load(out / "demonstrations" / dataset).y)  # every state of the demonstrations
     assert json.loads((out / "bc" / "agent.json").read_text())["algo"] == "bc"
+    from policies.belief.model import IntentBelief
+
+    belief = IntentBelief.load(out / "runs" / "ppo-seed0" / "belief.pt")
+    assert belief.metrics["train_ticks"] == 8 * 300  # twin train's 8 episodes, of the plan's [config] length
     assert loop["bc"]["macro_recall"]["mean"] > 0  # the forest plays sounds closed loop
     assert (out / "hallway-closed-loop.png").is_file() and (out / "irl-linear-7-macro-precision.png").is_file()
     # DAgger's round: the DQN on the demonstrations' reward drove, the demonstrator labelled, reward/ refitted
