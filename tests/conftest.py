@@ -21,9 +21,11 @@ def pytest_collection_modifyitems(config, items):
 
 @pytest.fixture(scope="session", autouse=True)
 def twin_cache(tmp_path_factory) -> Path:
-    """Every test builds and finds FMUs in a fresh cache, never in the user's."""
+    """Every test builds and finds FMUs in a fresh cache, never in the user's; SB3 logs in a fresh folder too."""
     cache = tmp_path_factory.mktemp("twin-cache")
     os.environ["TWIN_CACHE_DIR"] = str(cache)
+    # A model a test builds by hand logs here, not in a fresh /tmp/SB3-<date> (SB3's default without a logger).
+    os.environ["SB3_LOGDIR"] = str(tmp_path_factory.mktemp("sb3"))
     return cache
 
 
