@@ -195,12 +195,14 @@ class PolicyServer:
         actions = act(self.model, observations)
         for (_, client, seed, _, _, _), action in zip(batch, actions):
             self._context(client, seed)[0].acted(action)
+        # Counted before the replies go out: a stop (SIGTERM) can land between a reply and the next line,
+        # and a twin that has its answer must find it in the service's count.
         self.batches += 1
+        self.served += len(batch)
         for (query, _, _, tick, _, _), action in zip(batch, actions):
             query.reply(query.key_expr, protocol.encode("action", tick=tick, action=np.ravel(action).tolist()),
                         encoding=protocol.ENCODING)
             query.drop()
-            self.served += 1
 
     def _read(self, query) -> tuple[str, int, int, int, list[np.ndarray]]:
         message = protocol.decode(query.payload.to_bytes() if query.payload else None, "act")
