@@ -249,7 +249,7 @@ def _cmd_irl(args) -> int:
 
     features = tuple(f for f in dataset.FEATURES if f not in (args.without or []))
     demos = dataset.load([Path(d) for d in args.dataset], features=features, label=args.label,
-                         with_history=args.history)
+                         with_history=True if args.history == [] else tuple(args.history or ()))
     learner = "bc" if args.func is _cmd_bc else args.reward
     options = study.Options(learner=learner, classes=args.classes, adjust=args.adjust,
                             literal_adjust=args.literal_adjust, folds=args.folds,
@@ -810,9 +810,11 @@ def build_parser() -> argparse.ArgumentParser:
         learn.add_argument("--without", nargs="+", choices=["keypoints", "blocked_path", "speaking", "odometry"],
                            help="leave features out (an ablation)")
         learn.add_argument("--no-oversample", action="store_true", help="train on the folds as they are")
-        learn.add_argument("--history", action="store_true", help="two features of the past besides the study's: s "
-                                                                  "since the path became blocked, since the speaker "
-                                                                  "started")
+        learn.add_argument("--history", nargs="*", default=None, metavar="FEATURE",
+                           choices=["since_blocked", "since_speaking", "since_stopped"],
+                           help="features of the past besides the study's, in s: since the path became blocked, "
+                                "since the speaker started (these two if none is named), since the nearest person "
+                                "walking away ahead stopped")
         learn.add_argument("--seed", type=_non_negative_int, default=0, help="seed of folds, oversampling, weights")
         learn.add_argument("--out", default=None, help="folder for results.json and the figures")
         learn.set_defaults(func=_cmd_irl if name == "irl" else _cmd_bc)

@@ -6,8 +6,8 @@ offline, DQN on the learned reward and the closed-loop comparison, each stage as
                        NAME = {learner = "linear"|"ann"|"bc", classes = 7|3, adjust, oversample, history,
                                epochs, folds, split = "episodes"|"rows"}
     [reward]           the reward the plan's DQN runs learn on, fitted on the whole dataset (learner =
-                       "linear"|"ann", oversample = true|false, epochs, history = true|false: the two
-                       history columns, which the DQN then sees too; log_policy = true: the DQN's
+                       "linear"|"ann", oversample = true|false, epochs, history = true|false|[names]:
+                       history columns (true: the two of twin irl --history), which the DQN sees too; log_policy = true: the DQN's
                        step reward is log pi(a | s), twin dqn --log-policy; advantage = true: it is
                        R(s, a) - max_a' R(s, a'), twin dqn --advantage; warm_start = true: the DQNs
                        are fitted to the reward at the states it was fitted on first, twin dqn
@@ -57,6 +57,18 @@ STEP_REWARD_PHRASES = {"reward": "", "log_policy": "; the step reward is its log
                        "advantage": "; the step reward is its advantage R(s, a) - max_a' R(s, a')"}
 # Seed 001's figures (section 4.3): 3-class macro precision after the adjustment passes 0.4; no_sound 92 %.
 STUDY = {"macro_precision_3_adjusted": "> 0.4", "no_sound": 0.919}
+
+
+def history_phrase(history) -> str:
+    """The write-up's words for a reward's history features (a plan's `history`)."""
+    from policies.irl.dataset import HISTORY, TWO, history_of
+
+    names = history_of(history)
+    if not names:
+        return ""
+    if names == TWO:
+        return ", with the two history features"
+    return ", with the history features " + "; ".join(f"s {HISTORY[n]}" for n in names)
 
 
 def _record(plan: Plan, out: Path) -> None:
@@ -358,7 +370,7 @@ def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel)
         o, f = r["options"], r["final"]
         options = ", ".join(f"{k} {v}" for k, v in o.items() if k in ("learner", "classes", "adjust", "oversample",
                                                                        "split", "folds")) + f", {r['epochs']} epochs" \
-            + (", history" if "history" in r["features"] else "")
+            + (", history" if any(f.startswith("history") for f in r["features"]) else "")
         seven = interval(f["macro_precision"]) if o["classes"] == 7 else "–"
         three = interval(f.get("macro_precision_3") if o["classes"] == 7 else f["macro_precision"])
         lines.append(f"| {name} | {options} | {interval(f['accuracy'])} | {seven} | {three} | "
@@ -373,7 +385,7 @@ def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel)
               f"The DQN runs learn on the {'linear' if r['learner'] == 'linear' else 'ANN'} reward fitted on the "
               f"{fitted_on} ({r['epochs']} {'iterations' if r['learner'] == 'linear' else 'epochs'}, "
               f"{'oversampled' if r['oversample'] else 'not oversampled'}"
-              f"{', with the two history features' if r['history'] else ''}; `reward/`"
+              f"{history_phrase(r['history'])}; `reward/`"
               f"{STEP_REWARD_PHRASES[step_reward(r)]}"
               f"{'; each Q-network first fitted to it at every state it was fitted on' if r['warm_start'] else ''}"
               "), choosing the sound while "

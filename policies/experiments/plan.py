@@ -76,6 +76,19 @@ def _bool(value, where):
     return value
 
 
+def _history(value, where):
+    """A plan's `history`: true (the two of twin irl --history), false, or a list of history features."""
+    from policies.irl.dataset import history_of
+
+    if not isinstance(value, (bool, list)):
+        raise PlanError(f"{where} must be true, false or a list of history features, got {value!r}")
+    try:
+        history_of(value)
+    except TwinError as error:
+        raise PlanError(f"{where}: {error}") from None
+    return value
+
+
 def _whole(low: int, high: int = 2**31 - 1, allow: tuple = ()) -> Callable:
     def check(value, where):
         if isinstance(value, bool) or not isinstance(value, int):
@@ -235,7 +248,7 @@ def step_reward(reward: dict[str, Any]) -> str:
 
 # a cross-validation's options (twin irl / twin bc): the allowed values, or the type
 IRL_OPTIONS = {"learner": ("linear", "ann", "bc"), "classes": (7, 3), "adjust": bool, "oversample": bool,
-               "history": bool, "epochs": int, "folds": int, "split": ("episodes", "rows")}
+               "history": "history", "epochs": int, "folds": int, "split": ("episodes", "rows")}
 
 
 def _hallway_stages(data: dict[str, Any], source: str) -> dict[str, Any]:
@@ -260,7 +273,7 @@ def _hallway_stages(data: dict[str, Any], source: str) -> dict[str, Any]:
         raise PlanError(f"{source}: field 'reward.learner': the DQN's reward is the linear or the ANN one (twin irl "
                         f"--reward linear|ann), got {reward['learner']!r}")
     _bool(reward["oversample"], f"{source}: field 'reward.oversample'")
-    _bool(reward["history"], f"{source}: field 'reward.history'")
+    _history(reward["history"], f"{source}: field 'reward.history'")
     _bool(reward["log_policy"], f"{source}: field 'reward.log_policy'")
     _bool(reward["advantage"], f"{source}: field 'reward.advantage'")
     _bool(reward["warm_start"], f"{source}: field 'reward.warm_start'")
@@ -290,6 +303,8 @@ def _hallway_stages(data: dict[str, Any], source: str) -> dict[str, Any]:
                 raise PlanError(f"{where}.{key} must be one of {', '.join(map(str, kind))}, got {value!r}")
             if kind is bool:
                 _bool(value, f"{where}.{key}")
+            if kind == "history":
+                _history(value, f"{where}.{key}")
             if kind is int:
                 _whole(2 if key == "folds" else 1, 100_000)(value, f"{where}.{key}")
         if "learner" not in options:

@@ -46,7 +46,19 @@ FIELD_NAMES = ("pixel_x", "pixel_y", "point_z", "score")
 ODOMETRY_NAMES = ("x", "y", "yaw", "speed", "turn_rate")
 LABELS = ("held", "decision")
 HISTORY_CAP_S = 10.0  # the history features saturate here: longer ago is as good as never
-HISTORY_NAMES = ("history.since_blocked", "history.since_speaking")
+# The features of an episode's past, not the study's: what each measures, in s (History).
+HISTORY = {
+    "since_blocked": "since the path ahead became blocked",
+    "since_speaking": "since the speaker started",
+    "since_stopped": "since the nearest person, walking away ahead of the robot, stopped",
+}
+TWO = ("since_blocked", "since_speaking")  # `--history`'s (the first, kept as they were)
+# A person "walks away" above WALKING m/s and has "stopped" below STANDING (a guide walks at 0.8 m/s, and
+# the robot following it keeps their distance, so its own speed is most of what the camera sees).
+WALKING, STANDING = 0.3, 0.15
+# Consecutive detections closer than this in depth and image (per s) are the same person (the observation
+# orders people nearest first, so its first person changes when another comes nearer).
+SAME_PERSON_DEPTH, SAME_PERSON_PIXELS = 3.0, 800.0
 
 
 def hold_steps(control_step: float = HallwayConfig().control_step) -> int:
@@ -71,41 +83,109 @@ def held_labels(decisions: np.ndarray, steps: int) -> np.ndarray:
     return held
 
 
-class History:
-    """The two history features online, one observation at a time, as the robot knows them from its own
-    past: `observe` each observation of an episode in order (its blocked_path and speaking), after `reset`.
-    A closed-loop learner on a reward with history (policies.irl.reward) keeps one an episode, so that it
-    sees the columns the reward was fitted on."""
+def history_of(value) -> tuple[str, ...]:
+    """The history features a dataset, reward or plan asks for: false or an empty list (none), true (TWO,
+    `--history`) or a list of HISTORY's names; returned in HISTORY's order. A TwinError names an unknown one."""
+    if value is False or value is None:
+        return ()
+    if value is True:
+        return TWO
+    names = [value] if isinstance(value, str) else list(value)
+    unknown = [str(n) for n in names if n not in HISTORY]
+    if unknown:
+        raise TwinError(f"unknown history feature(s) {', '.join(unknown)}; they are "
+                        f"{', '.join(HISTORY)} (or true: {', '.join(TWO)})")
+    return tuple(n for n in HISTORY if n in names)
 
-    def __init__(self, control_step: float = HallwayConfig().control_step) -> None:
+
+def nearest_person(keypoints: np.ndarray) -> tuple[float, float] | None:
+    """The first (nearest) detected person of a keypoint block (PEOPLE x PARTS x FIELDS): the mean depth (m)
+    and pixel x of their detected parts, or None if nobody is detected."""
+    person = np.asarray(keypoints, dtype=np.float64).reshape(observation.PEOPLE, observation.PARTS,
+                                                             observation.FIELDS)[0]
+    seen = person[:, observation.SCORE] > 0
+    if not seen.any():
+        return None
+    return float(person[seen, observation.DEPTH].mean()), float(person[seen, 0].mean())
+
+
+class History:
+    """The history features online, one observation at a time, as the robot knows them from its own past:
+    `observe` each observation of an episode in order, after `reset`. names: which of HISTORY it gives
+    (default TWO). A closed-loop learner on a reward with history (policies.irl.reward) keeps one an
+    episode, so that it sees the columns the reward was fitted on.
+
+    since_stopped reads the nearest person's ground speed along the robot's view: the change of their depth
+    between two observations over the step, plus the robot's own forward speed over the step (odometry). A
+    person walking away (above WALKING) who drops below STANDING has stopped; someone walking towards the
+    robot who stops (a blocker, a greeter) has not, in this sense."""
+
+    def __init__(self, control_step: float = HallwayConfig().control_step, names: tuple[str, ...] = TWO) -> None:
         self.control_step = np.float32(control_step)
+        self.dt = float(control_step)
         self.cap = round(HISTORY_CAP_S / control_step)
+        self.columns = [list(HISTORY).index(n) for n in history_of(names)]
         self.reset()
 
     def reset(self) -> None:
         self._t = 0
-        self._last: list[int | None] = [None, None]
+        self._last: list[int | None] = [None, None, None]
         self._previous = [False, False]
+        self._person: tuple[float, float] | None = None
+        self._speed = 0.0
+        self._walking_away = False
 
-    def observe(self, blocked: float, speaking: float) -> np.ndarray:
-        """(since_blocked, since_speaking) in s at this observation, the row `history` gives it."""
+    def observe(self, blocked: float, speaking: float, keypoints: np.ndarray | None = None,
+                speed: float = 0.0) -> np.ndarray:
+        """The history row of this observation (blocked_path, speaking; the keypoint block and the odometry's
+        forward speed, which since_stopped needs), in s, in `names`' order."""
         for i, value in enumerate((blocked > 0.5, speaking > 0.5)):
             if value and not self._previous[i]:
                 self._last[i] = self._t
             self._previous[i] = value
+        if keypoints is not None:
+            self._watch(nearest_person(keypoints), float(speed))
         steps = [self.cap if last is None else min(self.cap, self._t - last) for last in self._last]
         self._t += 1
-        return np.asarray(steps, dtype=np.float32) * self.control_step
+        return np.asarray([steps[c] for c in self.columns], dtype=np.float32) * self.control_step
+
+    def observe_vector(self, vector: np.ndarray) -> np.ndarray:
+        """`observe` of one hallway observation vector (twin.scenarios.hallway.observation)."""
+        v = np.asarray(vector, dtype=np.float32)
+        return self.observe(v[observation.BLOCKED], v[observation.SPEAKING], v[observation.KEYPOINTS],
+                            v[observation.SPEED])
+
+    def _watch(self, person: tuple[float, float] | None, speed: float) -> None:
+        before, self._person = self._person, person
+        own = (self._speed + speed) / 2  # the robot's mean speed over the step
+        self._speed = speed
+        if person is None or before is None or abs(person[0] - before[0]) > SAME_PERSON_DEPTH * self.dt \
+                or abs(person[1] - before[1]) > SAME_PERSON_PIXELS * self.dt:
+            self._walking_away = False  # nobody, or someone else: no speed to read
+            return
+        ground = (person[0] - before[0]) / self.dt + own
+        if ground > WALKING:
+            self._walking_away = True
+        elif ground < STANDING and self._walking_away:
+            self._walking_away = False
+            self._last[2] = self._t
 
 
-def history(blocked: np.ndarray, speaking: np.ndarray, control_step: float) -> np.ndarray:
-    """Two features of an episode's past, not the study's: how long ago the path became blocked and the
-    speaker started, in s (capped at HISTORY_CAP_S). (steps, 2)."""
-    past = History(control_step)
-    return np.array([past.observe(b, s) for b, s in zip(blocked, speaking)], dtype=np.float32).reshape(-1, 2)
+def history(observations: dict[str, np.ndarray], control_step: float, names: tuple[str, ...] = TWO) -> np.ndarray:
+    """The history features of one recorded episode (its observations: blocked_path and speaking, (steps,);
+    keypoints, (steps, PEOPLE, PARTS, FIELDS), and odometry, (steps, 5), if since_stopped is asked for), in
+    s, capped at HISTORY_CAP_S. (steps, len(names))."""
+    past = History(control_step, names)
+    blocked, speaking = (np.asarray(observations[k]).reshape(-1) for k in ("blocked_path", "speaking"))
+    if "since_stopped" not in history_of(names):
+        rows = [past.observe(b, s) for b, s in zip(blocked, speaking)]
+    else:
+        keypoints, speed = observations["keypoints"], np.asarray(observations["odometry"])[:, ODOMETRY_NAMES.index("speed")]
+        rows = [past.observe(b, s, k, v) for b, s, k, v in zip(blocked, speaking, keypoints, speed)]
+    return np.array(rows, dtype=np.float32).reshape(-1, len(past.columns))
 
 
-def feature_names(features: tuple[str, ...], with_history: bool = False) -> list[str]:
+def feature_names(features: tuple[str, ...], with_history=()) -> list[str]:
     """A name per column of the feature matrix, e.g. 'person0.nose.score', in the matrix's order."""
     names = []
     for key in features:
@@ -116,7 +196,7 @@ def feature_names(features: tuple[str, ...], with_history: bool = False) -> list
             names += [f"odometry.{n}" for n in ODOMETRY_NAMES]
         else:
             names.append(key)
-    return names + (list(HISTORY_NAMES) if with_history else [])
+    return names + [f"history.{name}" for name in history_of(with_history)]
 
 
 @dataclass
@@ -132,7 +212,7 @@ class Demonstrations:
     features: tuple[str, ...]
     label: str
     paths: tuple[Path, ...]
-    with_history: bool = False
+    with_history: tuple[str, ...] = ()  # the HISTORY columns after the features
 
     @property
     def episodes(self) -> int:
@@ -197,15 +277,17 @@ def _check_space(serialised, path: Path) -> None:
 
 
 def load(paths: Path | Sequence[Path], features: tuple[str, ...] = tuple(FEATURES), label: str = "held",
-         control_step: float = HallwayConfig().control_step, with_history: bool = False) -> Demonstrations:
+         control_step: float = HallwayConfig().control_step, with_history=()) -> Demonstrations:
     """The dataset at `paths` (one folder, or several aggregated, as DAgger does) as a feature matrix and labels.
 
     The label of a step is the demonstrator's sound (the info `sound_label`; where a dataset has none, the
     sound played, which the demonstrator chose). features: which of FEATURES make the columns (the study's
     all four by default; leave one out for an ablation); label: 'held' (the study's per-frame label) or
     'decision' (the demonstrator's one step); control_step: the recording's seconds per step (for how long
-    a sound is held); with_history: two more columns, `history` (an extension of the study's features).
+    a sound is held); with_history: history features after them (history_of: true for TWO, or names of
+    HISTORY; an extension of the study's features).
     """
+    with_history = history_of(with_history)
     unknown = [f for f in features if f not in FEATURES]
     if unknown or not features:
         raise TwinError(f"unknown feature(s) {', '.join(unknown) or '(none given)'}; the study's: "
@@ -230,7 +312,7 @@ def load(paths: Path | Sequence[Path], features: tuple[str, ...] = tuple(FEATURE
                           label=label, paths=tuple(paths), with_history=with_history)
 
 
-def _episodes(path: Path, features: tuple[str, ...], control_step: float, with_history: bool):
+def _episodes(path: Path, features: tuple[str, ...], control_step: float, with_history: tuple[str, ...]):
     """Each non-empty episode of the dataset at `path`: (feature columns, the demonstrator's decisions, events)."""
     with h5py.File(path / "data" / "main_data.hdf5", "r") as data:
         names = sorted((k for k in data if k.startswith("episode_")), key=lambda k: int(k.split("_")[1]))
@@ -254,8 +336,8 @@ def _episodes(path: Path, features: tuple[str, ...], control_step: float, with_h
                     # The observation before each decision is its state (observations hold one more, the last).
                     columns.append(values[:steps].reshape(steps, -1))
                 if with_history:
-                    columns.append(history(np.asarray(group["observations"]["blocked_path"][:steps, 0]),
-                                           np.asarray(group["observations"]["speaking"][:steps, 0]), control_step))
+                    observed = {k: np.asarray(group["observations"][k][:steps]) for k in FEATURES}
+                    columns.append(history(observed, control_step, with_history))
                 event = np.asarray(infos["event"][:steps], dtype=np.int64)
             except KeyError as error:
                 raise TwinError(f"{path}: {name} lacks {error.args[0]!r}; not a twin record hallway episode") from None

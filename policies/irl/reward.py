@@ -6,9 +6,9 @@
 
 The linear reward R(s, a) = [standardise(X_s), 1] . theta_a (policies.irl.linear); the ANN reward R(s, a)
 = r(standardise(X_s), a), the study's 64-28-64-128-64 network's output (policies.irl.ann). X_s are the
-study features of the state (policies.irl.dataset.FEATURES, in that order), followed by the two history
-columns if it was fitted with them (--history: how long ago the path became blocked and the speaker
-started; a learner keeps a policies.irl.dataset.History an episode to compute them). Fitted on the whole
+study features of the state (policies.irl.dataset.FEATURES, in that order), followed by the history
+columns it was fitted with (policies.irl.dataset.HISTORY; --history: how long ago the path became blocked
+and the speaker started; a learner keeps a policies.irl.dataset.History an episode to compute them). Fitted on the whole
 dataset, after the cross-validation (whose folds only score it), oversampled as the run was (not with
 --no-oversample), over the 7 sounds.
 """
@@ -36,19 +36,23 @@ CLASSES = 7  # a reward drives a learner that chooses among the 7 sounds
 @dataclass(kw_only=True)
 class Reward:
     """What every saved reward has: the columns it reads and their standardisation. mean, sd: (n,);
-    features: the study features it reads; history: the two history columns follow them."""
+    features: the study features it reads; history: the history columns that follow them (names of
+    policies.irl.dataset.HISTORY)."""
 
     mean: np.ndarray
     sd: np.ndarray
     features: tuple[str, ...]
-    history: bool = False
+    history: tuple[str, ...] = ()
     classes: int = CLASSES
     learner: ClassVar[str] = ""  # reward.json's name of the kind
+
+    def __post_init__(self) -> None:
+        self.history = dataset_module.history_of(self.history)  # true: the two of `--history`
 
     def past(self, control_step: float) -> dataset_module.History:
         """A fresh History for one episode at `control_step` s a step (features_of ignores it if this reward
         does not read the past)."""
-        return dataset_module.History(control_step)
+        return dataset_module.History(control_step, self.history or dataset_module.TWO)
 
     def features_of(self, vector: np.ndarray, past: dataset_module.History | None = None) -> np.ndarray:
         """The reward's columns of one hallway observation vector (twin.scenarios.hallway.observation), as
@@ -59,8 +63,7 @@ class Reward:
             return columns
         if past is None:
             raise TwinError("this reward reads the episode's past: give features_of the episode's History")
-        v = np.asarray(vector, dtype=np.float32)
-        return np.concatenate([columns, past.observe(v[observation.BLOCKED], v[observation.SPEAKING])])
+        return np.concatenate([columns, past.observe_vector(vector)])
 
     def rewards(self, X: np.ndarray) -> np.ndarray:
         """R(s, a) for every row of X (raw columns) and every sound: (rows, classes)."""
@@ -97,7 +100,7 @@ class Reward:
         folder.mkdir(parents=True, exist_ok=True)
         np.savez(folder / REWARD_NPZ, mean=self.mean, sd=self.sd, **self._weights())
         (folder / REWARD_JSON).write_text(json.dumps({"scenario": SCENARIO, "learner": self.learner,
-                                                      "features": list(self.features), "history": self.history,
+                                                      "features": list(self.features), "history": list(self.history),
                                                       "classes": self.classes, "columns": int(len(self.mean)),
                                                       **self._meta()}, indent=1) + "\n")
 
@@ -198,14 +201,17 @@ def load(folder: Path) -> Reward:
     features = tuple(meta.get("features", ()))
     if any(f not in dataset_module.FEATURES for f in features) or not features:
         raise TwinError(f"{folder}: its features {list(features)} are not the study's")
-    history = meta.get("history", False)
-    if not isinstance(history, bool):
-        raise TwinError(f"{folder}: its 'history' must be true or false, got {history!r}")
-    columns = len(features_of(np.zeros(observation.SIZE), features)) + (len(dataset_module.HISTORY_NAMES) if history
-                                                                       else 0)
+    history = meta.get("history", False)  # true: the two of the rewards saved before the list
+    if not isinstance(history, (bool, list)):
+        raise TwinError(f"{folder}: its 'history' must be a list of history features, got {history!r}")
+    try:
+        history = dataset_module.history_of(history)
+    except TwinError as error:
+        raise TwinError(f"{folder}: {error}") from None
+    columns = len(features_of(np.zeros(observation.SIZE), features)) + len(history)
     if mean.shape != (columns,) or sd.shape != (columns,):
         raise TwinError(f"{folder}: its reward has {len(mean)} feature columns, the hallway env gives "
-                        f"{columns} for {', '.join(features)}{' and the history' if history else ''}")
+                        f"{columns} for {', '.join(features + history)}")
     common = {"mean": mean, "sd": sd, "features": features, "history": history}
     try:
         return _weighted(learner, saved, meta, columns, common)

@@ -188,7 +188,7 @@ def _summary(demos, options, truth, names, curves, last, seconds) -> dict:
     counts = np.bincount(truth, minlength=len(names))
     return {
         "dataset": demos.name, "episodes": demos.episodes, "steps": int(len(truth)),
-        "features": list(demos.features) + (["history"] if demos.with_history else []),
+        "features": list(demos.features) + [f"history.{name}" for name in demos.with_history],
         "feature_count": int(demos.X.shape[1]), "label": demos.label,
         "options": asdict(options), "classes": list(names),
         "class_balance": {n: float(c / counts.sum()) for n, c in zip(names, counts)},

@@ -19,27 +19,69 @@ def test_held_labels_last_while_the_sound_plays():
     assert dataset.hold_steps(0.1) == 12  # the speaker's 1.2 s
 
 
+def _signals(blocked, speaking):
+    return {"blocked_path": np.asarray(blocked, np.float32), "speaking": np.asarray(speaking, np.float32)}
+
+
 def test_history_counts_the_seconds_since_a_signal_rose():
     signal = np.array([0, 1, 1, 0, 1, 1, 1, 0, 0])
-    both = dataset.history(signal, np.zeros(9), 0.5)  # capped at 10 s = 20 steps
+    both = dataset.history(_signals(signal, np.zeros(9)), 0.5)  # capped at 10 s = 20 steps
     assert both[:, 0].tolist() == [10.0, 0.0, 0.5, 1.0, 0.0, 0.5, 1.0, 1.5, 2.0] and set(both[:, 1]) == {10.0}
-    capped = dataset.history(np.r_[1, np.zeros(24)], np.r_[np.zeros(3), 1, 1, np.zeros(20)], 0.5)
+    capped = dataset.history(_signals(np.r_[1, np.zeros(24)], np.r_[np.zeros(3), 1, 1, np.zeros(20)]), 0.5)
     assert capped[[0, 19, 20, 24], 0].tolist() == [0.0, 9.5, 10.0, 10.0]  # saturates at HISTORY_CAP_S
     assert capped[:, 1].tolist() == [10.0] * 3 + [min(10.0, 0.5 * k) for k in range(22)]  # since it rose, not fell
-    assert dataset.history(np.zeros(0), np.zeros(0), 0.5).shape == (0, 2)
+    assert dataset.history(_signals(np.zeros(0), np.zeros(0)), 0.5).shape == (0, 2)
+
+
+def _person(depth, pixel_x=320.0):
+    """A keypoint block with one person seen at `depth` m (every part), or nobody if depth is None."""
+    block = np.zeros((5, 25, 4), np.float32)
+    if depth is not None:
+        block[0, :, 0], block[0, :, 2], block[0, :, 3] = pixel_x, depth, 0.8
+    return block
+
+
+def test_since_stopped_counts_from_when_a_person_walking_away_stops():
+    # dt 0.1 s; the robot follows at 0.6 m/s. Steps 0-9 the person keeps the distance (walks away at
+    # 0.6 m/s); steps 10-19 they stand (the distance closes 0.06 m a step); a blocker walks towards the
+    # robot (steps 20-29) and stands (30-39); then nobody.
+    depths = [2.3] * 10 + [2.3 - 0.06 * k for k in range(1, 11)] + [3.0 - 0.12 * k for k in range(10)] \
+        + [1.8 - 0.06 * k for k in range(10)] + [None] * 5
+    steps = len(depths)
+    observed = {**_signals(np.zeros(steps), np.zeros(steps)), "keypoints": np.stack([_person(d) for d in depths]),
+                "odometry": np.tile(np.float32([0, 0, 0, 0.6, 0]), (steps, 1))}
+    since = dataset.history(observed, 0.1, ("since_stopped",))[:, 0]
+    assert since.shape == (steps,)
+    assert set(since[:10]) == {10.0}  # never stopped yet
+    assert since[10] == 0.0 and since[19] == pytest.approx(0.9)  # the stop seen at its first step
+    # the blocker walks towards the robot (a jump of 0.7 m is someone else: no speed read), then stands
+    # without having walked away: no new stop
+    assert since[20:].tolist() == pytest.approx([1.0 + 0.1 * k for k in range(steps - 20)])
+    two = dataset.history(observed, 0.1, ("since_blocked", "since_speaking", "since_stopped"))
+    assert two.shape == (steps, 3) and np.array_equal(two[:, 2], since)
+    assert dataset.history_of(True) == dataset.TWO and dataset.history_of(False) == ()
+    assert dataset.history_of(["since_stopped", "since_blocked"]) == ("since_blocked", "since_stopped")
+    with pytest.raises(TwinError, match="unknown history feature.*since_moved"):
+        dataset.history_of(["since_moved"])
 
 
 def test_history_online_is_the_recorded_history_again():
     # a learner on a reward with history computes the columns step by step; they must be the fitted ones
     rng = np.random.default_rng(3)
     blocked, speaking = (rng.random(300) < 0.3).astype(np.float32), (rng.random(300) < 0.5).astype(np.float32)
-    past = dataset.History(0.1)
-    online = np.array([past.observe(b, s) for b, s in zip(blocked, speaking)])
+    keypoints = np.stack([_person(2.0 + 0.05 * np.sin(t / 5.0) * 20, 320 + t % 7) for t in range(300)])
+    speed = np.float32(0.5 + 0.2 * np.cos(np.arange(300) / 9.0))
+    names = tuple(dataset.HISTORY)
+    past = dataset.History(0.1, names)
+    online = np.array([past.observe(b, s, k, v) for b, s, k, v in zip(blocked, speaking, keypoints, speed)])
     past.reset()
-    again = np.array([past.observe(b, s) for b, s in zip(blocked, speaking)])
-    recorded = dataset.history(blocked, speaking, 0.1)
+    again = np.array([past.observe(b, s, k, v) for b, s, k, v in zip(blocked, speaking, keypoints, speed)])
+    odometry = np.zeros((300, 5), np.float32)
+    odometry[:, 3] = speed
+    recorded = dataset.history({**_signals(blocked, speaking), "keypoints": keypoints, "odometry": odometry}, 0.1,
+                               names)
     assert online.tobytes() == recorded.tobytes() == again.tobytes()
-    assert online.max() == np.float32(10.0) and 0.0 in online[:, 0]
+    assert online.max() == np.float32(10.0) and 0.0 in online[:, 0] and 0.0 in online[:, 2]
 
 
 def test_features_and_labels_of_a_recording(small_dataset):
@@ -53,6 +95,9 @@ def test_features_and_labels_of_a_recording(small_dataset):
     assert (demos.y > 0).sum() > sounds.sum() > 0
     assert np.array_equal(demos.y[sounds], decided.y[sounds])
     assert dataset.load(small_dataset, with_history=True).X.shape[1] == 509
+    stopped = dataset.load(small_dataset, with_history=dataset.HISTORY)
+    assert stopped.X.shape[1] == 510 and stopped.with_history == tuple(dataset.HISTORY)
+    assert dataset.feature_names(stopped.features, stopped.with_history)[-1] == "history.since_stopped"
     without = dataset.load(small_dataset, features=("keypoints", "blocked_path", "odometry"))
     assert without.X.shape[1] == 506 and "speaking" not in without.features
 

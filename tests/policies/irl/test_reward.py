@@ -8,14 +8,14 @@ import numpy as np
 import pytest
 
 from policies.irl import reward
-from policies.irl.dataset import FEATURES
+from policies.irl.dataset import FEATURES, HISTORY, TWO, history_of
 from tests.helpers import run_twin
 from twin.errors import TwinError
 from twin.scenarios.hallway import observation
 
 
-def hand_made(seed: int = 0, history: bool = False) -> reward.LinearReward:
-    columns = len(reward.features_of(np.zeros(observation.SIZE), tuple(FEATURES))) + (2 if history else 0)
+def hand_made(seed: int = 0, history=False) -> reward.LinearReward:
+    columns = len(reward.features_of(np.zeros(observation.SIZE), tuple(FEATURES))) + len(history_of(history))
     rng = np.random.default_rng(seed)
     return reward.LinearReward(theta=rng.normal(size=(columns + 1, 7)), mean=rng.normal(size=columns),
                                sd=rng.uniform(0.5, 2.0, size=columns), features=tuple(FEATURES), history=history)
@@ -31,15 +31,25 @@ def test_the_features_of_an_observation_are_the_datasets_columns_in_their_order(
     assert np.array_equal(x[502:], vector[observation.ODOMETRY])
 
 
-@pytest.mark.parametrize("history", [False, True])
+@pytest.mark.parametrize("history", [False, True, tuple(HISTORY)])
 def test_a_saved_reward_loads_and_gives_the_same_rewards(tmp_path, history):
     model = hand_made(history=history)
     model.save(tmp_path)
     loaded = reward.load(tmp_path)
-    assert loaded.history is history
+    assert loaded.history == history_of(history) and len(loaded.mean) == 507 + len(history_of(history))
     X = np.random.default_rng(1).normal(size=(3, len(model.mean)))
     expected = np.hstack([(X - model.mean) / model.sd, np.ones((3, 1))]) @ model.theta
     assert np.allclose(loaded.rewards(X), expected)
+
+
+def test_a_reward_saved_with_history_true_reads_the_two_history_features(tmp_path):
+    hand_made(history=True).save(tmp_path)  # reward.json's "history" was true or false before it was a list
+    meta = json.loads((tmp_path / reward.REWARD_JSON).read_text())
+    (tmp_path / reward.REWARD_JSON).write_text(json.dumps({**meta, "history": True}))
+    assert reward.load(tmp_path).history == TWO
+    (tmp_path / reward.REWARD_JSON).write_text(json.dumps({**meta, "history": ["since_moved"]}))
+    with pytest.raises(TwinError, match="unknown history feature.*since_moved"):
+        reward.load(tmp_path)
 
 
 def test_a_saved_ann_reward_is_the_studys_network_and_gives_the_same_rewards(tmp_path):
@@ -131,10 +141,10 @@ def test_a_missing_or_foreign_reward_is_refused_with_its_reason(tmp_path):
     with pytest.raises(TwinError, match="feature columns"):
         reward.load(tmp_path)
     (tmp_path / reward.REWARD_JSON).write_text(json.dumps({**meta, "history": True}))
-    with pytest.raises(TwinError, match="has 507 feature columns, the hallway env gives 509 for .* and the history"):
+    with pytest.raises(TwinError, match="has 507 feature columns, the hallway env gives 509 for .*since_speaking"):
         reward.load(tmp_path)  # 509 columns with the history: not this reward's 507
     (tmp_path / reward.REWARD_JSON).write_text(json.dumps({**meta, "history": "yes"}))
-    with pytest.raises(TwinError, match="'history' must be true or false"):
+    with pytest.raises(TwinError, match="'history' must be a list of history features"):
         reward.load(tmp_path)
 
 
@@ -147,3 +157,7 @@ def test_twin_irl_linear_saves_a_loadable_reward(small_dataset, tmp_path):
     run_twin("irl", "hallway", small_dataset, "--reward", "linear", "--folds", "2", "--epochs", "5", "--history",
              "--out", str(tmp_path / "history"), check=True)
     assert reward.load(tmp_path / "history").theta.shape == (510, 7)  # and the two history columns
+    run_twin("irl", "hallway", small_dataset, "--reward", "linear", "--folds", "2", "--epochs", "5", "--history",
+             "since_stopped", "--out", str(tmp_path / "stopped"), check=True)
+    stopped = reward.load(tmp_path / "stopped")
+    assert stopped.theta.shape == (509, 7) and stopped.history == ("since_stopped",)

@@ -46,24 +46,25 @@ def test_the_wrapper_gives_the_irl_rewards_of_the_chosen_sound_on_a_hand_made_ob
 def test_with_a_reward_with_history_the_agent_sees_the_past_the_dataset_computed(user_fmu):
     from twin.scenarios.hallway.env import HallwayEnv
 
-    model = hand_made(3, history=True)
+    model = hand_made(3, history=tuple(dataset.HISTORY))
     env = IrlSoundEnv(HallwayEnv(steps=60, fmu=user_fmu), model)
-    assert env.observation_space.shape == (509,)
-    seen, blocked, speaking = [], [], []
+    assert env.observation_space.shape == (510,)
+    seen, vectors = [], []
     first, _ = env.reset(seed=0)
     seen.append(first)
     for step in range(60):
-        vector = env.unwrapped.last_observation.vector
-        blocked.append(vector[observation.BLOCKED])
-        speaking.append(vector[observation.SPEAKING])
+        vectors.append(env.unwrapped.last_observation.vector.astype(np.float32))
         observed, *_, terminated, truncated, _ = env.step(np.array([1 if step == 5 else 0]))  # one hello
         seen.append(observed)
         if terminated or truncated:
             break
-    history = dataset.history(np.array(blocked), np.array(speaking), env.unwrapped.config.control_step)
-    columns = np.array(seen[:len(blocked)])[:, -2:] * model.sd[-2:] + model.mean[-2:]
+    v = np.array(vectors)
+    recorded = {"blocked_path": v[:, observation.BLOCKED], "speaking": v[:, observation.SPEAKING],
+                "keypoints": v[:, observation.KEYPOINTS], "odometry": v[:, observation.ODOMETRY]}
+    history = dataset.history(recorded, env.unwrapped.config.control_step, tuple(dataset.HISTORY))
+    columns = np.array(seen[:len(v)])[:, -3:] * model.sd[-3:] + model.mean[-3:]
     assert np.allclose(columns, history, atol=1e-4)
-    assert sum(speaking) > 0 and history[:, 1].min() == 0.0  # the hello played, and its start was seen
+    assert v[:, observation.SPEAKING].sum() > 0 and history[:, 1].min() == 0.0  # the hello played, its start seen
     env.close()
 
 
