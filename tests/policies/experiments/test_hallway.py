@@ -9,6 +9,7 @@ import pytest
 from policies.experiments import plan as plans
 from tests.helpers import REPO, run_twin
 
+HISTORY = 'history = ["since_blocked", "since_speaking", "since_stopped"]'
 PLAN = """
 [experiment]
 name = "hallway-tiny"
@@ -32,7 +33,7 @@ bc-3-adjusted = {learner = "bc", classes = 3, adjust = true, epochs = 3, folds =
 
 [reward]
 epochs = 5
-history = true
+{HISTORY}
 log_policy = true
 warm_start = true
 
@@ -49,7 +50,7 @@ episodes = 1
 
 [analysis]
 kind = "hallway"
-"""
+""".replace("{HISTORY}", HISTORY)
 
 
 def test_the_shipped_hallway_plans_are_the_study_design():
@@ -76,9 +77,10 @@ def test_the_reward_options_added_later_leave_a_plans_fingerprint_alone_at_their
         return plans.from_mapping(plans.tomllib.loads(text)).fingerprint()
 
     dagger = "[dagger]\nrounds = 1\nepisodes = 1\nlearner = \"dqn\"\n"
-    before = PLAN.replace("history = true\nlog_policy = true\nwarm_start = true\n", "")  # written before them
+    before = PLAN.replace(f"{HISTORY}\nlog_policy = true\nwarm_start = true\n", "")  # written before them
     before = before.replace(dagger, "")
     assert fingerprint(before) == fingerprint(before.replace("epochs = 5\n", "epochs = 5\nhistory = false\n"))
+    assert fingerprint(PLAN) != fingerprint(PLAN.replace(HISTORY, "history = true"))
     assert fingerprint(before) == fingerprint(before.replace("[train]", "[dagger]\nrounds = 0\n\n[train]"))
     no_dagger = PLAN.replace(dagger, "")
     assert fingerprint(before) != fingerprint(no_dagger) != fingerprint(no_dagger.replace("log_policy = true", ""))
@@ -107,7 +109,11 @@ LEARNING = PLAN.replace('algorithms = ["dqn", "ppo"]', 'algorithms = ["ppo"]').r
     (PLAN.replace("epochs = 5, folds = 2}", "epochs = 5, folds = 2, depth = 3}"), "unknown field 'depth'"),
     (PLAN.replace("classes = 3, adjust", "classes = 7, adjust"), "label adjustment is for 3 classes"),
     (PLAN.replace("[reward]\n", '[reward]\nlearner = "bc"\n'), "the DQN's reward is the linear or the ANN one"),
-    (PLAN.replace("history = true", 'history = "yes"'), "field 'reward.history' must be true or false"),
+    (PLAN.replace(HISTORY, 'history = "yes"'), "field 'reward.history' must be true, false or a list"),
+    (PLAN.replace(HISTORY, 'history = ["since_moved"]'),
+     r"field 'reward.history': unknown history feature\(s\) since_moved; they are since_blocked"),
+    (PLAN.replace('epochs = 5, folds = 2}', 'epochs = 5, folds = 2, history = 1}'),
+     "irl.linear-7'.history must be true, false or a list"),
     (PLAN.replace("log_policy = true", "log_policy = 1"), "field 'reward.log_policy' must be true or false"),
     (PLAN.replace("warm_start = true", "warm_start = 1"), "field 'reward.warm_start' must be true or false"),
     (PLAN.replace("log_policy = true", "log_policy = true\nadvantage = true"),
@@ -150,7 +156,8 @@ def test_a_hallway_plan_runs_every_stage_and_renders_without_redoing_any(tmp_pat
     assert loop["demonstrator"]["macro_precision"]["mean"] > 0.99  # its own sounds, against itself (within a step)
     assert loop["dqn (all)"]["episodes"] == 2
     assert json.loads((out / "runs" / "dqn-seed0" / "agent.json").read_text())["algo"] == "dqn"
-    assert json.loads((out / "runs" / "dqn-seed0" / "reward.json").read_text())["history"] is True  # sees the past
+    sees = json.loads((out / "runs" / "dqn-seed0" / "reward.json").read_text())["history"]  # the past
+    assert sees == ["since_blocked", "since_speaking", "since_stopped"]
     trained = json.loads((out / "runs" / "dqn-seed1" / "agent.json").read_text())["hyperparameters"]
     assert trained["step_reward"] == "log pi(a | s)"
     dataset = "twin/hallway-demonstrator-v0"
