@@ -7,13 +7,12 @@ offline, DQN on the learned reward and the closed-loop comparison, each stage as
                                epochs, folds, split = "episodes"|"rows"}
     [reward]           the reward the plan's DQN runs learn on, fitted on the whole dataset (learner =
                        "linear"|"ann", oversample = true|false, epochs, history = true|false|[names]:
-                       history columns (true: the two of twin irl --history), which the DQN sees too; log_policy = true: the DQN's
-                       step reward is log pi(a | s), twin dqn --log-policy; advantage = true: it is
-                       R(s, a) - max_a' R(s, a'), twin dqn --advantage; warm_start = true: the DQNs
-                       are fitted to the reward at the states it was fitted on first, twin dqn
-                       --warm-start); the cloned forest
-                       (policies.agents.bc), fitted on the whole dataset's study features alike, plays
-                       beside them
+                       history columns (true: the two of twin irl --history), which the DQN sees too;
+                       log_policy = true: the DQN's step reward is log pi(a | s), twin dqn --log-policy;
+                       advantage = true: it is R(s, a) - max_a' R(s, a'), twin dqn --advantage;
+                       warm_start = true: the DQNs are fitted to the reward at the states it was fitted
+                       on first, twin dqn --warm-start); the cloned forest (policies.agents.bc), fitted
+                       on the whole dataset's study features alike, plays beside them
     [dagger]           rounds = 0: DAgger's aggregation (Ross et al. 2011) before the runs train. Each round
                        a learner drives `episodes` episodes (learner = "reward": the last reward's argmax
                        sound; "dqn": a DQN trained on it, seed 0, the plan's DQN budget), the demonstrator

@@ -180,7 +180,8 @@ def history(observations: dict[str, np.ndarray], control_step: float, names: tup
     if "since_stopped" not in history_of(names):
         rows = [past.observe(b, s) for b, s in zip(blocked, speaking)]
     else:
-        keypoints, speed = observations["keypoints"], np.asarray(observations["odometry"])[:, ODOMETRY_NAMES.index("speed")]
+        speed = np.asarray(observations["odometry"])[:, ODOMETRY_NAMES.index("speed")]
+        keypoints = observations["keypoints"]
         rows = [past.observe(b, s, k, v) for b, s, k, v in zip(blocked, speaking, keypoints, speed)]
     return np.array(rows, dtype=np.float32).reshape(-1, len(past.columns))
 
