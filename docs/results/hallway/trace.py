@@ -5,7 +5,8 @@
 AGENT: a DQN folder (`twin dqn`) or a reward folder (`twin irl`, played by its argmax). Each SEED is the
 run's seed of `twin run --seed` / `twin eval --seed` (the same episode). For every event the agent misses, the
 steps of the event where something was played or due: the actor's state, the demonstrator's label (its sound
-for the next step), the agent's sound, the reward's argmax, whether the speaker plays, and the DQN's Q-values.
+for the next step), the agent's sound, the reward's argmax, whether the speaker plays, the reward's history
+features (s) if it reads any, and the DQN's Q-values.
 """
 
 import sys
@@ -44,8 +45,10 @@ def trace(folder: Path, seed: int) -> None:
         q = q_values(policy, columns) if hasattr(policy, "model") else None
         _, _, terminated, truncated, info = env.step(np.array([sound, policy.baseline.act(observation)["motion"]]))
         user, world = env.master.outputs["user"], env.master.outputs["world"]
+        past = " ".join(f"{name} {x:.1f}" for name, x in zip(policy.reward.history,
+                                                             columns[len(columns) - len(policy.reward.history):]))
         rows.append((info["tick"], int(user["hallway.event"]), int(info["actor_state"]),
-                     demonstrator.label(user, world), sound, argmax, int(world["speaking"]), q))
+                     demonstrator.label(user, world), sound, argmax, int(world["speaking"]), q, past))
         done = terminated or truncated
     env.close()
     handled = {e: int(user[f"hallway.events_handled_{e}"]) for e in EVENTS}
@@ -55,11 +58,11 @@ def trace(folder: Path, seed: int) -> None:
         steps = [k for k, row in enumerate(rows) if row[1] == number]
         if handled[event] >= presented[event] or not steps:
             continue
-        for tick, _, state, label, sound, argmax, speaking, q in rows[steps[0]:steps[-1] + 1]:
+        for tick, _, state, label, sound, argmax, speaking, q, past in rows[steps[0]:steps[-1] + 1]:
             if label or sound or argmax:
                 shown = "" if q is None else "  Q " + " ".join(f"{x:+.2f}" for x in q)
                 print(f"  {event} t{tick} state {state} label {label} agent {sound} argmax R {argmax} "
-                      f"speaking {speaking}{shown}")
+                      f"speaking {speaking}{'  ' + past if past else ''}{shown}")
 
 
 if __name__ == "__main__":
