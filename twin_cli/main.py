@@ -811,10 +811,10 @@ def build_parser() -> argparse.ArgumentParser:
                            help="leave features out (an ablation)")
         learn.add_argument("--no-oversample", action="store_true", help="train on the folds as they are")
         learn.add_argument("--history", nargs="*", default=None, metavar="FEATURE",
-                           choices=["since_blocked", "since_speaking", "since_stopped"],
+                           choices=["since_blocked", "since_speaking", "since_stopped", "unanswered_stop"],
                            help="features of the past besides the study's, in s: since the path became blocked, "
                                 "since the speaker started (these two if none is named), since the nearest person "
-                                "walking away ahead stopped")
+                                "walking away ahead stopped, since that stop while no sound has begun since")
         learn.add_argument("--seed", type=_non_negative_int, default=0, help="seed of folds, oversampling, weights")
         learn.add_argument("--out", default=None, help="folder for results.json and the figures")
         learn.set_defaults(func=_cmd_irl if name == "irl" else _cmd_bc)

@@ -51,6 +51,7 @@ HISTORY = {
     "since_blocked": "since the path ahead became blocked",
     "since_speaking": "since the speaker started",
     "since_stopped": "since the nearest person, walking away ahead of the robot, stopped",
+    "unanswered_stop": "since that stop, while no sound has begun since it",
 }
 TWO = ("since_blocked", "since_speaking")  # `--history`'s (the first, kept as they were)
 # A person "walks away" above WALKING m/s and has "stopped" below STANDING (a guide walks at 0.8 m/s, and
@@ -59,6 +60,9 @@ WALKING, STANDING = 0.3, 0.15
 # Consecutive detections closer than this in depth and image (per s) are the same person (the observation
 # orders people nearest first, so its first person changes when another comes nearer).
 SAME_PERSON_DEPTH, SAME_PERSON_PIXELS = 3.0, 800.0
+# A stop shows in the depth two steps after it begins (0.2 s at the hallway's 0.1 s step): a sound begun
+# that long before the stop was seen began with the stop, and answers it.
+STOP_SEEN_LAG_S = 0.2
 
 
 def hold_steps(control_step: float = HallwayConfig().control_step) -> int:
@@ -118,18 +122,21 @@ class History:
     since_stopped reads the nearest person's ground speed along the robot's view: the change of their depth
     between two observations over the step, plus the robot's own forward speed over the step (odometry). A
     person walking away (above WALKING) who drops below STANDING has stopped; someone walking towards the
-    robot who stops (a blocker, a greeter) has not, in this sense."""
+    robot who stops (a blocker, a greeter) has not, in this sense. unanswered_stop is since_stopped until a
+    sound begins after the stop (from STOP_SEEN_LAG_S before it was seen on), and "never" (the cap) after:
+    what a robot that watches its own speaker knows of whether it has said anything to the stop yet."""
 
     def __init__(self, control_step: float = HallwayConfig().control_step, names: tuple[str, ...] = TWO) -> None:
         self.control_step = np.float32(control_step)
         self.dt = float(control_step)
         self.cap = round(HISTORY_CAP_S / control_step)
+        self.lag = round(STOP_SEEN_LAG_S / control_step)
         self.columns = [list(HISTORY).index(n) for n in history_of(names)]
         self.reset()
 
     def reset(self) -> None:
         self._t = 0
-        self._last: list[int | None] = [None, None, None]
+        self._last: list[int | None] = [None, None, None, None]
         self._previous = [False, False]
         self._person: tuple[float, float] | None = None
         self._speed = 0.0
@@ -145,6 +152,8 @@ class History:
             self._previous[i] = value
         if keypoints is not None:
             self._watch(nearest_person(keypoints), float(speed))
+        stop, sound = self._last[2], self._last[1]
+        self._last[3] = stop if stop is not None and (sound is None or sound < stop - self.lag) else None
         steps = [self.cap if last is None else min(self.cap, self._t - last) for last in self._last]
         self._t += 1
         return np.asarray([steps[c] for c in self.columns], dtype=np.float32) * self.control_step
@@ -173,11 +182,11 @@ class History:
 
 def history(observations: dict[str, np.ndarray], control_step: float, names: tuple[str, ...] = TWO) -> np.ndarray:
     """The history features of one recorded episode (its observations: blocked_path and speaking, (steps,);
-    keypoints, (steps, PEOPLE, PARTS, FIELDS), and odometry, (steps, 5), if since_stopped is asked for), in
-    s, capped at HISTORY_CAP_S. (steps, len(names))."""
+    keypoints, (steps, PEOPLE, PARTS, FIELDS), and odometry, (steps, 5), if a stop feature is asked for),
+    in s, capped at HISTORY_CAP_S. (steps, len(names))."""
     past = History(control_step, names)
     blocked, speaking = (np.asarray(observations[k]).reshape(-1) for k in ("blocked_path", "speaking"))
-    if "since_stopped" not in history_of(names):
+    if not {"since_stopped", "unanswered_stop"} & set(history_of(names)):
         rows = [past.observe(b, s) for b, s in zip(blocked, speaking)]
     else:
         speed = np.asarray(observations["odometry"])[:, ODOMETRY_NAMES.index("speed")]

@@ -57,8 +57,18 @@ def test_since_stopped_counts_from_when_a_person_walking_away_stops():
     # the blocker walks towards the robot (a jump of 0.7 m is someone else: no speed read), then stands
     # without having walked away: no new stop
     assert since[20:].tolist() == pytest.approx([1.0 + 0.1 * k for k in range(steps - 20)])
-    two = dataset.history(observed, 0.1, ("since_blocked", "since_speaking", "since_stopped"))
-    assert two.shape == (steps, 3) and np.array_equal(two[:, 2], since)
+    three = dataset.history(observed, 0.1, ("since_blocked", "since_speaking", "since_stopped"))
+    assert three.shape == (steps, 3) and np.array_equal(three[:, 2], since)
+    # unanswered: the stop's count until a sound begins after it (from 0.2 s before it was seen on)
+    for onset, answered in ((8, True), (7, False), (15, True)):
+        speaking = np.zeros(steps)
+        speaking[onset:onset + 3] = 1
+        unanswered = dataset.history({**observed, "speaking": speaking}, 0.1, ("unanswered_stop",))[:, 0]
+        if answered:
+            assert set(unanswered[max(onset, 10):]) == {10.0}
+            assert unanswered[10:onset].tolist() == pytest.approx(since[10:onset].tolist())
+        else:
+            assert unanswered[10:].tolist() == pytest.approx(since[10:].tolist())  # began before the stop
     assert dataset.history_of(True) == dataset.TWO and dataset.history_of(False) == ()
     assert dataset.history_of(["since_stopped", "since_blocked"]) == ("since_blocked", "since_stopped")
     with pytest.raises(TwinError, match="unknown history feature.*since_moved"):
@@ -96,8 +106,9 @@ def test_features_and_labels_of_a_recording(small_dataset):
     assert np.array_equal(demos.y[sounds], decided.y[sounds])
     assert dataset.load(small_dataset, with_history=True).X.shape[1] == 509
     stopped = dataset.load(small_dataset, with_history=dataset.HISTORY)
-    assert stopped.X.shape[1] == 510 and stopped.with_history == tuple(dataset.HISTORY)
-    assert dataset.feature_names(stopped.features, stopped.with_history)[-1] == "history.since_stopped"
+    assert stopped.X.shape[1] == 511 and stopped.with_history == tuple(dataset.HISTORY)
+    assert dataset.feature_names(stopped.features, stopped.with_history)[-2:] == ["history.since_stopped",
+                                                                                 "history.unanswered_stop"]
     without = dataset.load(small_dataset, features=("keypoints", "blocked_path", "odometry"))
     assert without.X.shape[1] == 506 and "speaking" not in without.features
 

@@ -48,7 +48,7 @@ def test_with_a_reward_with_history_the_agent_sees_the_past_the_dataset_computed
 
     model = hand_made(3, history=tuple(dataset.HISTORY))
     env = IrlSoundEnv(HallwayEnv(steps=60, fmu=user_fmu), model)
-    assert env.observation_space.shape == (510,)
+    assert env.observation_space.shape == (507 + len(dataset.HISTORY),)
     seen, vectors = [], []
     first, _ = env.reset(seed=0)
     seen.append(first)
@@ -62,7 +62,8 @@ def test_with_a_reward_with_history_the_agent_sees_the_past_the_dataset_computed
     recorded = {"blocked_path": v[:, observation.BLOCKED], "speaking": v[:, observation.SPEAKING],
                 "keypoints": v[:, observation.KEYPOINTS], "odometry": v[:, observation.ODOMETRY]}
     history = dataset.history(recorded, env.unwrapped.config.control_step, tuple(dataset.HISTORY))
-    columns = np.array(seen[:len(v)])[:, -3:] * model.sd[-3:] + model.mean[-3:]
+    n = len(dataset.HISTORY)
+    columns = np.array(seen[:len(v)])[:, -n:] * model.sd[-n:] + model.mean[-n:]
     assert np.allclose(columns, history, atol=1e-4)
     assert v[:, observation.SPEAKING].sum() > 0 and history[:, 1].min() == 0.0  # the hello played, its start seen
     env.close()
