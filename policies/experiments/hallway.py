@@ -60,14 +60,14 @@ STUDY = {"macro_precision_3_adjusted": "> 0.4", "no_sound": 0.919}
 
 def history_phrase(history) -> str:
     """The write-up's words for a reward's history features (a plan's `history`)."""
-    from policies.irl.dataset import HISTORY, TWO, history_of
+    from policies.irl.dataset import DEFAULT_HISTORY, history_of
 
     names = history_of(history)
     if not names:
         return ""
-    if names == TWO:
+    if names == DEFAULT_HISTORY:
         return ", with the two history features"
-    return ", with the history features " + "; ".join(f"s {HISTORY[n]}" for n in names)
+    return f", with the history features {', '.join(names)} (docs/learning.md)"
 
 
 def _record(plan: Plan, out: Path) -> None:
@@ -367,9 +367,11 @@ def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel)
               "|---|---|---|---|---|---|"]
     for name, r in results["irl"].items():
         o, f = r["options"], r["final"]
+        past = [c.removeprefix("history.") for c in r["features"] if c.startswith("history")]
+        named = [c for c in past if c != "history"]  # results.json before the history had names: "history"
         options = ", ".join(f"{k} {v}" for k, v in o.items() if k in ("learner", "classes", "adjust", "oversample",
                                                                        "split", "folds")) + f", {r['epochs']} epochs" \
-            + (", history" if any(f.startswith("history") for f in r["features"]) else "")
+            + (", history" if past else "") + (f" ({', '.join(named)})" if named else "")
         seven = interval(f["macro_precision"]) if o["classes"] == 7 else "–"
         three = interval(f.get("macro_precision_3") if o["classes"] == 7 else f["macro_precision"])
         lines.append(f"| {name} | {options} | {interval(f['accuracy'])} | {seven} | {three} | "

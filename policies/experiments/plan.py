@@ -77,7 +77,8 @@ def _bool(value, where):
 
 
 def _history(value, where):
-    """A plan's `history`: true (the two of twin irl --history), false, or a list of history features."""
+    """A plan's `history`: true (the two of twin irl --history), false, or a list of history features; an
+    empty list is false (and fingerprints as the plans written before the option)."""
     from policies.irl.dataset import history_of
 
     if not isinstance(value, (bool, list)):
@@ -86,7 +87,7 @@ def _history(value, where):
         history_of(value)
     except TwinError as error:
         raise PlanError(f"{where}: {error}") from None
-    return value
+    return value or False
 
 
 def _whole(low: int, high: int = 2**31 - 1, allow: tuple = ()) -> Callable:
@@ -273,7 +274,7 @@ def _hallway_stages(data: dict[str, Any], source: str) -> dict[str, Any]:
         raise PlanError(f"{source}: field 'reward.learner': the DQN's reward is the linear or the ANN one (twin irl "
                         f"--reward linear|ann), got {reward['learner']!r}")
     _bool(reward["oversample"], f"{source}: field 'reward.oversample'")
-    _history(reward["history"], f"{source}: field 'reward.history'")
+    reward["history"] = _history(reward["history"], f"{source}: field 'reward.history'")
     _bool(reward["log_policy"], f"{source}: field 'reward.log_policy'")
     _bool(reward["advantage"], f"{source}: field 'reward.advantage'")
     _bool(reward["warm_start"], f"{source}: field 'reward.warm_start'")
@@ -304,7 +305,7 @@ def _hallway_stages(data: dict[str, Any], source: str) -> dict[str, Any]:
             if kind is bool:
                 _bool(value, f"{where}.{key}")
             if kind == "history":
-                _history(value, f"{where}.{key}")
+                options = {**options, key: _history(value, f"{where}.{key}")}
             if kind is int:
                 _whole(2 if key == "folds" else 1, 100_000)(value, f"{where}.{key}")
         if "learner" not in options:

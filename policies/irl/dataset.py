@@ -51,9 +51,10 @@ HISTORY = {
     "since_blocked": "since the path ahead became blocked",
     "since_speaking": "since the speaker started",
     "since_stopped": "since the nearest person, walking away ahead of the robot, stopped",
-    "unanswered_stop": "since that stop, while no sound has begun since it",
+    "unanswered_stop": "since the nearest person ahead stopped, while no sound has begun since (from 0.2 s "
+                       "before the stop was seen)",
 }
-TWO = ("since_blocked", "since_speaking")  # `--history`'s (the first, kept as they were)
+DEFAULT_HISTORY = ("since_blocked", "since_speaking")  # `--history` alone, and a reward.json's true
 # A person "walks away" above WALKING m/s and has "stopped" below STANDING (a guide walks at 0.8 m/s, and
 # the robot following it keeps their distance, so its own speed is most of what the camera sees).
 WALKING, STANDING = 0.3, 0.15
@@ -88,17 +89,17 @@ def held_labels(decisions: np.ndarray, steps: int) -> np.ndarray:
 
 
 def history_of(value) -> tuple[str, ...]:
-    """The history features a dataset, reward or plan asks for: false or an empty list (none), true (TWO,
+    """The history features a dataset, reward or plan asks for: false or an empty list (none), true (DEFAULT_HISTORY,
     `--history`) or a list of HISTORY's names; returned in HISTORY's order. A TwinError names an unknown one."""
     if value is False or value is None:
         return ()
     if value is True:
-        return TWO
+        return DEFAULT_HISTORY
     names = [value] if isinstance(value, str) else list(value)
-    unknown = [str(n) for n in names if n not in HISTORY]
+    unknown = [repr(n) if not isinstance(n, str) else n for n in names if not isinstance(n, str) or n not in HISTORY]
     if unknown:
         raise TwinError(f"unknown history feature(s) {', '.join(unknown)}; they are "
-                        f"{', '.join(HISTORY)} (or true: {', '.join(TWO)})")
+                        f"{', '.join(HISTORY)} (or true: {', '.join(DEFAULT_HISTORY)})")
     return tuple(n for n in HISTORY if n in names)
 
 
@@ -116,7 +117,7 @@ def nearest_person(keypoints: np.ndarray) -> tuple[float, float] | None:
 class History:
     """The history features online, one observation at a time, as the robot knows them from its own past:
     `observe` each observation of an episode in order, after `reset`. names: which of HISTORY it gives
-    (default TWO). A closed-loop learner on a reward with history (policies.irl.reward) keeps one an
+    (default DEFAULT_HISTORY). A closed-loop learner on a reward with history (policies.irl.reward) keeps one an
     episode, so that it sees the columns the reward was fitted on.
 
     since_stopped reads the nearest person's ground speed along the robot's view: the change of their depth
@@ -126,18 +127,19 @@ class History:
     sound begins after the stop (from STOP_SEEN_LAG_S before it was seen on), and "never" (the cap) after:
     what a robot that watches its own speaker knows of whether it has said anything to the stop yet."""
 
-    def __init__(self, control_step: float = HallwayConfig().control_step, names: tuple[str, ...] = TWO) -> None:
-        self.control_step = np.float32(control_step)
-        self.dt = float(control_step)
+    def __init__(self, control_step: float = HallwayConfig().control_step,
+                 names: tuple[str, ...] = DEFAULT_HISTORY) -> None:
+        self.control_step = np.float32(control_step)  # the rows' unit, as the dataset's float32 columns
+        self.dt = float(control_step)  # the speeds' (in float64)
         self.cap = round(HISTORY_CAP_S / control_step)
         self.lag = round(STOP_SEEN_LAG_S / control_step)
-        self.columns = [list(HISTORY).index(n) for n in history_of(names)]
+        self.names = history_of(names)
         self.reset()
 
     def reset(self) -> None:
         self._t = 0
-        self._last: list[int | None] = [None, None, None, None]
-        self._previous = [False, False]
+        self._last: dict[str, int | None] = dict.fromkeys(HISTORY)  # the step each feature last began, or None
+        self._previous = {"since_blocked": False, "since_speaking": False}
         self._person: tuple[float, float] | None = None
         self._speed = 0.0
         self._walking_away = False
@@ -145,18 +147,21 @@ class History:
     def observe(self, blocked: float, speaking: float, keypoints: np.ndarray | None = None,
                 speed: float = 0.0) -> np.ndarray:
         """The history row of this observation (blocked_path, speaking; the keypoint block and the odometry's
-        forward speed, which since_stopped needs), in s, in `names`' order."""
-        for i, value in enumerate((blocked > 0.5, speaking > 0.5)):
-            if value and not self._previous[i]:
-                self._last[i] = self._t
-            self._previous[i] = value
+        forward speed, which the stop features need), in s, in `names`' order."""
+        for name, value in (("since_blocked", blocked > 0.5), ("since_speaking", speaking > 0.5)):
+            if value and not self._previous[name]:
+                self._last[name] = self._t
+            self._previous[name] = value
         if keypoints is not None:
             self._watch(nearest_person(keypoints), float(speed))
-        stop, sound = self._last[2], self._last[1]
-        self._last[3] = stop if stop is not None and (sound is None or sound < stop - self.lag) else None
-        steps = [self.cap if last is None else min(self.cap, self._t - last) for last in self._last]
+        elif {"since_stopped", "unanswered_stop"} & set(self.names):
+            raise TwinError("the stop history features read the keypoints and the odometry's speed: give them")
+        stop, sound = self._last["since_stopped"], self._last["since_speaking"]
+        self._last["unanswered_stop"] = stop if stop is not None and (sound is None or sound < stop - self.lag) \
+            else None
+        steps = [self.cap if self._last[n] is None else min(self.cap, self._t - self._last[n]) for n in self.names]
         self._t += 1
-        return np.asarray([steps[c] for c in self.columns], dtype=np.float32) * self.control_step
+        return np.asarray(steps, dtype=np.float32) * self.control_step
 
     def observe_vector(self, vector: np.ndarray) -> np.ndarray:
         """`observe` of one hallway observation vector (twin.scenarios.hallway.observation)."""
@@ -168,31 +173,32 @@ class History:
         before, self._person = self._person, person
         own = (self._speed + speed) / 2  # the robot's mean speed over the step
         self._speed = speed
-        if person is None or before is None or abs(person[0] - before[0]) > SAME_PERSON_DEPTH * self.dt \
-                or abs(person[1] - before[1]) > SAME_PERSON_PIXELS * self.dt:
+        dt = self.dt
+        if person is None or before is None or abs(person[0] - before[0]) > SAME_PERSON_DEPTH * dt \
+                or abs(person[1] - before[1]) > SAME_PERSON_PIXELS * dt:
             self._walking_away = False  # nobody, or someone else: no speed to read
             return
-        ground = (person[0] - before[0]) / self.dt + own
+        ground = (person[0] - before[0]) / dt + own
         if ground > WALKING:
             self._walking_away = True
         elif ground < STANDING and self._walking_away:
             self._walking_away = False
-            self._last[2] = self._t
+            self._last["since_stopped"] = self._t
 
 
-def history(observations: dict[str, np.ndarray], control_step: float, names: tuple[str, ...] = TWO) -> np.ndarray:
+def history(observations: dict[str, np.ndarray], control_step: float, names: tuple[str, ...] = DEFAULT_HISTORY) -> np.ndarray:
     """The history features of one recorded episode (its observations: blocked_path and speaking, (steps,);
     keypoints, (steps, PEOPLE, PARTS, FIELDS), and odometry, (steps, 5), if a stop feature is asked for),
     in s, capped at HISTORY_CAP_S. (steps, len(names))."""
     past = History(control_step, names)
     blocked, speaking = (np.asarray(observations[k]).reshape(-1) for k in ("blocked_path", "speaking"))
-    if not {"since_stopped", "unanswered_stop"} & set(history_of(names)):
+    if not {"since_stopped", "unanswered_stop"} & set(past.names):
         rows = [past.observe(b, s) for b, s in zip(blocked, speaking)]
     else:
         speed = np.asarray(observations["odometry"])[:, ODOMETRY_NAMES.index("speed")]
         keypoints = observations["keypoints"]
         rows = [past.observe(b, s, k, v) for b, s, k, v in zip(blocked, speaking, keypoints, speed)]
-    return np.array(rows, dtype=np.float32).reshape(-1, len(past.columns))
+    return np.array(rows, dtype=np.float32).reshape(len(blocked), len(past.names))
 
 
 def feature_names(features: tuple[str, ...], with_history=()) -> list[str]:
@@ -294,7 +300,7 @@ def load(paths: Path | Sequence[Path], features: tuple[str, ...] = tuple(FEATURE
     sound played, which the demonstrator chose). features: which of FEATURES make the columns (the study's
     all four by default; leave one out for an ablation); label: 'held' (the study's per-frame label) or
     'decision' (the demonstrator's one step); control_step: the recording's seconds per step (for how long
-    a sound is held); with_history: history features after them (history_of: true for TWO, or names of
+    a sound is held); with_history: history features after them (history_of: true for DEFAULT_HISTORY, or names of
     HISTORY; an extension of the study's features).
     """
     with_history = history_of(with_history)
@@ -335,18 +341,18 @@ def _episodes(path: Path, features: tuple[str, ...], control_step: float, with_h
                 infos = group["infos"]
                 decisions = np.asarray(infos["sound_label"][:steps] if "sound_label" in infos
                                        else group["actions"][:, 0], dtype=np.int64)
-                columns = []
+                observed = {}  # the features' observations before each decision (the history reads them all)
                 for key, shape in FEATURES.items():
-                    if key not in features:
+                    if key not in features and not with_history:
                         continue
                     values = np.asarray(group["observations"][key])
                     if values.shape[1:] != shape:
                         raise TwinError(f"{path}: {name}'s '{key}' has shape {values.shape[1:]}, twin/Hallway-v0's "
                                         f"has {shape}; the feature set does not match the env")
                     # The observation before each decision is its state (observations hold one more, the last).
-                    columns.append(values[:steps].reshape(steps, -1))
+                    observed[key] = values[:steps]
+                columns = [observed[key].reshape(steps, -1) for key in FEATURES if key in features]
                 if with_history:
-                    observed = {k: np.asarray(group["observations"][k][:steps]) for k in FEATURES}
                     columns.append(history(observed, control_step, with_history))
                 event = np.asarray(infos["event"][:steps], dtype=np.int64)
             except KeyError as error:

@@ -52,7 +52,7 @@ class Reward:
     def past(self, control_step: float) -> dataset_module.History:
         """A fresh History for one episode at `control_step` s a step (features_of ignores it if this reward
         does not read the past)."""
-        return dataset_module.History(control_step, self.history or dataset_module.TWO)
+        return dataset_module.History(control_step, self.history or dataset_module.DEFAULT_HISTORY)
 
     def features_of(self, vector: np.ndarray, past: dataset_module.History | None = None) -> np.ndarray:
         """The reward's columns of one hallway observation vector (twin.scenarios.hallway.observation), as
@@ -203,7 +203,7 @@ def load(folder: Path) -> Reward:
         raise TwinError(f"{folder}: its features {list(features)} are not the study's")
     history = meta.get("history", False)  # true: the two of the rewards saved before the list
     if not isinstance(history, (bool, list)):
-        raise TwinError(f"{folder}: its 'history' must be a list of history features, got {history!r}")
+        raise TwinError(f"{folder}: its 'history' must be true, false or a list of history features, got {history!r}")
     try:
         history = dataset_module.history_of(history)
     except TwinError as error:

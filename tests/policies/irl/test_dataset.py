@@ -54,7 +54,7 @@ def test_since_stopped_counts_from_when_a_person_walking_away_stops():
     assert since.shape == (steps,)
     assert set(since[:10]) == {10.0}  # never stopped yet
     assert since[10] == 0.0 and since[19] == pytest.approx(0.9)  # the stop seen at its first step
-    # the blocker walks towards the robot (a jump of 0.7 m is someone else: no speed read), then stands
+    # the blocker walks towards the robot (a jump of 1.3 m is someone else: no speed read), then stands
     # without having walked away: no new stop
     assert since[20:].tolist() == pytest.approx([1.0 + 0.1 * k for k in range(steps - 20)])
     three = dataset.history(observed, 0.1, ("since_blocked", "since_speaking", "since_stopped"))
@@ -69,10 +69,14 @@ def test_since_stopped_counts_from_when_a_person_walking_away_stops():
             assert unanswered[10:onset].tolist() == pytest.approx(since[10:onset].tolist())
         else:
             assert unanswered[10:].tolist() == pytest.approx(since[10:].tolist())  # began before the stop
-    assert dataset.history_of(True) == dataset.TWO and dataset.history_of(False) == ()
+    assert dataset.history_of(True) == dataset.DEFAULT_HISTORY and dataset.history_of(False) == ()
     assert dataset.history_of(["since_stopped", "since_blocked"]) == ("since_blocked", "since_stopped")
     with pytest.raises(TwinError, match="unknown history feature.*since_moved"):
         dataset.history_of(["since_moved"])
+    with pytest.raises(TwinError, match=r"unknown history feature\(s\) \['a'\]"):
+        dataset.history_of([["a"]])  # a TOML list in the list: named, not a traceback
+    with pytest.raises(TwinError, match="read the keypoints and the odometry's speed"):
+        dataset.History(0.1, ("since_stopped",)).observe(0.0, 0.0)
 
 
 def test_history_online_is_the_recorded_history_again():

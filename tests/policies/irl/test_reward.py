@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from policies.irl import reward
-from policies.irl.dataset import FEATURES, HISTORY, TWO, history_of
+from policies.irl.dataset import FEATURES, HISTORY, DEFAULT_HISTORY, history_of
 from tests.helpers import run_twin
 from twin.errors import TwinError
 from twin.scenarios.hallway import observation
@@ -46,7 +46,7 @@ def test_a_reward_saved_with_history_true_reads_the_two_history_features(tmp_pat
     hand_made(history=True).save(tmp_path)  # reward.json's "history" was true or false before it was a list
     meta = json.loads((tmp_path / reward.REWARD_JSON).read_text())
     (tmp_path / reward.REWARD_JSON).write_text(json.dumps({**meta, "history": True}))
-    assert reward.load(tmp_path).history == TWO
+    assert reward.load(tmp_path).history == DEFAULT_HISTORY
     (tmp_path / reward.REWARD_JSON).write_text(json.dumps({**meta, "history": ["since_moved"]}))
     with pytest.raises(TwinError, match="unknown history feature.*since_moved"):
         reward.load(tmp_path)
@@ -144,7 +144,7 @@ def test_a_missing_or_foreign_reward_is_refused_with_its_reason(tmp_path):
     with pytest.raises(TwinError, match="has 507 feature columns, the hallway env gives 509 for .*since_speaking"):
         reward.load(tmp_path)  # 509 columns with the history: not this reward's 507
     (tmp_path / reward.REWARD_JSON).write_text(json.dumps({**meta, "history": "yes"}))
-    with pytest.raises(TwinError, match="'history' must be a list of history features"):
+    with pytest.raises(TwinError, match="'history' must be true, false or a list of history features"):
         reward.load(tmp_path)
 
 
