@@ -186,7 +186,8 @@ class History:
             self._last["since_stopped"] = self._t
 
 
-def history(observations: dict[str, np.ndarray], control_step: float, names: tuple[str, ...] = DEFAULT_HISTORY) -> np.ndarray:
+def history(observations: dict[str, np.ndarray], control_step: float,
+            names: tuple[str, ...] = DEFAULT_HISTORY) -> np.ndarray:
     """The history features of one recorded episode (its observations: blocked_path and speaking, (steps,);
     keypoints, (steps, PEOPLE, PARTS, FIELDS), and odometry, (steps, 5), if a stop feature is asked for),
     in s, capped at HISTORY_CAP_S. (steps, len(names))."""

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from policies.irl import reward
-from policies.irl.dataset import FEATURES, HISTORY, DEFAULT_HISTORY, history_of
+from policies.irl.dataset import DEFAULT_HISTORY, FEATURES, HISTORY, history_of
 from tests.helpers import run_twin
 from twin.errors import TwinError
 from twin.scenarios.hallway import observation
