@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import json
 import re
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -61,6 +61,7 @@ WALKING, STANDING = 0.3, 0.15
 # Consecutive detections closer than this in depth and image (per s) are the same person (the observation
 # orders people nearest first, so its first person changes when another comes nearer).
 SAME_PERSON_DEPTH, SAME_PERSON_PIXELS = 3.0, 800.0
+STOP_FEATURES = {"since_stopped", "unanswered_stop"}  # the ones that read the keypoints and odometry
 # A stop shows in the depth two steps after it begins (0.2 s at the hallway's 0.1 s step): a sound begun
 # that long before the stop was seen began with the stop, and answers it.
 STOP_SEEN_LAG_S = 0.2
@@ -89,13 +90,16 @@ def held_labels(decisions: np.ndarray, steps: int) -> np.ndarray:
 
 
 def history_of(value) -> tuple[str, ...]:
-    """The history features a dataset, reward or plan asks for: false or an empty list (none), true (DEFAULT_HISTORY,
-    `--history`) or a list of HISTORY's names; returned in HISTORY's order. A TwinError names an unknown one."""
+    """The history features a dataset, reward or plan asks for: false or an empty list (none), true
+    (DEFAULT_HISTORY, `--history`) or a list of HISTORY's names; returned in HISTORY's order. A TwinError
+    names anything else."""
     if value is False or value is None:
         return ()
     if value is True:
         return DEFAULT_HISTORY
-    names = [value] if isinstance(value, str) else list(value)
+    if isinstance(value, str) or not isinstance(value, Iterable):
+        raise TwinError(f"the history must be true, false or a list of history features, got {value!r}")
+    names = list(value)
     unknown = [repr(n) if not isinstance(n, str) else n for n in names if not isinstance(n, str) or n not in HISTORY]
     if unknown:
         raise TwinError(f"unknown history feature(s) {', '.join(unknown)}; they are "
@@ -134,6 +138,7 @@ class History:
         self.cap = round(HISTORY_CAP_S / control_step)
         self.lag = round(STOP_SEEN_LAG_S / control_step)
         self.names = history_of(names)
+        self.reads_people = bool(STOP_FEATURES & set(self.names))
         self.reset()
 
     def reset(self) -> None:
@@ -154,7 +159,7 @@ class History:
             self._previous[name] = value
         if keypoints is not None:
             self._watch(nearest_person(keypoints), float(speed))
-        elif {"since_stopped", "unanswered_stop"} & set(self.names):
+        elif self.reads_people:
             raise TwinError("the stop history features read the keypoints and the odometry's speed: give them")
         stop, sound = self._last["since_stopped"], self._last["since_speaking"]
         self._last["unanswered_stop"] = stop if stop is not None and (sound is None or sound < stop - self.lag) \
@@ -166,6 +171,8 @@ class History:
     def observe_vector(self, vector: np.ndarray) -> np.ndarray:
         """`observe` of one hallway observation vector (twin.scenarios.hallway.observation)."""
         v = np.asarray(vector, dtype=np.float32)
+        if not self.reads_people:  # no person to find in the keypoints at every step
+            return self.observe(v[observation.BLOCKED], v[observation.SPEAKING])
         return self.observe(v[observation.BLOCKED], v[observation.SPEAKING], v[observation.KEYPOINTS],
                             v[observation.SPEED])
 
@@ -193,7 +200,7 @@ def history(observations: dict[str, np.ndarray], control_step: float,
     in s, capped at HISTORY_CAP_S. (steps, len(names))."""
     past = History(control_step, names)
     blocked, speaking = (np.asarray(observations[k]).reshape(-1) for k in ("blocked_path", "speaking"))
-    if not {"since_stopped", "unanswered_stop"} & set(past.names):
+    if not past.reads_people:
         rows = [past.observe(b, s) for b, s in zip(blocked, speaking)]
     else:
         speed = np.asarray(observations["odometry"])[:, ODOMETRY_NAMES.index("speed")]
