@@ -11,6 +11,7 @@
 #define ROBOT_REPULSION 6.0   /* people give a machine a wider berth */
 #define REPULSION_RANGE 0.3   /* m */
 #define STEP_ASIDE_SPEED 0.6  /* m/s */
+#define GUIDE_WALKING 0.5     /* a guide walks at half their speed or more (the stop's countdown runs) */
 #define CLAMP(x, lo, hi) ((x) < (lo) ? (lo) : ((x) > (hi) ? (hi) : (x)))
 
 static double walking_speed(const HallwayParameters *p, Rng *rng) {
@@ -100,7 +101,7 @@ static void start_event(Hallway *h, Rng *rng, int event) {
         o->state = PERSON_BLOCKING;
         in->timer = 0.0;
         break;
-    default: /* EVENT_GUIDE: walks ahead, leading; stops suddenly after 3-6 s */
+    default: /* EVENT_GUIDE: walks ahead, leading; stops suddenly after 3-6 s of walking */
         o->x = r->robot_x + 1.6;
         o->y = 0.0;
         o->heading = 0.0;
@@ -279,7 +280,9 @@ static void update_actor(Hallway *h, Rng *rng, double dt, int fresh) {
         if (r->robot_x > o->x + 1.0) end_event(h, h->event_requested && !h->event_failed);
         break;
     case PERSON_GUIDING:
-        if (in->timer > 0.0 && (in->timer -= dt) <= 0.0) {
+        /* The stop's countdown runs only while the guide walks: a guide standing to wait for the robot (or for a
+         * passer-by) cannot stop suddenly, and a stop nobody could see would be one no robot could answer. */
+        if (in->timer > 0.0 && o->speed >= GUIDE_WALKING * in->v_pref && (in->timer -= dt) <= 0.0) {
             o->state = PERSON_STOPPED;
             h->out.sudden_stop = 1;
             h->event_clock = 0.0;

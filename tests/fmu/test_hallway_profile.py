@@ -107,6 +107,31 @@ def test_the_three_events_are_handled_when_the_robot_answers_as_the_study_did(fm
         slave.freeInstance()
 
 
+def test_a_guide_stops_suddenly_only_while_walking(fmu):
+    # A stop from standing would change nothing a robot can sense; the countdown waits while the guide does.
+    stops = 0
+    for seed in range(8):
+        slave = hallway(fmu, seed=seed)
+        trace = drive(fmu, slave, study_answer)
+        for before, o in zip(trace, trace[1:]):
+            if o["hallway.sudden_stop"]:
+                stops += 1
+                assert before["hallway.person0.speed"] >= 0.5 * 0.8, seed
+        slave.freeInstance()
+    assert stops == 8
+    # A robot that never follows: the guide walks 2.5 m ahead, then waits there for a minute, never stopping.
+    waited = 0
+    for seed in range(12):
+        slave = hallway(fmu, seed=seed, hallway__event_start=1.0)
+        trace = drive(fmu, slave, study_answer, steps=600, speed=0.0)
+        slave.freeInstance()
+        if trace[0]["hallway.event"] == 2:
+            waited += 1
+            assert all(o["hallway.person0.state"] == GUIDING for o in trace), seed
+            assert trace[-1]["hallway.person0.speed"] < 0.05 and trace[-1]["hallway.person0.x"] > 3.0, seed
+    assert waited >= 2
+
+
 def test_a_silent_robot_handles_none_and_ignored_greetings_lower_engagement(fmu):
     for seed in range(3):
         slave = hallway(fmu, seed=seed)
