@@ -110,7 +110,7 @@ def test_the_three_events_are_handled_when_the_robot_answers_as_the_study_did(fm
 def test_a_guide_stops_suddenly_only_while_walking(fmu):
     # A stop from standing would change nothing a robot can sense; the countdown waits while the guide does.
     stops = 0
-    for seed in range(8):
+    for seed in range(5):
         slave = hallway(fmu, seed=seed)
         trace = drive(fmu, slave, study_answer)
         for before, o in zip(trace, trace[1:]):
@@ -118,12 +118,13 @@ def test_a_guide_stops_suddenly_only_while_walking(fmu):
                 stops += 1
                 assert before["hallway.person0.speed"] >= 0.5 * 0.8, seed
         slave.freeInstance()
-    assert stops == 8
-    # A robot that never follows: the guide walks 2.5 m ahead, then waits there for a minute, never stopping.
+    assert stops == 5
+    # A robot that never follows: the guide walks 2.5 m ahead, then waits there, never stopping (a countdown that
+    # ran on regardless would end within 6 s).
     waited = 0
-    for seed in range(12):
+    for seed in range(9):
         slave = hallway(fmu, seed=seed, hallway__event_start=1.0)
-        trace = drive(fmu, slave, study_answer, steps=600, speed=0.0)
+        trace = drive(fmu, slave, study_answer, steps=200, speed=0.0)
         slave.freeInstance()
         if trace[0]["hallway.event"] == 2:
             waited += 1

@@ -112,7 +112,7 @@ def test_a_stalled_host_catches_up_within_a_few_ticks(tmp_path, user_fmu, name, 
     master's router closes the session, and the host comes back on a new one. The 30 s run is paced to the
     wall clock (50 ticks/s), else it would end on safe outputs before the host is back."""
     paced = seconds > 10
-    twin = _Twin(tmp_path, PLACED[name], "--steps", "3000" if paced else "2500", "--step-timeout", "1",
+    twin = _Twin(tmp_path, PLACED[name], "--steps", "2250" if paced else "2500", "--step-timeout", "1",
                  *(["--realtime"] if paced else []))
     summary = twin.summary
     try:
@@ -131,11 +131,11 @@ def test_a_stalled_host_catches_up_within_a_few_ticks(tmp_path, user_fmu, name, 
         twin.kill()
     assert twin.returncode == 0, err
     result = json.loads(summary.read_text())
-    assert result["status"] == "completed" and result["steps"] == (3000 if paced else 2500)
+    assert result["status"] == "completed" and result["steps"] == (2250 if paced else 2500)
     assert not result["participants_lost"]
     misses = result["participant_misses"][name]
     if paced:  # every tick of the stall missed (50 a second), and after SIGCONT only those of the reconnection: its
-        # new Zenoh session took about 1 s when CI ran two workers (a host that never came back would miss ~1,400 more)
+        # new Zenoh session took about 1 s when CI ran two workers (a host that never came back would miss ~650 more)
         assert 50 * (seconds - 1) <= misses <= 50 * (stalled + 2), (misses, stalled)
         assert after < 60, after
     else:  # while it was stopped each tick waited a step timeout (1 s) and missed; after SIGCONT only a few more

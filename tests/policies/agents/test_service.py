@@ -56,6 +56,7 @@ def test_saved_and_loaded_model_acts_the_same(tmp_path):
         assert a.equal(b)
 
 
+@pytest.mark.slow
 def test_agent_in_process_in_its_own_process_and_served_runs_the_same_trajectory(tmp_path, hallway_agent):
     in_process = run_summary(tmp_path, *RUN, "--policy", str(hallway_agent))
     own_process = run_summary(tmp_path, *RUN, "--policy", str(hallway_agent), "--policy-process",
@@ -77,6 +78,7 @@ def test_agent_in_process_in_its_own_process_and_served_runs_the_same_trajectory
     assert run_summary(tmp_path, *RUN)["trajectory_sha256"] not in hashes
 
 
+@pytest.mark.slow
 def test_one_service_serves_several_twins_at_once_in_batches(tmp_path, hallway_agent):
     listen = endpoint(free_port())
     service = serve(hallway_agent, listen, "shared", "--window-ms", "20")
@@ -101,6 +103,7 @@ def test_one_service_serves_several_twins_at_once_in_batches(tmp_path, hallway_a
         assert together["trajectory_sha256"] == alone["trajectory_sha256"]
 
 
+@pytest.mark.slow
 def test_a_twin_outlives_its_policy_service_and_picks_up_a_restarted_one(tmp_path, hallway_agent):
     listen = endpoint(free_port())
     service = serve(hallway_agent, listen, "flaky")

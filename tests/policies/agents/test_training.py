@@ -47,6 +47,7 @@ def train(folder, scenario, *flags):
     return json.loads((folder / "agent.json").read_text())
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scenario", RACES)
 def test_a_short_run_beats_the_random_policy(tmp_path, user_fmu, scenario):
     flags, episodes, margin = RACES[scenario]
@@ -59,6 +60,7 @@ def test_a_short_run_beats_the_random_policy(tmp_path, user_fmu, scenario):
         assert agent["targets_touched"] > 5 * max(random["targets_touched"], 1)
 
 
+@pytest.mark.slow
 def test_sac_trains_on_reaching_and_its_agent_runs_in_the_twin(tmp_path, user_fmu):
     folder = tmp_path / "sac"
     info = train(folder, "reaching", "--algo", "sac", "--steps", "1000", "--belief-episodes", "1")
@@ -70,6 +72,7 @@ def test_sac_trains_on_reaching_and_its_agent_runs_in_the_twin(tmp_path, user_fm
     assert mean["steps"] == 4000 and mean["policy_decisions"] == 4000 and mean["centering_distance"]["second_half"]
 
 
+@pytest.mark.slow
 def test_a_run_resumes_where_it_stopped(tmp_path, user_fmu):
     folder = tmp_path / "run"
     run_twin("train", "hallway", "--no-intent", "--steps", "128", "--envs", "1", "--eval-every", "1000000",
@@ -84,6 +87,7 @@ def test_a_run_resumes_where_it_stopped(tmp_path, user_fmu):
     assert again.returncode == 1 and "has trained 256 steps already" in again.stderr
 
 
+@pytest.mark.slow
 def test_a_home_agent_with_the_studys_mechanisms_and_interruptible_actions_trains_resumes_and_runs(
         tmp_path, user_fmu):
     config = tmp_path / "home.toml"

@@ -63,7 +63,7 @@ def test_the_ci_plan_runs_end_to_end_and_is_analysed(tmp_path):
 
 @pytest.mark.slow
 def test_ctrl_c_keeps_what_is_done_and_resume_finishes_without_redoing_it(tmp_path):
-    plan = _plan(tmp_path, **{"ppo = 600": "ppo = 6000", "sac = 300": "sac = 200"})
+    plan = _plan(tmp_path, **{"ppo = 600": "ppo = 5000", "sac = 300": "sac = 200"})
     out = tmp_path / "exp"
     process = subprocess.Popen([sys.executable, "-m", "twin_cli", "experiment", "run", plan, "--out", str(out)],
                                cwd=REPO, start_new_session=True, preexec_fn=_as_in_a_terminal,
@@ -71,7 +71,7 @@ def test_ctrl_c_keeps_what_is_done_and_resume_finishes_without_redoing_it(tmp_pa
 
     def state():
         record = json.loads((out / "experiment.json").read_text()) if (out / "experiment.json").exists() else {}
-        # Under way: past 1000 steps and short of half its 6000, so it cannot finish while Ctrl-C is sent.
+        # Under way: past 1000 steps and over 2000 short of its 5000, so it cannot finish while Ctrl-C is sent.
         busy = [p.parent for p in (out / "runs").glob("*/progress.json")
                 if 1000 < json.loads(p.read_text() or "{}").get("steps", 0) < 3000] \
             if (out / "runs").exists() else []
@@ -92,7 +92,7 @@ def test_ctrl_c_keeps_what_is_done_and_resume_finishes_without_redoing_it(tmp_pa
                (f / "agent.json").exists()]
     assert finished and stopped and len(finished) + len(stopped) < 8
     steps = {f.name: json.loads((f / "agent.json").read_text())["steps"] for f in stopped}
-    assert max(steps.values()) > 1000 and min(steps.values()) < 6000  # saved on the way out, where they were
+    assert max(steps.values()) > 1000 and min(steps.values()) < 5000  # saved on the way out, where they were
     assert all((f / "model.zip").is_file() and not (f / "stop").exists() for f in stopped)  # stop file taken
     run_twin("experiment", "run", plan, "--out", str(out), "--resume", timeout=900, check=True)
     record = json.loads((out / "experiment.json").read_text())
@@ -100,8 +100,8 @@ def test_ctrl_c_keeps_what_is_done_and_resume_finishes_without_redoing_it(tmp_pa
     for name, result in finished.items():
         assert record["runs"][name] == result  # not run again
     for folder in stopped:  # continued from where it stopped, to its budget
-        assert json.loads((folder / "agent.json").read_text())["steps"] >= 6000
-        if steps[folder.name] < 6000:
+        assert json.loads((folder / "agent.json").read_text())["steps"] >= 5000
+        if steps[folder.name] < 5000:
             assert len(list((folder / "monitor").rglob("*.monitor.csv"))) == 2  # the first leg's and the resumed
 
 

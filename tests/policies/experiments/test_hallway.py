@@ -44,6 +44,7 @@ learner = "dqn"
 
 [train]
 eval_episodes = 0
+belief_episodes = 1  # the PPO runs' belief; twin train fits it on 8
 
 [evaluation]
 episodes = 1
@@ -172,7 +173,7 @@ def test_a_hallway_plan_runs_every_stage_and_renders_without_redoing_any(tmp_pat
     from policies.belief.model import IntentBelief
 
     belief = IntentBelief.load(out / "runs" / "ppo-seed0" / "belief.pt")
-    assert belief.metrics["train_ticks"] == 8 * 300  # twin train's 8 episodes, of the plan's [config] length
+    assert belief.metrics["train_ticks"] == 1 * 300  # [train]'s one episode, of the plan's [config] length
     assert loop["bc"]["macro_recall"]["mean"] > 0  # the forest plays sounds closed loop
     assert (out / "hallway-closed-loop.png").is_file() and (out / "irl-linear-7-macro-precision.png").is_file()
     # DAgger's round: the DQN on the demonstrations' reward drove, the demonstrator labelled, reward/ refitted
