@@ -105,41 +105,49 @@ def test_a_killed_host_is_reported_and_stops_the_run_unless_told_to_continue(tmp
         assert result["steps"] == 3000 and result["participant_misses"][name] > 100
 
 
-@pytest.mark.parametrize("name", ["user", "policy"])
 @pytest.mark.parametrize("seconds", [5, pytest.param(30, marks=pytest.mark.slow)])
-def test_a_stalled_host_catches_up_within_a_few_ticks(tmp_path, user_fmu, name, seconds):
-    """5 s: shorter than Zenoh's 10 s lease, the host's session lives on and queries queue up for it. 30 s: the
+def test_a_stalled_host_catches_up_within_a_few_ticks(tmp_path, user_fmu, seconds):
+    """The user model's host in one twin and the policy's in another, stalled together for `seconds`. 5 s:
+    shorter than Zenoh's 10 s lease, the host's session lives on and queries queue up for it. 30 s: the
     master's router closes the session, and the host comes back on a new one. The 30 s run is paced to the
     wall clock (50 ticks/s), else it would end on safe outputs before the host is back."""
     paced = seconds > 10
-    twin = _Twin(tmp_path, PLACED[name], "--steps", "2250" if paced else "2500", "--step-timeout", "1",
-                 *(["--realtime"] if paced else []))
-    summary = twin.summary
+    steps = 2500  # paced, 50 s: room after the 30 s stall even if one twin starts stepping seconds after the other
+    twins = {}
+    for name in PLACED:
+        (tmp_path / name).mkdir()
+        twins[name] = _Twin(tmp_path / name, PLACED[name], "--steps", str(steps), "--step-timeout", "1",
+                            *(["--realtime"] if paced else []))
     try:
-        host = wait_for_hosts(twin, [name])[name]
-        twin.wait_until_stepping()
+        hosts = {name: wait_for_hosts(twin, [name])[name] for name, twin in twins.items()}
+        for twin in twins.values():
+            twin.wait_until_stepping()
         time.sleep(0.5)
-        os.kill(host, signal.SIGSTOP)
+        for host in hosts.values():
+            os.kill(host, signal.SIGSTOP)
         stopped = time.monotonic()
         time.sleep(seconds)
-        os.kill(host, signal.SIGCONT)
+        for host in hosts.values():
+            os.kill(host, signal.SIGCONT)
         continued = time.monotonic()
         stalled = continued - stopped  # the sleep may overrun on a loaded machine
-        err = twin.communicate(timeout=300)
+        errors = {name: twin.communicate(timeout=300) for name, twin in twins.items()}
         after = time.monotonic() - continued
     finally:
-        twin.kill()
-    assert twin.returncode == 0, err
-    result = json.loads(summary.read_text())
-    assert result["status"] == "completed" and result["steps"] == (2250 if paced else 2500)
-    assert not result["participants_lost"]
-    misses = result["participant_misses"][name]
-    if paced:  # every tick of the stall missed (50 a second), and after SIGCONT only those of the reconnection: its
-        # new Zenoh session took about 1 s when CI ran two workers (a host that never came back would miss ~650 more)
-        assert 50 * (seconds - 1) <= misses <= 50 * (stalled + 2), (misses, stalled)
-        assert after < 60, after
-    else:  # while it was stopped each tick waited a step timeout (1 s) and missed; after SIGCONT only a few more
-        assert 1 <= misses <= seconds / 1.0 + 10, misses
-        assert after < 60, after
-    if name == "user" and paced:  # the FMU was stepped through the ticks it never heard of, on its last inputs
-        assert result["counters"]["user"]["caught_up_steps"] >= 50 * (seconds - 12), result["counters"]
+        for twin in twins.values():
+            twin.kill()
+    assert after < 60, after
+    for name, twin in twins.items():
+        assert twin.returncode == 0, errors[name]
+        result = json.loads(twin.summary.read_text())
+        assert result["status"] == "completed" and result["steps"] == steps
+        assert not result["participants_lost"]
+        misses = result["participant_misses"][name]
+        if paced:  # every tick of the stall missed (50 a second), and after SIGCONT only those of the reconnection:
+            # its new Zenoh session took about 1 s when CI ran two workers (a host that never came back would miss
+            # ~700 more)
+            assert 50 * (seconds - 1) <= misses <= 50 * (stalled + 2), (name, misses, stalled)
+        else:  # while it was stopped each tick waited a step timeout (1 s) and missed; after SIGCONT only a few more
+            assert 1 <= misses <= seconds / 1.0 + 10, (name, misses)
+        if name == "user" and paced:  # the FMU was stepped through the ticks it never heard of, on its last inputs
+            assert result["counters"]["user"]["caught_up_steps"] >= 50 * (seconds - 12), result["counters"]
