@@ -12,6 +12,7 @@
 #define REPULSION_RANGE 0.3   /* m */
 #define STEP_ASIDE_SPEED 0.6  /* m/s */
 #define GUIDE_WALKING 0.5     /* a guide walks at half their speed or more (the stop's countdown runs) */
+#define GUIDE_PATIENCE 10.0   /* s a guide waits in all for the robot before leaving without it */
 #define CLAMP(x, lo, hi) ((x) < (lo) ? (lo) : ((x) > (hi) ? (hi) : (x)))
 
 static double walking_speed(const HallwayParameters *p, Rng *rng) {
@@ -282,7 +283,10 @@ static void update_actor(Hallway *h, Rng *rng, double dt, int fresh) {
     case PERSON_GUIDING:
         /* The stop's countdown runs only while the guide walks: a guide standing to wait for the robot (or for a
          * passer-by) cannot stop suddenly, and a stop nobody could see would be one no robot could answer. */
-        if (in->timer > 0.0 && o->speed >= GUIDE_WALKING * in->v_pref && (in->timer -= dt) <= 0.0) {
+        if (in->timer > 0.0 && o->speed < GUIDE_WALKING * in->v_pref) {
+            /* event_clock, unused until the stop, counts the wait; a robot that does not follow is left behind */
+            if ((h->event_clock += dt) > GUIDE_PATIENCE) end_event(h, 0);
+        } else if (in->timer > 0.0 && (in->timer -= dt) <= 0.0) {
             o->state = PERSON_STOPPED;
             h->out.sudden_stop = 1;
             h->event_clock = 0.0;

@@ -119,8 +119,8 @@ def test_a_guide_stops_suddenly_only_while_walking(fmu):
                 assert before["hallway.person0.speed"] >= 0.5 * 0.8, seed
         slave.freeInstance()
     assert stops == 5
-    # A robot that never follows: the guide walks 2.5 m ahead, then waits there, never stopping (a countdown that
-    # ran on regardless would end within 6 s).
+    # A robot that never follows: the guide walks 2.5 m ahead, waits there 10 s without stopping (a countdown that
+    # ran on regardless would end within 6 s), then leaves unguided, and the next event can come.
     waited = 0
     for seed in range(9):
         slave = hallway(fmu, seed=seed, hallway__event_start=1.0)
@@ -128,8 +128,11 @@ def test_a_guide_stops_suddenly_only_while_walking(fmu):
         slave.freeInstance()
         if trace[0]["hallway.event"] == 2:
             waited += 1
-            assert all(o["hallway.person0.state"] == GUIDING for o in trace), seed
-            assert trace[-1]["hallway.person0.speed"] < 0.05 and trace[-1]["hallway.person0.x"] > 3.0, seed
+            states = [o["hallway.person0.state"] for o in trace]
+            assert not any(o["hallway.sudden_stop"] for o in trace), seed
+            left = states.index(LEAVING)
+            assert set(states[:left]) == {GUIDING} and 100 < left < 140, (seed, left)
+            assert handled(trace, "guide") == (0, 1), seed
     assert waited >= 2
 
 
