@@ -16,13 +16,16 @@ from tests.helpers import run_twin
 
 # scenario -> training flags, evaluation episodes, the episode-return margin over random. One env (not
 # twin train's default 8): at these budgets 8 envs get rollouts too short to learn from. Measured on this
-# machine, 2026-12-14: hallway -3.70 vs -5.37 (3 episodes); reaching (warm-started) 23.1 vs -0.96
-# (1 episode; 24 vs 0 targets touched).
+# machine, 2026-12-14: reaching (warm-started) 23.1 vs -0.96 (1 episode; 24 vs 0 targets touched).
 RACES = {
     "reaching": (["--warm-start", "--demo-episodes", "2", "--steps", "4096", "--belief-episodes", "1", "--envs", "1"],
                  1, 5.0),
-    "hallway": (["--steps", "3000", "--belief-episodes", "1", "--envs", "1"], 3, 1.0),
 }
+# Hallway left the race with commit 2b139b2, in which a guide stops suddenly only while walking, so just ahead
+# of a robot that follows: a short PPO run now learns to stand still. On seeds 1000-1002 (twin eval, 3
+# episodes; random -5.06): 3,072 steps -8.99, 6,144 steps -8.66, warm-started 3,072 steps -6.36; with the
+# earlier user model 3,072 steps made -3.70 (2026-12-22). That a hallway agent trains with its belief and
+# plays is tested below; what learning buys in the hallway is the experiments' (docs/results.md).
 # Home is not in the race any more. On 2026-12-14 a 1024-decision run beat random 176.9 to 174.4 (3 episodes)
 # with 1.67 against 1.00 tasks an episode: by the emotion term every policy collects. With the reward that
 # counts tasks (lambda_1 = 10, f_emo centred; docs/results/home.md) the same run, from scratch or cloned from
@@ -58,6 +61,15 @@ def test_a_short_run_beats_the_random_policy(tmp_path, user_fmu, scenario):
     assert agent["episode_return"] > random["episode_return"] + margin, (agent, random)
     if scenario == "reaching":
         assert agent["targets_touched"] > 5 * max(random["targets_touched"], 1)
+
+
+@pytest.mark.slow
+def test_a_hallway_agent_trains_with_its_belief_and_plays_an_episode(tmp_path, user_fmu):
+    folder = tmp_path / "hallway"
+    info = train(folder, "hallway", "--steps", "1024", "--belief-episodes", "1", "--envs", "1")
+    assert info["steps"] == 1024 and info["intent_in_state"] and (folder / "belief.pt").is_file()
+    mean = evaluation(folder, 1)
+    assert mean["steps"] == 900 and mean["policy_decisions"] == 900 and mean["policy_timeouts"] == 0
 
 
 @pytest.mark.slow
