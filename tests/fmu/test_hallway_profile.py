@@ -116,7 +116,7 @@ def test_a_guide_stops_suddenly_only_while_walking(fmu):
         for before, o in zip(trace, trace[1:]):
             if o["hallway.sudden_stop"]:
                 stops += 1
-                assert before["hallway.person0.speed"] >= 0.5 * 0.8, seed
+                assert before["hallway.person0.speed"] >= 0.5 * 0.8, seed  # half the guide speed (GUIDE_WALKING)
         slave.freeInstance()
     assert stops == 5
     # A robot that never follows: the guide walks 2.5 m ahead, waits there 10 s without stopping (a countdown that
