@@ -34,7 +34,7 @@ from twin.errors import TwinError
 AGENT_FILE = "agent.json"
 BELIEF_FILE = "belief.pt"
 AUTOMATON_FILE = "automaton.json"
-STOP_FILE = "stop"  # written into a training run's folder to end it early (train.StopFile)
+STOP_FILE = "stop"  # written into a training run's folder to end it early (common.callbacks.StopFile)
 # What the agent's state means: bumped whenever a Task's state (scaling, layout) changes, so that an agent
 # trained on other inputs is refused instead of acting on numbers it never saw.
 STATE_VERSION = 1

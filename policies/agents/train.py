@@ -22,9 +22,9 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback, EvalCallback
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
-from tqdm import tqdm
 
 from policies.agents.common.automaton import CounterexampleAutomaton
+from policies.agents.common.callbacks import ProgressBar, ProgressFile, StopFile
 from policies.agents.common.context import View
 from policies.agents.common.demonstrations import demonstrations
 from policies.agents.common.entropy import EntropySchedule, default_target
@@ -89,32 +89,6 @@ class TrainOptions:
     curriculum: dict[str, Any] | None = None
     checkpoint_every: int = 0  # steps between checkpoints (0: five in the run)
     progress: bool = True
-
-
-class ProgressBar(BaseCallback):
-    """A progress bar over the run's steps with the mean return of the last episodes and steps per second."""
-
-    def __init__(self, total: int, done: int = 0) -> None:
-        super().__init__()
-        self.total, self.done = total, done
-
-    def _on_training_start(self) -> None:
-        self.bar = tqdm(total=self.total, initial=self.done, unit="step", desc="training", dynamic_ncols=True)
-        self._started, self._start_steps = time.perf_counter(), self.num_timesteps
-
-    def _on_step(self) -> bool:
-        self.bar.update(self.training_env.num_envs)
-        if self.n_calls % 20 == 0:
-            episodes = self.model.ep_info_buffer
-            rate = (self.num_timesteps - self._start_steps) / max(time.perf_counter() - self._started, 1e-9)
-            postfix = {"steps/s": f"{rate:.0f}"}
-            if episodes:
-                postfix["mean return"] = f"{np.mean([e['r'] for e in episodes]):.2f}"
-            self.bar.set_postfix(postfix, refresh=False)
-        return True
-
-    def _on_training_end(self) -> None:
-        self.bar.close()
 
 
 class Curriculum(BaseCallback):
@@ -192,50 +166,6 @@ class MeasureLog(BaseCallback):
         if self._file is not None:
             self._file.close()
             self._file = None
-
-
-class ProgressFile(BaseCallback):
-    """Rewrites progress.json (steps, target, mean return of the last episodes) every few seconds, for an
-    experiment's progress display to read from wherever the run is."""
-
-    def __init__(self, path: Path, total: int, every_s: float = 2.0) -> None:
-        super().__init__()
-        self.path, self.total, self.every_s, self._last = path, total, every_s, 0.0
-
-    def _write(self) -> None:
-        episodes = self.model.ep_info_buffer
-        mean = float(np.mean([e["r"] for e in episodes])) if episodes else None
-        self.path.write_text(json.dumps({"steps": int(self.num_timesteps), "target": self.total,
-                                         "mean_return": mean}))
-        self._last = time.monotonic()
-
-    def _on_step(self) -> bool:
-        if time.monotonic() - self._last > self.every_s:
-            self._write()
-        return True
-
-    def _on_training_end(self) -> None:
-        self._write()
-
-
-class StopFile(BaseCallback):
-    """Ends learning at the next step once `path` exists; the run then saves itself as at its end. An
-    experiment's driver stops its runs this way, wherever they run (a signal cannot cross nodes and Ray's
-    cancel can be lost in a race); the file is removed as the stop is taken."""
-
-    def __init__(self, path: Path, every_s: float = 0.5) -> None:
-        super().__init__()
-        self.path, self.every_s, self._next = path, every_s, 0.0
-
-    def _on_step(self) -> bool:
-        now = time.monotonic()
-        if now < self._next:
-            return True
-        self._next = now + self.every_s
-        if not self.path.exists():
-            return True
-        self.path.unlink(missing_ok=True)
-        return False
 
 
 def _config_at(config, curriculum: dict[str, Any] | None, done: int, total: int):

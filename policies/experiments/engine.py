@@ -204,7 +204,7 @@ def _cancel(refs: list, grace_s: float = STOP_GRACE_S) -> None:
 
 def _stop_runs(running: dict[Any, Path], grace_s: float = STOP_GRACE_S) -> None:
     """Stops the running runs (Ray task -> run folder), each saving where it is: a stop file in each run's
-    folder, which the run takes within its next steps (train.StopFile), wherever it runs. A run that has
+    folder, which the run takes within its next steps (common.callbacks.StopFile), wherever it runs. A run that has
     not taken it after CANCEL_AGAIN_S (one still loading, before its first step) is cancelled through Ray."""
     import ray
 

@@ -30,7 +30,8 @@ from pathlib import Path
 import gymnasium
 import numpy as np
 
-from policies.agents.store import AgentInfo
+from policies.agents.common.callbacks import ProgressBar, ProgressFile, StopFile
+from policies.agents.store import STOP_FILE, AgentInfo
 from policies.irl import reward as irl_reward
 from policies.scripted.hallway import HallwayBaseline
 from twin import config as configuration
@@ -142,7 +143,9 @@ def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: in
           step_reward: str = "reward", gamma: float = 0.9, warm_start_from: Sequence[Path] = ()) -> Path:
     """Trains DQN on the reward in `reward_dir` for `steps` steps (step_reward: a key of STEP_REWARDS;
     gamma: the discount of its Bellman target, the study's equation in section 4.4; warm_start_from:
-    datasets to fit the Q-network to the reward on first, `warm_start`); returns the agent's folder."""
+    datasets to fit the Q-network to the reward on first, `warm_start`; progress: a progress bar); returns the
+    agent's folder. Like `twin train`'s runs it keeps progress.json and stops at a stop file (an
+    experiment's display and driver), saving what it learnt so far."""
     from stable_baselines3 import DQN
     from stable_baselines3.common import logger as sb3_logger
     from stable_baselines3.common.monitor import Monitor
@@ -173,7 +176,10 @@ def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: in
     model.set_logger(sb3_logger.configure(str(folder), []))  # SB3's default leaves an empty /tmp/SB3-* a run
     started = time.monotonic()
     warm = None if warm_states is None else warm_start(model, reward, step_reward, warm_states)
-    model.learn(total_timesteps=steps, progress_bar=False)
+    callbacks = [ProgressFile(folder / "progress.json", steps), StopFile(folder / STOP_FILE)]
+    if progress:
+        callbacks.append(ProgressBar(steps))
+    model.learn(total_timesteps=steps, callback=callbacks, progress_bar=False)
     env.close()
     model.save(folder / "model.zip")
     for name in (irl_reward.REWARD_JSON, irl_reward.REWARD_NPZ):

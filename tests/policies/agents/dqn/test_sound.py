@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 import torch
 
-from policies.agents.dqn.sound import IrlSoundEnv, standardised, warm_start
+from policies.agents.dqn.sound import IrlSoundEnv, standardised, train, warm_start
+from policies.agents.store import STOP_FILE, AgentInfo
 from policies.irl import dataset, reward
 from tests.helpers import run_summary, run_twin
 from tests.policies.irl.test_reward import hand_made
@@ -116,6 +117,8 @@ def test_a_tiny_dqn_trains_and_runs_an_episode_in_the_twin(tmp_path, user_fmu):
     assert result.stdout.strip().splitlines()[-1] == str(agent)
     info = json.loads((agent / "agent.json").read_text())
     assert info["algo"] == "dqn" and info["steps"] == 300 and (agent / "model.zip").is_file()
+    progress = json.loads((agent / "progress.json").read_text())  # what an experiment's display reads
+    assert progress["steps"] == progress["target"] == 300 and "training: 100%" in result.stderr
     summary = run_summary(tmp_path, "hallway", "--policy", str(agent), "--steps", "100", "--pedestrians", "2")
     assert summary["steps"] == 100 and summary["policy_decisions"] == 100 and summary["policy_timeouts"] == 0
     assert reward.load(agent).theta.shape == (508, 7)  # the reward it learnt on travels with it
@@ -123,6 +126,17 @@ def test_a_tiny_dqn_trains_and_runs_an_episode_in_the_twin(tmp_path, user_fmu):
         refused = run_twin(*command, timeout=120)
         assert refused.returncode == 1 and "a DQN agent (twin dqn) is not one twin train resumes" in refused.stderr
         assert len(refused.stderr.strip().splitlines()) == 1 and "Traceback" not in refused.stderr
+
+
+def test_a_dqn_run_stops_at_its_stop_file_and_saves_what_it_learnt(tmp_path, user_fmu):
+    """How an experiment's driver ends its runs (Ctrl-C): the run takes the file and saves itself."""
+    hand_made().save(tmp_path / "reward")
+    agent = tmp_path / "agent"
+    agent.mkdir()
+    (agent / STOP_FILE).touch()
+    train(str(tmp_path / "reward"), str(agent), steps=5_000, pedestrians=2, episode_steps=150, progress=False)
+    info = AgentInfo.load(agent)
+    assert 0 < info.steps < 5_000 and (agent / "model.zip").is_file() and not (agent / STOP_FILE).exists()
 
 
 def test_a_missing_reward_or_one_of_another_scenario_is_one_line_and_a_failure(tmp_path):
