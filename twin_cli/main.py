@@ -912,7 +912,8 @@ def build_parser() -> argparse.ArgumentParser:
                             "update (the study's soft update, section 3.5; 1 is plain PPO)")
     train.add_argument("--eval-every", type=_non_negative_int, default=0, help="steps between evaluations (default: "
                                                                               "a tenth of the run)")
-    train.add_argument("--eval-episodes", type=_positive_int, default=2, help="episodes per evaluation")
+    train.add_argument("--eval-episodes", type=_non_negative_int, default=2,
+                       help="episodes per periodic evaluation (0: none)")
     train.add_argument("--checkpoint-every", type=_non_negative_int, default=0, help="steps between checkpoints "
                                                                                     "(default: a fifth of the run)")
     train.set_defaults(func=_cmd_train)
