@@ -274,7 +274,8 @@ def _cmd_dqn(args) -> int:
     from policies.agents.dqn.sound import train
 
     folder = train(args.reward, args.out, args.steps, args.seed, args.config, args.pedestrians, args.episode_steps,
-                   step_reward=args.step_reward, gamma=args.gamma, warm_start_from=args.warm_start)
+                   step_reward=args.step_reward, gamma=args.gamma, warm_start_from=args.warm_start,
+                   supervised=args.supervised)
     print(f"trained DQN (sound) on the IRL reward of {args.reward} for {args.steps} steps: {folder}")
     print(folder)  # last: the agent's folder, for scripts (twin eval DIR, twin run hallway --policy DIR)
     return 0
@@ -840,6 +841,9 @@ def build_parser() -> argparse.ArgumentParser:
     dqn.add_argument("--warm-start", nargs="+", default=(), metavar="DATASET",
                      help="fit the Q-network to the reward of every sound at these datasets' states first (the "
                           "twin record folders the reward was fitted on)")
+    dqn.add_argument("--supervised", action="store_true",
+                     help="keep that fit as a term of the loss all through learning (DQfD's supervised term; "
+                          "needs --warm-start)")
     dqn.add_argument("--out", default=None, help="the agent's folder (default dqn-hallway)")
     dqn.set_defaults(func=_cmd_dqn)
 

@@ -11,7 +11,8 @@ offline, DQN on the learned reward and the closed-loop comparison, each stage as
                        log_policy = true: the DQN's step reward is log pi(a | s), twin dqn --log-policy;
                        advantage = true: it is R(s, a) - max_a' R(s, a'), twin dqn --advantage;
                        warm_start = true: the DQNs are fitted to the reward at the states it was fitted
-                       on first, twin dqn --warm-start); the cloned forest (policies.agents.bc), fitted
+                       on first, twin dqn --warm-start; supervised = true: and held to it while they
+                       learn, twin dqn --supervised); the cloned forest (policies.agents.bc), fitted
                        on the whole dataset's study features alike, plays beside them
     [dagger]           rounds = 0: DAgger's aggregation (Ross et al. 2011) before the runs train. Each round
                        a learner drives `episodes` episodes (learner = "reward": the last reward's argmax
@@ -389,6 +390,7 @@ def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel)
               f"{history_phrase(r['history'])}; `reward/`"
               f"{STEP_REWARD_PHRASES[step_reward(r)]}"
               f"{'; each Q-network first fitted to it at every state it was fitted on' if r['warm_start'] else ''}"
+              f"{', and held to that fit by a supervised term of its loss while it learns' if r['supervised'] else ''}"
               "), choosing the sound while "
               "the scripted baseline moves; PPO runs, if the plan has them, learn on the hand-written reward; bc is "
               "the cloned forest fitted on the whole dataset (as oversampled as the reward), the same motion; "

@@ -38,7 +38,8 @@ def reward_datasets(out: Path, k: int) -> list[Path]:
 
 def train_dqn(study: dict[str, Any], out: Path, k: int, agent: Path, steps: int, seed: int, config: Path) -> None:
     """A DQN on reward-k (the runs' reward/ when k is the last round) into `agent`, with the plan's step
-    reward, warm-started (with [reward] warm_start) on the datasets that reward was fitted on. One of
+    reward, warm-started (with [reward] warm_start) on the datasets that reward was fitted on, and held to
+    that fit while it learns with [reward] supervised. One of
     `steps` there already is kept; it has no saves to continue from, so a stopped one trains again."""
     from policies.agents.dqn.sound import train
     from policies.agents.store import AgentInfo, is_agent
@@ -48,4 +49,4 @@ def train_dqn(study: dict[str, Any], out: Path, k: int, agent: Path, steps: int,
     shutil.rmtree(agent, ignore_errors=True)
     warm = reward_datasets(out, k) if study["reward"]["warm_start"] else ()
     train(str(round_reward(study, out, k)), str(agent), steps, seed=seed, config=str(config), progress=False,
-          step_reward=step_reward(study["reward"]), warm_start_from=warm)
+          step_reward=step_reward(study["reward"]), warm_start_from=warm, supervised=study["reward"]["supervised"])

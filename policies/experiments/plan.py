@@ -236,10 +236,11 @@ class Plan:
 
 HALLWAY_DEFAULTS = {"demonstrations": {"episodes": 122, "seed": 0},
                     "reward": {"learner": "linear", "oversample": True, "epochs": 200, "history": False,
-                               "log_policy": False, "advantage": False, "warm_start": False},
+                               "log_policy": False, "advantage": False, "warm_start": False, "supervised": False},
                     "dagger": {"rounds": 0, "episodes": 30, "learner": "reward", "beta": 0.0}}
 # at these values, not in the fingerprint
-LATER_REWARD_OPTIONS = {"history": False, "log_policy": False, "advantage": False, "warm_start": False}
+LATER_REWARD_OPTIONS = {"history": False, "log_policy": False, "advantage": False, "warm_start": False,
+                        "supervised": False}
 
 
 def step_reward(reward: dict[str, Any]) -> str:
@@ -278,6 +279,10 @@ def _hallway_stages(data: dict[str, Any], source: str) -> dict[str, Any]:
     _bool(reward["log_policy"], f"{source}: field 'reward.log_policy'")
     _bool(reward["advantage"], f"{source}: field 'reward.advantage'")
     _bool(reward["warm_start"], f"{source}: field 'reward.warm_start'")
+    _bool(reward["supervised"], f"{source}: field 'reward.supervised'")
+    if reward["supervised"] and not reward["warm_start"]:
+        raise PlanError(f"{source}: field 'reward.supervised': the supervised term is fitted on the warm start's "
+                        "states; set warm_start = true too")
     if reward["log_policy"] and reward["advantage"]:
         raise PlanError(f"{source}: fields 'reward.log_policy' and 'reward.advantage': the DQN's step reward is one "
                         "of them, not both")

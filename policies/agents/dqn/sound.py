@@ -29,6 +29,7 @@ from pathlib import Path
 
 import gymnasium
 import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
 
 from policies.agents.common.callbacks import ProgressBar, ProgressFile, StopFile
 from policies.agents.store import STOP_FILE, AgentInfo
@@ -100,6 +101,14 @@ def standardised(reward, columns: np.ndarray) -> np.ndarray:
     return ((columns - reward.mean) / reward.sd).astype(np.float32)
 
 
+def _fit_rows(reward, step_reward: str, X: np.ndarray):
+    """The agent's observations of the raw rows X and the step reward of every sound at each, as tensors."""
+    import torch
+
+    return (torch.as_tensor(standardised(reward, X)),
+            torch.as_tensor(step_scores(reward, step_reward)(X), dtype=torch.float32))
+
+
 def warm_start(model, reward, step_reward: str, X: np.ndarray, epochs: int = 10, batch: int = 256) -> dict:
     """Fits the DQN's Q-network, before it learns, to the step reward of every sound at every state in X
     (the reward's raw columns of the recordings it was fitted on): Q(s, a) <- r(s, a) under DQN's own
@@ -117,8 +126,7 @@ def warm_start(model, reward, step_reward: str, X: np.ndarray, epochs: int = 10,
     gradient step. Returns the rows and the first and last pass's mean loss."""
     import torch
 
-    states = torch.as_tensor(standardised(reward, X))
-    targets = torch.as_tensor(step_scores(reward, step_reward)(X), dtype=torch.float32)
+    states, targets = _fit_rows(reward, step_reward, X)
     q_net = model.q_net
     optimiser = torch.optim.Adam(q_net.parameters(), lr=1e-3)
     generator = torch.Generator().manual_seed(int(model.seed or 0))
@@ -138,12 +146,52 @@ def warm_start(model, reward, step_reward: str, X: np.ndarray, epochs: int = 10,
     return {"rows": len(states), "first_epoch_loss": round(losses[0], 4), "last_epoch_loss": round(losses[-1], 4)}
 
 
+class SupervisedTerm(BaseCallback):
+    """Keeps the warm start's fit as a term of the Q-network's loss all through learning: after every
+    rollout that DQN learns from, as many gradient steps of the Huber loss between Q(s, .) and the step
+    reward of every sound at a batch of the reward's recorded states as DQN takes on its own TD loss. DQfD
+    (Hester et al. 2018, eq. 5: J(Q) = J_DQ + λ2 J_E) keeps its supervised term J_E on the demonstrations
+    the same way; here, with λ2 = 1, it is supervised by the learned reward instead of a margin on the
+    demonstrated sound. With the advantage step reward, where the target is Q*'s fixed point itself
+    (`warm_start`), the term and DQN's own loss pull towards the same Q; it holds the network there in the
+    states that come about once an episode (a greeting during a block, a guide's stop), which DQN's own
+    experience visits too seldom to keep right. states, targets: `_fit_rows` of the recorded states."""
+
+    def __init__(self, states, targets, seed: int) -> None:
+        import torch
+
+        super().__init__()
+        self.states, self.targets = states, targets
+        self.generator = torch.Generator().manual_seed(seed)
+        self.losses: list[float] = []
+
+    def _on_step(self) -> bool:
+        return True
+
+    def _on_rollout_end(self) -> None:
+        import torch
+
+        model = self.model
+        if model.num_timesteps <= model.learning_starts:  # DQN itself does not learn yet
+            return
+        for _ in range(model.gradient_steps):
+            rows = torch.randint(len(self.states), (model.batch_size,), generator=self.generator)
+            loss = torch.nn.functional.smooth_l1_loss(model.q_net(self.states[rows]), self.targets[rows])
+            model.policy.optimizer.zero_grad()
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(model.policy.parameters(), model.max_grad_norm)
+            model.policy.optimizer.step()
+            self.losses.append(loss.item())
+
+
 def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: int = 0, config: str | None = None,
           pedestrians: int | None = None, episode_steps: int | None = None, progress: bool = True,
-          step_reward: str = "reward", gamma: float = 0.9, warm_start_from: Sequence[Path] = ()) -> Path:
+          step_reward: str = "reward", gamma: float = 0.9, warm_start_from: Sequence[Path] = (),
+          supervised: bool = False) -> Path:
     """Trains DQN on the reward in `reward_dir` for `steps` steps (step_reward: a key of STEP_REWARDS;
     gamma: the discount of its Bellman target, the study's equation in section 4.4; warm_start_from:
-    datasets to fit the Q-network to the reward on first, `warm_start`; progress: a progress bar); returns the
+    datasets to fit the Q-network to the reward on first, `warm_start`; supervised: keep that fit as a term
+    of the loss while it learns, `SupervisedTerm`; progress: a progress bar); returns the
     agent's folder. Like `twin train`'s runs it keeps progress.json and stops at a stop file (an
     experiment's display and driver), saving what it learnt so far."""
     from stable_baselines3 import DQN
@@ -152,6 +200,9 @@ def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: in
 
     from twin.scenarios.hallway.env import HallwayEnv
 
+    if supervised and not warm_start_from:
+        raise TwinError("the supervised term is fitted on the warm start's datasets: give them (twin dqn "
+                        "--warm-start DATASET ...)")
     reward = irl_reward.load(Path(reward_dir))
     warm_states = None
     if warm_start_from:  # read first: a wrong dataset fails before the twin starts
@@ -177,6 +228,9 @@ def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: in
     started = time.monotonic()
     warm = None if warm_states is None else warm_start(model, reward, step_reward, warm_states)
     callbacks = [ProgressFile(folder / "progress.json", steps), StopFile(folder / STOP_FILE)]
+    term = SupervisedTerm(*_fit_rows(reward, step_reward, warm_states), seed + 1) if supervised else None
+    if term is not None:
+        callbacks.append(term)
     if progress:
         callbacks.append(ProgressBar(steps))
     model.learn(total_timesteps=steps, callback=callbacks, progress_bar=False)
@@ -194,6 +248,9 @@ def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: in
                                "action": "sound Discrete(7); motion from the scripted baseline",
                                "warm_start": None if warm is None else
                                {**warm, "datasets": [str(Path(d).resolve()) for d in warm_start_from]},
+                               "supervised_term": None if term is None else
+                               {"gradient_steps": len(term.losses),
+                                "last_loss": round(float(np.mean(term.losses[-1000:])), 4) if term.losses else None},
                                "episode_returns": returns}).save(folder)
     return folder
 

@@ -36,6 +36,7 @@ epochs = 5
 {HISTORY}
 log_policy = true
 warm_start = true
+supervised = true
 
 [dagger]
 rounds = 1
@@ -78,14 +79,17 @@ def test_the_reward_options_added_later_leave_a_plans_fingerprint_alone_at_their
         return plans.from_mapping(plans.tomllib.loads(text)).fingerprint()
 
     dagger = "[dagger]\nrounds = 1\nepisodes = 1\nlearner = \"dqn\"\n"
-    before = PLAN.replace(f"{HISTORY}\nlog_policy = true\nwarm_start = true\n", "")  # written before them
+    later = f"{HISTORY}\nlog_policy = true\nwarm_start = true\nsupervised = true\n"
+    before = PLAN.replace(later, "")  # written before them
     before = before.replace(dagger, "")
     assert fingerprint(before) == fingerprint(before.replace("epochs = 5\n", "epochs = 5\nhistory = false\n"))
     assert fingerprint(PLAN) != fingerprint(PLAN.replace(HISTORY, "history = true"))
     assert fingerprint(before) == fingerprint(before.replace("[train]", "[dagger]\nrounds = 0\n\n[train]"))
     no_dagger = PLAN.replace(dagger, "")
     assert fingerprint(before) != fingerprint(no_dagger) != fingerprint(no_dagger.replace("log_policy = true", ""))
-    assert fingerprint(no_dagger) != fingerprint(PLAN) != fingerprint(PLAN.replace("warm_start = true\n", ""))
+    cold = PLAN.replace("warm_start = true\nsupervised = true\n", "")
+    assert fingerprint(no_dagger) != fingerprint(PLAN) != fingerprint(cold)
+    assert fingerprint(PLAN) != fingerprint(PLAN.replace("supervised = true\n", ""))
     assert fingerprint(PLAN) == fingerprint(PLAN.replace("log_policy = true", "log_policy = true\nadvantage = false"))
     advantage = PLAN.replace("log_policy = true", "advantage = true")
     assert fingerprint(advantage) != fingerprint(PLAN.replace("log_policy = true\n", ""))
@@ -96,7 +100,8 @@ def test_the_shipped_history_plan_is_the_twins_reward_beside_the_study():
     plan = plans.load(REPO / "configs" / "experiments" / "hallway-history-local.toml")
     assert {r.algo for r in plan.runs()} == {"dqn"} and len(plan.seeds) == 3
     assert plan.study["reward"] == {"learner": "linear", "oversample": False, "epochs": 200, "history": True,
-                                    "log_policy": True, "advantage": False, "warm_start": False}
+                                    "log_policy": True, "advantage": False, "warm_start": False,
+                                    "supervised": False}
     for change in ("history features", "without the study's oversampling", "log pi(a | s)"):
         assert any(change in d for d in plan.deviations), change  # each change from the study named
 
@@ -117,6 +122,9 @@ LEARNING = PLAN.replace('algorithms = ["dqn", "ppo"]', 'algorithms = ["ppo"]').r
      "irl.linear-7'.history must be true, false or a list"),
     (PLAN.replace("log_policy = true", "log_policy = 1"), "field 'reward.log_policy' must be true or false"),
     (PLAN.replace("warm_start = true", "warm_start = 1"), "field 'reward.warm_start' must be true or false"),
+    (PLAN.replace("supervised = true", "supervised = 1"), "field 'reward.supervised' must be true or false"),
+    (PLAN.replace("warm_start = true", "warm_start = false"),
+     "field 'reward.supervised': the supervised term is fitted on the warm start's states"),
     (PLAN.replace("log_policy = true", "log_policy = true\nadvantage = true"),
      "'reward.log_policy' and 'reward.advantage': the DQN's step reward is one of them, not both"),
     (PLAN.replace("[demonstrations]\nepisodes = 4", "[demonstrations]\nepisodes = 1"),
@@ -168,6 +176,7 @@ def test_a_hallway_plan_runs_every_stage_and_renders_without_redoing_any(tmp_pat
     from policies.irl.dataset import load
 
     assert first["datasets"] == [str(out / "demonstrations" / dataset)]
+    assert trained["supervised_term"]["gradient_steps"] > 0  # [reward] supervised: held to the fit as it learnt
     assert first["rows"] == len(load(out / "demonstrations" / dataset).y)  # every state of the demonstrations
     assert json.loads((out / "bc" / "agent.json").read_text())["algo"] == "bc"
     from policies.belief.model import IntentBelief

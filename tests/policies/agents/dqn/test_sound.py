@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import torch
 
-from policies.agents.dqn.sound import IrlSoundEnv, standardised, train, warm_start
+from policies.agents.dqn.sound import IrlSoundEnv, SupervisedTerm, _fit_rows, standardised, train, warm_start
 from policies.agents.store import STOP_FILE, AgentInfo
 from policies.irl import dataset, reward
 from tests.helpers import run_summary, run_twin
@@ -96,6 +96,46 @@ def test_the_warm_start_fits_the_q_network_to_the_step_reward_of_every_sound(ste
             torch.as_tensor(standardised(model, X[:5]))))  # the target network starts from the fit too
     assert np.mean(np.abs(q - target)) < 0.1 * np.mean(np.abs(target))
     assert np.mean(q.argmax(axis=1) == target.argmax(axis=1)) > 0.9  # it chooses as the reward does
+
+
+def test_the_supervised_term_holds_the_q_network_to_the_step_reward_once_dqn_learns():
+    """SupervisedTerm after a rollout: DQN's gradient steps of Huber(Q(s, .), r(s, .)) on recorded states, none
+    before DQN itself starts learning."""
+    from stable_baselines3 import DQN
+
+    model = hand_made(3)
+    model.theta *= 0.05
+    X = model.mean + model.sd * np.random.default_rng(9).normal(size=(2_000, len(model.mean)))
+    dqn = DQN("MlpPolicy", _States(len(model.mean)), seed=0, device="cpu", learning_starts=100, batch_size=64,
+              gradient_steps=2, policy_kwargs={"net_arch": [128, 64]})
+    states, targets = _fit_rows(model, "advantage", X)
+    term = SupervisedTerm(states, targets, seed=1)
+    term.init_callback(dqn)
+
+    def error():
+        with torch.no_grad():
+            return float(torch.nn.functional.smooth_l1_loss(dqn.q_net(states), targets))
+
+    before = error()
+    dqn.num_timesteps = 100  # not past learning_starts: DQN does not learn, nor does the term
+    term.on_rollout_end()
+    assert error() == before and term.losses == []
+    dqn.num_timesteps = 101
+    for _ in range(1_500):
+        term.on_rollout_end()
+    assert len(term.losses) == 3_000  # DQN's gradient_steps a rollout
+    assert error() < before / 5
+    with torch.no_grad():
+        chosen = dqn.q_net(states).argmax(dim=1)
+    assert float((chosen == targets.argmax(dim=1)).float().mean()) > 0.9
+
+
+def test_the_supervised_term_without_a_warm_start_is_one_line_and_a_failure(tmp_path):
+    hand_made().save(tmp_path / "reward")
+    result = run_twin("dqn", "hallway", "--reward", str(tmp_path / "reward"), "--steps", "10", "--supervised",
+                      "--out", str(tmp_path / "agent"))
+    assert result.returncode != 0 and "give them (twin dqn --warm-start DATASET ...)" in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1 and not (tmp_path / "agent").exists()
 
 
 def test_a_warm_start_from_no_dataset_is_one_line_and_a_failure(tmp_path):
