@@ -18,6 +18,8 @@ The folder it writes:
     config.toml   the hallway configuration it was trained with
     model.zip     the DQN model
     reward.json, reward.npz   a copy of the reward it learnt on
+    monitor/, learning_curve.png, progress.json   its training episodes' returns and its progress, as
+                  twin train's (policies.agents.store)
 """
 
 from __future__ import annotations
@@ -198,6 +200,7 @@ def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: in
     from stable_baselines3.common import logger as sb3_logger
     from stable_baselines3.common.monitor import Monitor
 
+    from policies.agents.train import plot_learning_curve
     from twin.scenarios.hallway.env import HallwayEnv
 
     if supervised and not warm_start_from:
@@ -216,7 +219,8 @@ def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: in
         hallway_config = configuration.replace(hallway_config, **changes)
     folder = Path(out or f"dqn-{SCENARIO}")
     folder.mkdir(parents=True, exist_ok=True)
-    env = Monitor(IrlSoundEnv(HallwayEnv(config=hallway_config), reward, step_reward))
+    (folder / "monitor").mkdir(exist_ok=True)  # the episodes' returns, as twin train's (an experiment's curves)
+    env = Monitor(IrlSoundEnv(HallwayEnv(config=hallway_config), reward, step_reward), str(folder / "monitor" / "env0"))
     env.reset(seed=seed)
     hyperparameters = {"learning_rate": 1e-3, "buffer_size": 50_000, "learning_starts": min(1_000, steps // 4),
                        "batch_size": 64, "gamma": gamma, "train_freq": 4, "target_update_interval": 500,
@@ -252,6 +256,7 @@ def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: in
                                {"gradient_steps": len(term.losses),
                                 "last_loss": round(float(np.mean(term.losses[-1000:])), 4) if term.losses else None},
                                "episode_returns": returns}).save(folder)
+    plot_learning_curve(folder)
     return folder
 
 

@@ -159,6 +159,10 @@ def test_a_tiny_dqn_trains_and_runs_an_episode_in_the_twin(tmp_path, user_fmu):
     assert info["algo"] == "dqn" and info["steps"] == 300 and (agent / "model.zip").is_file()
     progress = json.loads((agent / "progress.json").read_text())  # what an experiment's display reads
     assert progress["steps"] == progress["target"] == 300 and "training: 100%" in result.stderr
+    from policies.agents.train import episodes
+
+    ends, returns = episodes(agent)  # its training episodes, for an experiment's returns and curves
+    assert list(ends) == [150, 300] and len(returns) == 2 and (agent / "learning_curve.png").is_file()
     summary = run_summary(tmp_path, "hallway", "--policy", str(agent), "--steps", "100", "--pedestrians", "2")
     assert summary["steps"] == 100 and summary["policy_decisions"] == 100 and summary["policy_timeouts"] == 0
     assert reward.load(agent).theta.shape == (508, 7)  # the reward it learnt on travels with it
