@@ -154,10 +154,11 @@ class SupervisedTerm(BaseCallback):
     reward of every sound at a batch of the reward's recorded states as DQN takes on its own TD loss. DQfD
     (Hester et al. 2018: J(Q) = J_DQ + λ1 J_n + λ2 J_E + λ3 J_L2) keeps its supervised term J_E on the
     demonstrations the same way; here, with λ2 = 1 and no n-step or L2 term, it is supervised by the learned
-    reward instead of a margin on the demonstrated sound. With the advantage step reward, where the target is Q*'s fixed point itself
-    (`warm_start`), the term and DQN's own loss pull towards the same Q; it holds the network there in the
-    states that come about once an episode (a greeting during a block, a guide's stop), which DQN's own
-    experience visits too seldom to keep right. states, targets: `_fit_rows` of the recorded states."""
+    reward instead of a margin on the demonstrated sound. With the advantage step reward, where the target
+    is Q*'s fixed point itself (`warm_start`), the term and DQN's own loss pull towards the same Q; it holds
+    the network there in the states that come about once an episode (a greeting during a block, a guide's
+    stop), which DQN's own experience visits too seldom to keep right. states, targets: `_fit_rows` of the
+    recorded states."""
 
     def __init__(self, states, targets, seed: int) -> None:
         import torch
