@@ -177,7 +177,8 @@ class SupervisedTerm(BaseCallback):
         model = self.model
         if model.num_timesteps <= model.learning_starts:  # DQN itself does not learn yet
             return
-        for _ in range(model.gradient_steps):
+        steps = model.gradient_steps if model.gradient_steps >= 0 else model.train_freq.frequency  # -1: one a step
+        for _ in range(steps):
             rows = torch.randint(len(self.states), (model.batch_size,), generator=self.generator)
             loss = torch.nn.functional.smooth_l1_loss(model.q_net(self.states[rows]), self.targets[rows])
             model.policy.optimizer.zero_grad()
