@@ -11,6 +11,9 @@ evaluation on one core here) is the home-study-local plan's plain-ppo variant at
 
 then the checkpoints at 25,000, 50,000 and 100,000 decisions and the final model each play the plan's
 evaluation, 25 episodes from seed 100,000, scored by the plan's analysis (policies.experiments.home).
+`--run-warm SEED` is the same agent cloned from 8 episodes of the scripted robot first (`--warm-start
+--demo-episodes 8`), 20,480 decisions, checkpoints every 512: the clone (512, before the first update),
+10,240 and 20,480 play the same evaluation.
 """
 
 from __future__ import annotations
@@ -31,28 +34,32 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 BUDGETS = (25_000, 50_000, 100_000, 200_000)
+WARM_BUDGETS = (512, 10_240, 20_480)
 # the home-study-local plan at moderate sparsity (docs/results/home-study.md): 50 episodes each
 PLAN = {"plain PPO, 10,240 decisions": 0.087, "scripted": 0.780, "random": 0.008}
 
 
-def run(seed: int, out: Path) -> None:
+def run(seed: int, out: Path, warm: bool = False) -> None:
     from policies.agents.evaluate import episodes_of
     from policies.experiments.home import _cell
 
-    agent = out / f"plain-seed{seed}"
+    name, budgets = ("warm", WARM_BUDGETS) if warm else ("plain", BUDGETS)
+    agent = out / f"{name}-seed{seed}"
     subprocess.run(["twin", "--threads", "1", "train", "home", "--no-intent", "--constant-entropy",
-                    "--constant-discount", "--steps", str(BUDGETS[-1]), "--envs", "1", "--seed", str(seed),
-                    "--config", str(HERE / "home-interruptible.toml"), "--checkpoint-every", "25000",
+                    "--constant-discount", *(["--warm-start", "--demo-episodes", "8"] if warm else []),
+                    "--steps", str(budgets[-1]), "--envs", "1", "--seed", str(seed),
+                    "--config", str(HERE / "home-interruptible.toml"),
+                    "--checkpoint-every", str(budgets[0] if warm else 25_000),
                     "--eval-episodes", "0", "--out", str(agent)], check=True)
-    for k in BUDGETS:
-        at = out / f"plain-seed{seed}-{k}"
+    for k in budgets:
+        at = out / f"{name}-seed{seed}-{k}"
         at.mkdir(parents=True, exist_ok=True)
         for name in ("agent.json", "config.toml"):
             shutil.copy(agent / name, at / name)
-        model = agent / "model.zip" if k == BUDGETS[-1] else agent / "checkpoints" / f"model_{k}_steps.zip"
+        model = agent / "model.zip" if k == budgets[-1] else agent / "checkpoints" / f"model_{k}_steps.zip"
         shutil.copy(model, at / "model.zip")
         cell = _cell([episodes_of("home", str(at.resolve()), str(at / "config.toml"), 25, 100_000)])
-        (HERE / "budget" / f"plain-seed{seed}-{k}.json").write_text(json.dumps(cell, indent=1, default=str))
+        (HERE / "budget" / f"{name}-seed{seed}-{k}.json").write_text(json.dumps(cell, indent=1, default=str))
 
 
 def pooled(cells: list[dict]) -> tuple[float, float, float, int]:
@@ -67,16 +74,36 @@ def pooled(cells: list[dict]) -> tuple[float, float, float, int]:
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--run", type=int, metavar="SEED", help="train and evaluate this seed first")
+    parser.add_argument("--run-warm", type=int, metavar="SEED", help="train and evaluate the warm start first")
     parser.add_argument("--out", type=Path, default=Path("runs/home-budget"), help="where --run trains")
     args = parser.parse_args()
     if args.run is not None:
         run(args.run, args.out)
-    seeds = sorted({int(p.name.split("-")[1][4:]) for p in (HERE / "budget").glob("plain-seed*-*.json")})
-    cells = {k: [json.loads((HERE / "budget" / f"plain-seed{s}-{k}.json").read_text()) for s in seeds]
-             for k in BUDGETS}
+    if args.run_warm is not None:
+        run(args.run_warm, args.out, warm=True)
+    figure, ax = plt.subplots(figsize=(6.4, 4))
+    plot(ax, "plain", BUDGETS, "C0", "plain PPO")
+    plot(ax, "warm", WARM_BUDGETS, "C3", "plain PPO cloned from the scripted robot first")
+    for (name, value), style in zip(PLAN.items(), (":", "--", "-.")):
+        ax.axhline(100 * value, color="grey", linestyle=style, label=f"{name} (the plan)")
+    ax.set_xscale("log")
+    ax.set_xlabel("training decisions")
+    ax.set_ylabel("task completion per episode (%)")
+    ax.set_title("home, moderate sparsity: plain PPO by training budget", fontsize=9)
+    ax.legend(fontsize=7, loc="center right")
+    figure.tight_layout()
+    figure.savefig(HERE / "budget.png", dpi=120)
+    print(f"wrote {HERE / 'budget.png'}", file=sys.stderr)
+
+
+def plot(ax, name: str, budgets: tuple[int, ...], colour: str, label: str) -> None:
+    """Prints the table of one agent's budgets and draws its points: each seed's and both seeds' (95 % CI)."""
+    seeds = sorted({int(p.name.split("-")[1][4:]) for p in (HERE / "budget").glob(f"{name}-seed*-*.json")})
+    cells = {k: [json.loads((HERE / "budget" / f"{name}-seed{s}-{k}.json").read_text()) for s in seeds]
+             for k in budgets}
+    print(f"\n{label}\n")
     print("| decisions | completion, both seeds | by seed | navigation | question | delivery | tasks |")
     print("|---|---|---|---|---|---|---|")
-    figure, ax = plt.subplots(figsize=(6.4, 4))
     rows = []
     for k, by_seed in cells.items():
         mean, low, high, n = pooled([c["completion"] for c in by_seed])
@@ -87,22 +114,11 @@ def main() -> None:
               + " | ".join(f"{100 * v:.1f} %" for v in tasks.values())
               + f" | {sum(c['completed'] for c in by_seed)} / {sum(c['requested'] for c in by_seed)} |")
         rows.append((k, mean, low, high))
-        for s, c in zip(seeds, by_seed):
-            ax.plot(k, 100 * c["completion"]["mean"], "o", color=f"C{s + 1}", alpha=0.5,
-                    label=f"seed {s}" if k == BUDGETS[0] else None)
+        for c in by_seed:
+            ax.plot(k, 100 * c["completion"]["mean"], "o", color=colour, alpha=0.3)
     k, mean, low, high = (np.array(col) for col in zip(*rows))
-    ax.errorbar(k, 100 * mean, yerr=[100 * (mean - low), 100 * (high - mean)], color="C0", marker="s",
-                capsize=3, label="plain PPO, both seeds (95 % CI)")
-    for (name, value), style in zip(PLAN.items(), (":", "--", "-.")):
-        ax.axhline(100 * value, color="grey", linestyle=style, label=f"{name} (the plan)")
-    ax.set_xscale("log")
-    ax.set_xlabel("training decisions")
-    ax.set_ylabel("task completion per episode (%)")
-    ax.set_title("home, moderate sparsity: plain PPO by training budget", fontsize=9)
-    ax.legend(fontsize=7)
-    figure.tight_layout()
-    figure.savefig(HERE / "budget.png", dpi=120)
-    print(f"wrote {HERE / 'budget.png'}", file=sys.stderr)
+    ax.errorbar(k, 100 * mean, yerr=[100 * (mean - low), 100 * (high - mean)], color=colour, marker="s",
+                capsize=3, label=f"{label}: both seeds (95 % CI), each seed (dots)")
 
 
 if __name__ == "__main__":
