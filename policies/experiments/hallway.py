@@ -167,8 +167,9 @@ def prepare(plan: Plan, out: Path, address: str | None = None, progress: bool = 
             map_calls(calls, "fitting", progress=progress)
 
 
-def _play(plan: Plan, out: Path, who: str, path: str) -> str:
-    """One closed-loop evaluation: a trained agent (a run's name) or a baseline, on the plan's seeds."""
+def _play(plan: Plan, out: Path, who: str, path: str, seed: int = EVAL_SEED) -> str:
+    """One closed-loop evaluation: a trained agent (a run's name) or a baseline, on the plan's seeds (the
+    plan's episodes from `seed`)."""
     import torch
 
     torch.set_num_threads(1)
@@ -178,7 +179,7 @@ def _play(plan: Plan, out: Path, who: str, path: str) -> str:
         from twin import scenarios
 
         runs = summaries(scenarios.get("hallway").configure(str(_config_file(out))),
-                         [EVAL_SEED + n for n in range(episodes)])
+                         [seed + n for n in range(episodes)])
     else:
         from policies.agents.evaluate import evaluate
 
@@ -188,12 +189,12 @@ def _play(plan: Plan, out: Path, who: str, path: str) -> str:
         policy = str({"reward": out / "reward", **rewards}.get(who, who))
         agents = {"bc": out / "bc", **{f"dqn-{k}": out / "dagger" / f"dqn-{k}" for k in rounds}}
         folder = agents.get(who, None if who in _baselines(plan) else out / "runs" / who)
-        result = evaluate(folder, episodes, seed=EVAL_SEED, policy=None if folder else policy, progress=False,
+        result = evaluate(folder, episodes, seed=seed, policy=None if folder else policy, progress=False,
                           scenario="hallway", config=None if folder else str(_config_file(out)))
         runs = result["runs"]
     keys = ("events_presented", "events_handled", "sound_precision", "sound_recall", "collisions", "time_to_goal_s",
             "episode_return")
-    Path(path).write_text(json.dumps({"episodes": episodes, "seed": EVAL_SEED,
+    Path(path).write_text(json.dumps({"episodes": episodes, "seed": seed,
                                       "summaries": [{k: r.get(k) for k in keys} for r in runs]}) + "\n")
     return path
 

@@ -22,11 +22,10 @@ WHO = ("demonstrator", "scripted", "reward")
 
 
 def play(plan_path: str, out: str, who: str, seed: int, episodes: int) -> list[dict]:
-    hallway.EVAL_SEED = seed
     plan = plans.load(plan_path)
     plan = dataclasses.replace(plan, evaluation={**plan.evaluation, "episodes": episodes})
     path = Path(out) / f".held-out-{seed}-{who}.json"
-    hallway._play(plan, Path(out), who, str(path))
+    hallway._play(plan, Path(out), who, str(path), seed)
     summaries = json.loads(path.read_text())["summaries"]
     path.unlink()
     return summaries

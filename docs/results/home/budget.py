@@ -35,8 +35,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 HERE = Path(__file__).resolve().parent
 BUDGETS = (25_000, 50_000, 100_000, 200_000)
 WARM_BUDGETS = (512, 10_240, 20_480)
-# the home-study-local plan at moderate sparsity (docs/results/home-study.md): 50 episodes each
-PLAN = {"plain PPO, 10,240 decisions": 0.087, "scripted": 0.780, "random": 0.008}
+# the home-study-local plan's cells at moderate sparsity (docs/results/home-study.md), 50 episodes each
+PLAN_CELLS = {"plain PPO, 10,240 decisions": "plain-ppo", "scripted": "scripted", "random": "random"}
 
 
 def run(seed: int, out: Path, warm: bool = False) -> None:
@@ -84,8 +84,10 @@ def main() -> None:
     figure, ax = plt.subplots(figsize=(6.4, 4))
     plot(ax, "plain", BUDGETS, "C0", "plain PPO")
     plot(ax, "warm", WARM_BUDGETS, "C3", "plain PPO cloned from the scripted robot first")
-    for (name, value), style in zip(PLAN.items(), (":", "--", "-.")):
-        ax.axhline(100 * value, color="grey", linestyle=style, label=f"{name} (the plan)")
+    cells = json.loads((HERE.parent / "home-study" / "results.json").read_text())["home"]["cells"]
+    for (name, cell), style in zip(PLAN_CELLS.items(), (":", "--", "-.")):
+        value = cells[cell]["moderate"]["completion"]["mean"]
+        ax.axhline(100 * value, color="grey", linestyle=style, label=f"{name} (the plan): {100 * value:.1f} %")
     ax.set_xscale("log")
     ax.set_xlabel("training decisions")
     ax.set_ylabel("task completion per episode (%)")

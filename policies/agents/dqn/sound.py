@@ -245,7 +245,6 @@ def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: in
     for name in (irl_reward.REWARD_JSON, irl_reward.REWARD_NPZ):
         shutil.copy(Path(reward_dir) / name, folder / name)
     (folder / "config.toml").write_text(configuration.dump(hallway_config, cls.name, cls.title))
-    returns = [float(r) for r in env.get_episode_rewards()]
     AgentInfo(scenario=SCENARIO, algo="dqn", intent=False, seed=seed, target_steps=steps,
               steps=int(model.num_timesteps),
               wall_time_s=round(time.monotonic() - started, 1),
@@ -257,7 +256,7 @@ def train(reward_dir: str, out: str | None = None, steps: int = 20_000, seed: in
                                "supervised_term": None if term is None else
                                {"gradient_steps": len(term.losses),
                                 "last_loss": round(float(np.mean(term.losses[-1000:])), 4) if term.losses else None},
-                               "episode_returns": returns}).save(folder)
+                               }).save(folder)
     plot_learning_curve(folder)
     return folder
 
