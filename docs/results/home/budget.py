@@ -54,8 +54,8 @@ def run(seed: int, out: Path, warm: bool = False) -> None:
     for k in budgets:
         at = out / f"{name}-seed{seed}-{k}"
         at.mkdir(parents=True, exist_ok=True)
-        for name in ("agent.json", "config.toml"):
-            shutil.copy(agent / name, at / name)
+        for file in ("agent.json", "config.toml"):
+            shutil.copy(agent / file, at / file)
         model = agent / "model.zip" if k == budgets[-1] else agent / "checkpoints" / f"model_{k}_steps.zip"
         shutil.copy(model, at / "model.zip")
         cell = _cell([episodes_of("home", str(at.resolve()), str(at / "config.toml"), 25, 100_000)])

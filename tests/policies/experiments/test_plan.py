@@ -42,6 +42,13 @@ def test_the_home_plan_is_six_methods_at_three_sparsities():
         assert by[("no-intent", "light", 0)].name == "ppo-no-intent-sparsity=light-seed0"
 
 
+def test_the_warm_home_plan_clones_every_agent_and_keeps_the_clone():
+    runs = plans.load(PLANS / "home-warm-local.toml").runs()
+    assert len(runs) == 2 * 3 * 2 and {dict(r.condition)["variant"] for r in runs} == {"full", "plain-ppo"}
+    assert all(r.train["warm_start"] and r.train["demo_episodes"] == 32 for r in runs)
+    assert all(r.train["checkpoint_every"] == 512 for r in runs)  # the first checkpoint: before any update
+
+
 def test_a_plan_without_variants_keeps_its_fingerprint():
     import dataclasses
     import hashlib
@@ -98,6 +105,7 @@ ppo = 100
     ("[conditions]\np_right = []", "field 'conditions.p_right' is an empty sweep"),
     ("[conditions]\np_right = [0.2, 1.5]", "field 'targets.p_right' must be at most 1, got 1.5"),
     ("[train]\nnet = [512, 0]", "field 'train.net'[1] must be within 1..4096, got 0"),
+    ("[train]\ncheckpoint_every = -5", "field 'train.checkpoint_every' must be within 0.."),
     ("[budgets]\nppo = 1", "unknown section [budgets] (did you mean [budget]?)"),
     ("[conditions]\nseed = [1, 2]", "field 'seed' is the run's"),
     ("[evaluation]\nfinal_fraction = 0", "field 'evaluation.final_fraction' must be within (0, 1]"),
