@@ -90,6 +90,17 @@ class Task(ABC):
         """The raw behavioural deviation indicators [Δspeech, Δface, Δact] of eq. (7); None: none."""
         return None
 
+    def emotion(self, vector: np.ndarray) -> float | None:
+        """The person's smoothed emotional positivity in the observation, whose fall over a decision is
+        Table 1's "user emotional fluctuation" for the counterexample automaton; None: the scenario has none
+        (the automaton then judges the largest tick-to-tick fall of Δspeech and Δface)."""
+        return None
+
+    def lets_run_on(self, action: int) -> bool:
+        """Whether the decision lets the running action run on (interruptible runs' `continue`): it starts
+        nothing, so the automaton's behavioural stagnation does not count it as a repeat."""
+        return False
+
     def safe(self, reward: float, info: dict) -> bool:
         """Whether a step of a demonstration counts as safe behaviour (no negative feedback)."""
         return reward >= 0.0

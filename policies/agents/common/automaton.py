@@ -3,10 +3,13 @@ Table 1, clustered into automaton states; transitions weighted by action frequen
 automaton masks the transitions that fail and shapes the reward with their failure rate.
 
 Collection (Table 1). A decision is a counterexample when what follows it shows one of the trigger
-signals: an explicit task interruption (the person idle on a pending request, or their load rising:
-Task.deviation's Δact), a user emotional fluctuation (the speech or face positivity falling by more than
-`fluctuation`: Δspeech, Δface), or behavioural stagnation (`stagnation` decisions in a row of the same
-action with nothing gained). Samples live in a sliding window of the last `window` decisions (older are
+signals: an explicit task interruption (Task.deviation's Δact: at home, idle feedback on a pending
+request or the person's load jumping), a user emotional fluctuation (the person's smoothed emotional
+positivity, Task.emotion, falling by more than `fluctuation` over the decision), or behavioural stagnation
+(`stagnation` decisions in a row starting the same action with nothing gained; letting a running action
+run on, Task.lets_run_on, starts none). Judged on the smoothed positivity and on jumps of the load, the
+scripted home robot's decisions are counterexamples far less often than on the raw tick-to-tick falls of
+the noisy speech and face channels and on every rise of the load, which made 60 % of them failures. Samples live in a sliding window of the last `window` decisions (older are
 "too old", Table 1's 1000 steps). Invalid samples are removed as the study says: a multimodal confidence
 (Task.confidence: the share of the person's modalities present) below 0.2 or a modality-missing ratio
 above 50 % (so below 0.5 in all); (state, action) cells with fewer than `min_support` observations are
@@ -81,10 +84,12 @@ class CounterexampleAutomaton:
 
     # ------------------------------------------------------------------ collection
 
-    def is_failure(self, deviation: np.ndarray | None, reward: float, repeats: int) -> bool:
-        """Table 1's triggers: deviation = [Δspeech, Δface, Δact] (Task.deviation); repeats: how many
-        decisions in a row took this action with nothing gained (reward <= 0)."""
-        if deviation is not None and (deviation[2] > 0 or max(deviation[0], deviation[1]) > self.fluctuation):
+    def is_failure(self, fluctuation: float, interrupted: bool, reward: float, repeats: int) -> bool:
+        """Table 1's triggers for one decision: fluctuation, how far the person's emotional positivity fell
+        over it (Task.emotion; the largest tick-to-tick fall of Δspeech, Δface where a scenario has none);
+        interrupted, an explicit interruption during it (Task.deviation's Δact); repeats, how many decisions
+        in a row started this action with nothing gained (reward <= 0)."""
+        if interrupted or fluctuation > self.fluctuation:
             return True
         return reward <= 0 and repeats >= self.stagnation
 

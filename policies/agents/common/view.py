@@ -48,20 +48,28 @@ class AgentView(gymnasium.Wrapper):
     def step(self, action):
         automaton = self.context.automaton
         before = self.context.state() if automaton is not None else None
+        emotion = self.task.emotion(self.context.vector) if automaton is not None else None
         self.context.acted(action)
         self.context.worst_deviation[:] = 0.0
         _, reward, terminated, truncated, info = self.env.step(action)
         if automaton is not None:
-            reward += self._counterexample(automaton, before, int(np.ravel(action)[0]), reward)
+            reward += self._counterexample(automaton, before, emotion, int(np.ravel(action)[0]), reward)
         return self.context.observation(), reward, terminated, truncated, info
 
-    def _counterexample(self, automaton: CounterexampleAutomaton, before: np.ndarray, action: int,
-                        reward: float) -> float:
-        """Records the decision as a sample of the automaton; returns the reward's shaping term."""
+    def _counterexample(self, automaton: CounterexampleAutomaton, before: np.ndarray, emotion: float | None,
+                        action: int, reward: float) -> float:
+        """Records the decision (taken in state `before`, the person's emotional positivity then `emotion`)
+        as a sample of the automaton; returns the reward's shaping term."""
         gained = reward > 0
-        self._repeats = 0 if gained else (self._repeats + 1 if action == self._last_action else 1)
-        self._last_action = action
-        failed = automaton.is_failure(self.context.worst_deviation, reward, self._repeats)
+        if not self.task.lets_run_on(action):
+            self._repeats = 0 if gained else (self._repeats + 1 if action == self._last_action else 1)
+            self._last_action = action
+        elif gained:
+            self._repeats = 0
+        worst = self.context.worst_deviation
+        fluctuation = (max(worst[0], worst[1]) if emotion is None
+                       else max(0.0, emotion - self.task.emotion(self.context.vector)))
+        failed = automaton.is_failure(fluctuation, bool(worst[2] > 0), reward, self._repeats)
         automaton.record(Sample(before, action, self.context.state(), failed,
                                 self.context.task.confidence(self.context.vector)))
         return automaton.shaping(before, action)

@@ -525,11 +525,63 @@ def test_table_1s_triggers_make_a_counterexample():
     from policies.agents.common.automaton import CounterexampleAutomaton
 
     a = CounterexampleAutomaton(4)
-    assert a.is_failure(np.array([0.0, 0.0, 1.0]), 0.0, 1)  # an explicit interruption
-    assert a.is_failure(np.array([0.3, 0.0, 0.0]), 1.0, 1)  # an emotional fluctuation beyond 0.2
-    assert not a.is_failure(np.array([0.1, 0.1, 0.0]), 0.0, 4)
-    assert a.is_failure(np.zeros(3), 0.0, 5)  # stagnation: five of the same with nothing gained
-    assert not a.is_failure(np.zeros(3), 1.0, 5)
+    assert a.is_failure(0.0, True, 0.0, 1)  # an explicit interruption
+    assert a.is_failure(0.3, False, 1.0, 1)  # an emotional fluctuation beyond 0.2
+    assert not a.is_failure(0.1, False, 0.0, 4)
+    assert a.is_failure(0.0, False, 0.0, 5)  # stagnation: five of the same with nothing gained
+    assert not a.is_failure(0.0, False, 1.0, 5)
+
+
+def test_a_decision_is_judged_on_the_fall_of_the_smoothed_positivity_and_continue_repeats_nothing():
+    """AgentView._counterexample on hand-made decisions at home: f_emo falling 0.3 over a decision is a
+    fluctuation, 0.1 is not (whatever the raw channels did between ticks); five `continue`s in a row after
+    one wait are no stagnation, five waits are."""
+    from types import SimpleNamespace
+
+    from policies.agents.common.automaton import CounterexampleAutomaton
+    from policies.agents.common.view import AgentView
+    from twin.scenarios.home import observation as o
+    from twin.scenarios.home.actions import CONTINUE, index
+    from twin.scenarios.home.config import HomeConfig
+    from twin.scenarios.home.task import HomeTask
+
+    automaton = CounterexampleAutomaton(CONTINUE + 1)
+    task = HomeTask(HomeConfig(), gymnasium.spaces.Discrete(CONTINUE + 1))
+    view = SimpleNamespace(task=task, _repeats=0, _last_action=None,
+                           context=SimpleNamespace(worst_deviation=np.array([0.9, 0.9, 0.0]), vector=None,
+                                                   state=lambda: np.ones(o.SIZE), task=task))
+    after = np.zeros(o.SIZE)
+    after[o.SPEECH_MISSING] = after[o.FACE_MISSING] = after[o.SEMANTIC_MISSING] = 0.0  # all modalities: kept
+
+    def decide(action, emotion_before, emotion_after):
+        after[o.EMOTION] = emotion_after
+        view.context.vector = after
+        AgentView._counterexample(view, automaton, np.ones(o.SIZE), emotion_before, action, 0.0)
+        return automaton.samples[-1].failure
+
+    assert decide(index("wait"), 0.8, 0.5)  # a fall of 0.3
+    assert not decide(CONTINUE, 0.6, 0.5)  # 0.1: not a fluctuation, though the raw channels fell 0.9
+    assert not any(decide(CONTINUE, 0.5, 0.5) for _ in range(5)) and view._repeats == 1
+    assert [decide(index("wait"), 0.5, 0.5) for _ in range(4)] == [False, False, False, True]
+
+
+def test_home_interruption_is_idle_feedback_or_a_load_jump_not_the_drift_of_a_pending_request():
+    from twin.scenarios.home import observation as o
+    from twin.scenarios.home.actions import ACTIONS
+    from twin.scenarios.home.config import HomeConfig
+    from twin.scenarios.home.task import LOAD_JUMP, HomeTask
+
+    task, before = HomeTask(HomeConfig(), gymnasium.spaces.Discrete(len(ACTIONS))), np.zeros(o.SIZE)
+
+    def interrupted(present, idle, load):
+        v = np.zeros(o.SIZE)
+        v[o.FEEDBACK] = [present, 0.0, load, idle]
+        return task.deviation(v, before)[2]
+
+    assert interrupted(1.0, 1.0, 0.0) == 1.0  # the person idle on their request
+    assert interrupted(1.0, 0.0, LOAD_JUMP) == 1.0  # e.g. spoken to while busy
+    assert interrupted(1.0, 0.0, 0.04) == 0.0  # two seconds of a pending request
+    assert interrupted(0.0, 1.0, 0.3) == 0.0  # no feedback this tick
 
 
 def test_the_automaton_masks_the_failing_transition_of_a_faulty_state_and_shapes_its_reward():

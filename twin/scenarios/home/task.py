@@ -16,6 +16,9 @@ from twin.scenarios.user_behaviour import CATEGORIES, INTENTS, OBJECT_ROOMS
 NET = {"net_arch": [128, 128, 128]}  # "a three layer fully connected policy network"
 PPO = {"n_steps": 512, "n_epochs": 4, "batch_size": 64, "learning_rate": 3e-4, "gamma": 0.99, "gae_lambda": 0.95,
        "clip_range": 0.2, "ent_coef": 0.01, "policy_kwargs": NET}  # study 000, section 3.5
+# The smallest rise of the person's load that something the robot does causes at once (speaking to them
+# while they are busy; a wrong answer 0.2, a bump 0.3): an explicit interruption (Δact).
+LOAD_JUMP = 0.1
 _SEMANTIC_INPUT = slice(o.SEMANTIC.start, o.SENTIMENT + 1)  # the embedding and its sentiment
 
 
@@ -57,9 +60,18 @@ class HomeTask(Task):
                 mask[i] = 0.0
         return mask
 
+    def emotion(self, vector):
+        """f_emo, the robot's fused and smoothed reading of the person's emotional positivity."""
+        return float(vector[o.EMOTION])
+
+    def lets_run_on(self, action):
+        return action == CONTINUE
+
     def deviation(self, vector, previous):
         """[Δspeech, Δface, Δact] of eq. (7): the fall of the speech-emotion confidence and of the face's
-        positivity since the last tick, and an interruption (idle feedback or a load increase)."""
+        positivity since the last tick, and an interruption: idle feedback, or the person's load risen by
+        LOAD_JUMP or more since the last feedback. A pending request alone raises the load 0.02 a second
+        (0.05 urgent), so any rise would make every feedback on a request being served an interruption."""
         if previous is None:
             return np.zeros(3)
 
@@ -74,7 +86,7 @@ class HomeTask(Task):
 
         feedback = vector[o.FEEDBACK]
         interrupted = float(feedback[o.FEEDBACK_PRESENT] > 0.5 and (feedback[o.FEEDBACK_IDLE] > 0.5
-                                                                    or feedback[o.FEEDBACK_LOAD] > 0.0))
+                                                                    or feedback[o.FEEDBACK_LOAD] >= LOAD_JUMP))
         return np.array([fall(speech(previous), speech(vector)), fall(face(previous), face(vector)), interrupted])
 
 
