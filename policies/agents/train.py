@@ -22,9 +22,10 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback, EvalCallback
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+from tqdm import tqdm
 
 from policies.agents.common.automaton import CounterexampleAutomaton
-from policies.agents.common.callbacks import ProgressBar, ProgressFile, StopFile
+from policies.agents.common.callbacks import ProgressBar, ProgressFile, StopFile, write_phase
 from policies.agents.common.context import View
 from policies.agents.common.demonstrations import demonstrations
 from policies.agents.common.entropy import EntropySchedule, default_target
@@ -268,12 +269,17 @@ def train(options: TrainOptions) -> Path:
             raise TwinError(f"{options.belief} is a belief for the {given.scenario} scenario, not {options.scenario}")
     out.mkdir(parents=True, exist_ok=True)
     (out / "config.toml").write_text(configuration.dump(config, cls.name, cls.title))
+
+    def phase(what: str) -> None:
+        write_phase(out / "progress.json", options.steps, what)
+
     belief = None
     if options.intent:
         belief = out / BELIEF_FILE
         if options.belief:
             shutil.copyfile(options.belief, belief)
         else:
+            phase("fitting the belief")
             # On the run's own configuration: a belief of the default episodes would be a belief of another
             # corridor or home (another length, people count, decision period) than the one the agent learns in.
             fit_belief(options.scenario, episodes=options.belief_episodes, held_out=2, seed=options.seed,
@@ -281,6 +287,7 @@ def train(options: TrainOptions) -> Path:
     params = hyperparameters(options, task, options.steps)
     safe = demos = None
     if options.safe_kl is not None or options.warm_start:
+        phase(f"recording {options.demo_episodes} demonstrations")
         demos = demonstrations(options.scenario, config, options.demo_episodes, options.seed, params["gamma"],
                                belief, options.safe_kl, _view(options))
     if options.safe_kl is not None:
@@ -301,7 +308,15 @@ def train(options: TrainOptions) -> Path:
     try:
         model = _model(options, task, env, params, info, safe, out / "tb")
         if options.warm_start:
-            warm_start(model, demos.observations, demos.actions, demos.returns, seed=options.seed)
+            with tqdm(desc="cloning the demonstrations", unit="epoch", leave=False,
+                      disable=not options.progress) as bar:
+                def cloned(epoch: int, epochs: int) -> None:
+                    bar.total = epochs
+                    bar.update()
+                    phase(f"cloning, epoch {epoch}/{epochs}")
+
+                warm_start(model, demos.observations, demos.actions, demos.returns, seed=options.seed,
+                           on_epoch=cloned)
             if options.algo == "sac":  # its critics learn from the demonstrated touches too
                 demos.seed_replay_buffer(model.replay_buffer)
         _learn(model, info, options, config, belief, out, options.steps, automaton=automaton)

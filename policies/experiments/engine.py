@@ -246,6 +246,15 @@ def map_calls(calls: list[tuple[str, Callable, tuple]], desc: str, cpus_per_call
     return results
 
 
+def _describe(name: str, progress: dict[str, Any]) -> str:
+    """One running run in the progress display: its steps, or what it does before it learns."""
+    if "phase" in progress:
+        return f"{name} {progress['phase']}"
+    mean = progress.get("mean_return")
+    return (f"{name} {progress.get('steps', 0)}/{progress.get('target', '?')}"
+            + (f" return {mean:.2f}" if mean is not None else ""))
+
+
 def _progress(folder: Path) -> dict[str, Any]:
     try:
         return json.loads((folder / "progress.json").read_text())
@@ -324,10 +333,7 @@ def run_plans(experiments: list[tuple[Plan, Path]], address: str | None = None, 
                 bar.n = min(total, done + sum(p.get("steps", 0) for p in live.values()))
                 bar.set_description(f"{names}: {sum(len(rec['runs']) for rec in records)} done, {len(running)} "
                                     f"running, {len(queue)} queued", refresh=False)
-                bar.set_postfix_str("; ".join(
-                    f"{name} {p.get('steps', 0)}/{p.get('target', '?')}"
-                    + (f" return {p['mean_return']:.2f}" if p.get("mean_return") is not None else "")
-                    for name, p in live.items()), refresh=False)
+                bar.set_postfix_str("; ".join(_describe(name, p) for name, p in live.items()), refresh=False)
                 bar.refresh()
         except BaseException:
             _stop_runs({ref: folder[i, r.name] for ref, (i, r) in running.items()})  # each saves where it is

@@ -9,8 +9,9 @@ positivity, Task.emotion, falling by more than `fluctuation` over the decision),
 (`stagnation` decisions in a row starting the same action with nothing gained; letting a running action
 run on, Task.lets_run_on, starts none). Judged on the smoothed positivity and on jumps of the load, the
 scripted home robot's decisions are counterexamples far less often than on the raw tick-to-tick falls of
-the noisy speech and face channels and on every rise of the load, which made 60 % of them failures. Samples live in a sliding window of the last `window` decisions (older are
-"too old", Table 1's 1000 steps). Invalid samples are removed as the study says: a multimodal confidence
+the noisy speech and face channels and on every rise of the load, which made 68–83 % of them failures.
+Samples live in a sliding window of the last `window` decisions (older are "too old", Table 1's 1000
+steps). Invalid samples are removed as the study says: a multimodal confidence
 (Task.confidence: the share of the person's modalities present) below 0.2 or a modality-missing ratio
 above 50 % (so below 0.5 in all); (state, action) cells with fewer than `min_support` observations are
 too sparse to judge; a state whose action distribution is within KL 0.02 of the window's mean is "not an

@@ -38,6 +38,12 @@ class ProgressBar(BaseCallback):
         self.bar.close()
 
 
+def write_phase(path: Path, total: int, phase: str) -> None:
+    """progress.json before learning starts, saying what the run does meanwhile (fitting its belief,
+    recording demonstrations, cloning them: minutes, for the full home method)."""
+    path.write_text(json.dumps({"steps": 0, "target": total, "phase": phase}))
+
+
 class ProgressFile(BaseCallback):
     """Rewrites progress.json (steps, target, mean return of the last episodes) every few seconds, for an
     experiment's progress display to read from wherever the run is."""

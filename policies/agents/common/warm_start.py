@@ -20,6 +20,7 @@ a clipped one.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import gymnasium
 import numpy as np
@@ -54,9 +55,11 @@ def _losses(model, obs: dict[str, torch.Tensor], actions: torch.Tensor, returns:
 
 
 def warm_start(model, observations: dict[str, np.ndarray], actions: np.ndarray, returns: np.ndarray,
-               epochs: int = 100, batch_size: int = 256, learning_rate: float = 1e-3, seed: int = 0) -> float:
+               epochs: int = 100, batch_size: int = 256, learning_rate: float = 1e-3, seed: int = 0,
+               on_epoch: Callable[[int, int], None] | None = None) -> float:
     """Clones (observation, action, return) triples into a Stable-Baselines3 PPO or SAC model; returns the
-    final minibatch loss (action error plus value error)."""
+    final minibatch loss (action error plus value error). on_epoch(done, epochs) is called after each epoch,
+    for progress: with the full home method's networks an epoch takes seconds."""
     obs = {key: torch.as_tensor(value, dtype=torch.float32) for key, value in observations.items()}
     acts = torch.as_tensor(np.asarray(actions))
     if isinstance(model.action_space, gymnasium.spaces.Box):
@@ -68,12 +71,14 @@ def warm_start(model, observations: dict[str, np.ndarray], actions: np.ndarray, 
     generator = torch.Generator().manual_seed(seed)
     model.policy.set_training_mode(True)
     loss = torch.zeros(())
-    for _ in range(epochs):
+    for epoch in range(epochs):
         for index in torch.randperm(len(acts), generator=generator).split(batch_size):
             loss = _losses(model, {key: value[index] for key, value in obs.items()}, acts[index], targets[index])
             optimiser.zero_grad()
             loss.backward()
             optimiser.step()
+        if on_epoch is not None:
+            on_epoch(epoch + 1, epochs)
     model.policy.set_training_mode(False)
     with torch.no_grad():
         if sac:

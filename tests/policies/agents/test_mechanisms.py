@@ -290,8 +290,10 @@ def test_warm_start_clones_the_demonstrated_torques_and_their_returns_into_the_a
                 float(np.abs(values.numpy().ravel() - test_returns).mean()))
 
     before = errors()
-    warm_start(model, {"state": state}, actions, returns, epochs=30)
+    epochs = []
+    warm_start(model, {"state": state}, actions, returns, epochs=30, on_epoch=lambda *done: epochs.append(done))
     after = errors()
+    assert epochs == [(e, 30) for e in range(1, 31)]  # progress after each epoch
     assert after[0] < 0.1 < before[0] and after[1] < 0.1 < before[1], (before, after)
     if algo == "ppo":  # exploration is set, not cloned
         np.testing.assert_allclose(model.policy.log_std.detach().numpy(), math.log(0.1), rtol=1e-6)

@@ -163,6 +163,13 @@ def test_two_plans_run_from_one_queue_each_into_its_folder_and_are_kept_when_run
     assert {m: m.stat().st_mtime_ns for m in out.glob("*/runs/*/model.zip")} == models  # nothing trained again
 
 
+def test_the_display_says_what_a_run_does_before_it_learns_then_its_steps():
+    from policies.experiments.engine import _describe
+    assert _describe("full", {"steps": 0, "target": 10, "phase": "cloning, epoch 3/100"}) == "full cloning, epoch 3/100"
+    assert _describe("full", {"steps": 512, "target": 10240, "mean_return": -1.5}) == "full 512/10240 return -1.50"
+    assert _describe("full", {}) == "full 0/?"
+
+
 def test_an_unreachable_address_is_one_line(tmp_path):
     result = run_twin("experiment", "run", str(CI_PLAN), "--out", str(tmp_path / "exp"), "--address",
                       "127.0.0.1:1")
