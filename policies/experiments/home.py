@@ -290,15 +290,17 @@ def _verdict(results: dict[str, Any]) -> str:
             f"completes {100 * learnt[best]:.1f} %{against}.")
 
 
+def percent(c: dict[str, Any] | None) -> str:
+    """A completion rate and its interval in %, the interval clipped to [0, 100] % where a rate cannot go."""
+    if not c or c["mean"] is None:
+        return "n/a"
+    if c["ci"] is None:
+        return f"{100 * c['mean']:.1f} %"
+    return f"{100 * c['mean']:.1f} % [{max(0.0, 100 * c['ci'][0]):.1f}, {min(100.0, 100 * c['ci'][1]):.1f}]"
+
+
 def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel) -> list[str]:
     """The home sections of the write-up; rel: a figure's path as the page links it."""
-    def pct(c):  # a completion rate and its interval, which cannot leave [0, 100] %
-        if not c or c["mean"] is None:
-            return "n/a"
-        if c["ci"] is None:
-            return f"{100 * c['mean']:.1f} %"
-        return f"{100 * c['mean']:.1f} % [{max(0.0, 100 * c['ci'][0]):.1f}, {min(100.0, 100 * c['ci'][1]):.1f}]"
-
     e = results["episodes"]
     lines = ["## Task completion", "",
              f"Each trained agent played {e['episodes']} evaluation episodes at the sparsity it was trained at, the "
@@ -317,7 +319,7 @@ def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel)
             seeds = "" if not cell or len(cell["completion_by_seed"]) < 2 else \
                 " (seeds " + ", ".join("n/a" if v is None else f"{100 * v:.0f}"
                                        for v in cell["completion_by_seed"]) + ")"
-            cells.append("n/a" if not cell else pct(cell["completion"]) + seeds)
+            cells.append("n/a" if not cell else percent(cell["completion"]) + seeds)
         lines.append(f"| {method} | " + " | ".join(cells) + " |")
     lines += ["", _verdict(results)]
     if "completion" in figures:
@@ -328,8 +330,9 @@ def markdown(plan: Plan, results: dict[str, Any], figures: dict[str, Path], rel)
         for level in SPARSITIES:
             if level in by:
                 cell = by[level]
-                lines.append(f"| {method} | {level} | " + " | ".join(pct(cell["completion_by_task"][t]) for t in TASKS)
-                             + f" | {ci(cell['return'], 1)} | {cell['completed']} / {cell['requested']} |")
+                by_task = " | ".join(percent(cell["completion_by_task"][t]) for t in TASKS)
+                lines.append(f"| {method} | {level} | {by_task} | {ci(cell['return'], 1)} | {cell['completed']} / "
+                             f"{cell['requested']} |")
     lines += ["", "## Intent-change response delay", "",
               "From a change of intent that brings a new request until the robot starts an action towards it "
               "(docs/scenarios.md); changes the running action already served are counted apart. Study: "

@@ -26,7 +26,16 @@ import numpy as np
 from policies.agents.common.automaton import CounterexampleAutomaton
 from policies.agents.store import AUTOMATON_FILE, AgentInfo
 from policies.experiments import plan as plans
-from policies.experiments.home import BASELINES, SPARSITIES, _cell, _method, _play, _sparsity, evaluations_folder
+from policies.experiments.home import (
+    BASELINES,
+    SPARSITIES,
+    _cell,
+    _method,
+    _play,
+    _sparsity,
+    evaluations_folder,
+    percent,
+)
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -85,15 +94,14 @@ def main() -> None:
     print("| method | " + " | ".join(SPARSITIES) + " |\n|---|---|---|---|")
     for label, by_level in cells.items():
         print(f"| {label} | " + " | ".join(
-            f"{100 * c['completion']['mean']:.1f} % [{100 * c['completion']['ci'][0]:.1f}, "
-            f"{100 * c['completion']['ci'][1]:.1f}] ({', '.join(f'{100 * s:.0f}' for s in c['completion_by_seed'])})"
+            f"{percent(c['completion'])} ({', '.join(f'{100 * s:.0f}' for s in c['completion_by_seed'])})"
             for c in by_level.values()) + " |")
     figure, ax = plt.subplots(figsize=(7.5, 4))
     width = 0.8 / len(cells)
     for i, (label, by_level) in enumerate(cells.items()):
         means = np.array([100 * by_level[level]["completion"]["mean"] for level in SPARSITIES])
-        low = np.array([100 * by_level[level]["completion"]["ci"][0] for level in SPARSITIES])
-        high = np.array([100 * by_level[level]["completion"]["ci"][1] for level in SPARSITIES])
+        low = np.array([100 * max(0.0, by_level[level]["completion"]["ci"][0]) for level in SPARSITIES])
+        high = np.array([100 * min(1.0, by_level[level]["completion"]["ci"][1]) for level in SPARSITIES])
         ax.bar(np.arange(3) + (i - len(cells) / 2 + 0.5) * width, means, width, yerr=[means - low, high - means],
                capsize=2, label=label)
     ax.axhline(78.14, color="grey", linestyle=":", label="the study at heavy sparsity: 78.14 %")
