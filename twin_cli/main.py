@@ -323,7 +323,7 @@ def _cmd_train(args) -> int:
             scenario=args.scenario, algo=args.algo, intent=not args.no_intent, steps=args.steps or 100_000,
             seed=args.seed, out=args.out, envs=args.envs or default_envs(args.env_processes),
             processes=args.env_processes, train_freq=args.train_freq, gradient_steps=args.gradient_steps,
-            net=args.net,
+            net=args.net, learning_rate=args.learning_rate,
             config=args.config, belief=args.belief,
             belief_episodes=args.belief_episodes, safe_kl=args.safe_kl, demo_episodes=args.demo_episodes,
             warm_start=args.warm_start, masking=not args.no_masking, entropy_schedule=not args.constant_entropy,
@@ -882,6 +882,8 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--net", type=_positive_int, nargs="+", default=None, metavar="UNITS",
                        help="hidden layer sizes of the policy and value networks (default: the scenario's; the "
                             "Reacher study's are --net 512 512 512)")
+    train.add_argument("--learning-rate", type=_positive_float, default=None, metavar="RATE",
+                       help="the optimisers' step size (default: the scenario's, 3e-4)")
     train.add_argument("--resume", default=None, metavar="DIR", help="continue the agent in DIR")
     train.add_argument("--config", default=None, help="scenario configuration file")
     train.add_argument("--belief", default=None, help="use this belief model (twin belief fit) instead of fitting one")

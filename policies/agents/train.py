@@ -85,6 +85,7 @@ class TrainOptions:
     eval_every: int = 0  # steps between evaluations (0: ten in the run)
     eval_episodes: int = 2  # episodes per evaluation (0: no evaluations)
     net: list[int] | None = None  # hidden layer sizes of the policy and value networks (None: the task's)
+    learning_rate: float | None = None  # the optimisers' step size (None: the task's, 3e-4 in every scenario)
     # Config changes for the first part of training, {"until": fraction of the steps, "overrides": {field:
     # value}}: the Reacher study's 50-50 first half. Applied from an episode's start, as ML-Agents does.
     curriculum: dict[str, Any] | None = None
@@ -206,6 +207,8 @@ def hyperparameters(options: TrainOptions, task, steps: int) -> dict[str, Any]:
     params["policy_kwargs"] = {**params.get("policy_kwargs", {})}
     if options.net is not None:
         params["policy_kwargs"]["net_arch"] = list(options.net)
+    if options.learning_rate is not None:
+        params["learning_rate"] = options.learning_rate
     if options.algo == "ppo":
         per_env = max(32, min(params["n_steps"] // options.envs, steps // options.envs))
         params["n_steps"] = per_env

@@ -112,6 +112,12 @@ def _fraction(low_open: bool = False) -> Callable:
     return check
 
 
+def _positive(value, where):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value < float("inf"):
+        raise PlanError(f"{where} must be a positive number, got {value!r}")
+    return float(value)
+
+
 def _positive_or_off(value, where):
     """A positive number, or false for none (TOML has no null)."""
     if value is False:
@@ -144,6 +150,7 @@ def _net(value, where):
 TRAIN_OPTIONS: dict[str, Callable] = {
     "intent": _bool, "warm_start": _bool, "masking": _bool, "entropy_schedule": _bool,
     "consistency_discount": _discount, "safe_kl": _positive_or_off, "soft_update": _tau_or_off, "net": _net,
+    "learning_rate": _positive,
     "train_freq": _whole(1), "gradient_steps": _whole(1, allow=(-1,)),
     "history": _whole(0, 100), "action_embedding": _bool, "long_term": _whole(0, 100),
     "automaton": _bool, "automaton_every": _whole(1, 100_000), "belief_episodes": _whole(1, 1000),

@@ -1,13 +1,14 @@
-"""The home-warm-local plan: each agent's clone against what 10,240 decisions of PPO made of it. Prints the
-table of docs/results.md ("Cloned first") and draws docs/results/home/warm.png.
+"""A cloned-first home plan (home-warm-local, home-warm-slow-local): each agent's clone against what
+10,240 decisions of PPO made of it. Prints the table of docs/results.md ("Cloned first") and draws
+docs/results/home/warm/PLAN.png.
 
     python docs/results/home/warm.py OUT
 
-OUT is the plan's folder after `twin experiment run configs/experiments/home-warm-local.toml --out OUT`.
+OUT is the plan's folder after `twin experiment run configs/experiments/PLAN.toml --out OUT`.
 Every run's checkpoint at 512 decisions is its clone: saved before PPO's first update, with no automaton
 state yet (the automaton is first built after 2 updates). Each clone plays the plan's evaluation (25
 episodes from seed 100,000 at its run's sparsity; policies.experiments.home._play), two at a time; the
-cells are kept in warm/ beside this script, and only missing ones are played again. The trained agents'
+cells are kept in warm/PLAN/ beside this script, and only missing ones are played again. The trained agents'
 cells are the plan's own evaluations (OUT/evaluations), the scripted and random robots' too.
 """
 
@@ -63,8 +64,8 @@ def clone_folder(run: Path, into: Path) -> Path:
 
 
 def play_clones(plan, out: Path) -> None:
-    kept = HERE / "warm"
-    kept.mkdir(exist_ok=True)
+    kept = HERE / "warm" / plan.name
+    kept.mkdir(parents=True, exist_ok=True)
     todo = [(run, kept / f"{run.name}.json") for run in plan.runs() if not (kept / f"{run.name}.json").exists()]
     with ProcessPoolExecutor(2) as pool:
         jobs = [pool.submit(_play, str(clone_folder(out / "runs" / run.name, out / "clones" / run.name)), None, None,
@@ -82,7 +83,7 @@ def main() -> None:
     summaries = lambda path: json.loads(path.read_text())["summaries"]  # noqa: E731
     rows: dict[str, dict[str, list]] = {}
     for run in plan.runs():
-        for label, path in ((f"{_method(run)}, the clone", HERE / "warm" / f"{run.name}.json"),
+        for label, path in ((f"{_method(run)}, the clone", HERE / "warm" / plan.name / f"{run.name}.json"),
                             (f"{_method(run)}, after 10,240 decisions",
                              evaluations_folder(args.out) / f"{run.name}.json")):
             rows.setdefault(label, {}).setdefault(_sparsity(run), []).append(summaries(path))
@@ -90,7 +91,7 @@ def main() -> None:
         rows[policy] = {level: [summaries(evaluations_folder(args.out) / f"{policy}-sparsity={level}.json")]
                         for level in SPARSITIES}
     cells = {label: {level: _cell(groups) for level, groups in by_level.items()} for label, by_level in rows.items()}
-    (HERE / "warm.json").write_text(json.dumps(cells, indent=1) + "\n")
+    (HERE / "warm" / f"{plan.name}.json").write_text(json.dumps(cells, indent=1) + "\n")
     print("| method | " + " | ".join(SPARSITIES) + " |\n|---|---|---|---|")
     for label, by_level in cells.items():
         print(f"| {label} | " + " | ".join(
@@ -107,11 +108,11 @@ def main() -> None:
     ax.axhline(78.14, color="grey", linestyle=":", label="the study at heavy sparsity: 78.14 %")
     ax.set_xticks(range(3), SPARSITIES)
     ax.set_ylabel("task completion per episode (%, 95 % CI)")
-    ax.set_title("home-warm-local: cloned from the scripted robot, then PPO", fontsize=9)
+    ax.set_title(f"{plan.name}: cloned from the scripted robot, then PPO", fontsize=9)
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1, 1))
     figure.tight_layout()
-    figure.savefig(HERE / "warm.png", dpi=120)
-    print(f"wrote {HERE / 'warm.png'}", file=sys.stderr)
+    figure.savefig(HERE / "warm" / f"{plan.name}.png", dpi=120)
+    print(f"wrote {HERE / 'warm' / plan.name}.png", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -108,8 +108,10 @@ def test_a_home_agent_with_the_studys_mechanisms_and_interruptible_actions_train
     folder = tmp_path / "home"
     run_twin("train", "home", "--no-intent", "--steps", "128", "--envs", "1", "--eval-every", "1000000",
              "--history", "10", "--soft-update", "0.5", "--action-embedding", "--long-term", "4",
-             "--automaton", "--automaton-every", "1", "--config", str(config), "--out", str(folder), check=True)
+             "--automaton", "--automaton-every", "1", "--learning-rate", "1e-4", "--config", str(config),
+             "--out", str(folder), check=True)
     info = json.loads((folder / "agent.json").read_text())
+    assert info["hyperparameters"]["learning_rate"] == 1e-4
     assert (info["history"], info["soft_update"], info["intent_in_state"], info["previous_action"],
             info["long_term"], info["automaton"]) == (10, 0.5, False, True, 4, True)
     automaton = json.loads((folder / "automaton.json").read_text())
@@ -118,6 +120,16 @@ def test_a_home_agent_with_the_studys_mechanisms_and_interruptible_actions_train
     assert json.loads((folder / "agent.json").read_text())["steps"] == 256
     mean = evaluation(folder, 1)
     assert mean["steps"] == 3000 and mean["policy_timeouts"] == 0
+
+
+def test_the_learning_rate_is_the_scenarios_unless_asked():
+    from policies.agents.train import TrainOptions, hyperparameters
+    from twin import scenarios
+
+    cls = scenarios.get("home")
+    task = cls.make_task(cls.configure(None))
+    assert hyperparameters(TrainOptions("home"), task, 10_240)["learning_rate"] == 3e-4
+    assert hyperparameters(TrainOptions("home", learning_rate=3e-5), task, 10_240)["learning_rate"] == 3e-5
 
 
 @pytest.mark.parametrize("args, message", [
@@ -136,6 +148,7 @@ def test_a_home_agent_with_the_studys_mechanisms_and_interruptible_actions_train
     (["home", "--gradient-steps", "4"], "--train-freq and --gradient-steps are SAC settings"),
     (["reaching", "--algo", "sac", "--gradient-steps", "0"], "must be positive"),
     (["home", "--steps", "0"], "must be positive"),
+    (["home", "--learning-rate", "0"], "must be a positive number, got 0"),
 ])
 def test_bad_training_requests_are_one_line_errors(tmp_path, args, message):
     result = run_twin("train", *args, "--out", str(tmp_path / "out"))

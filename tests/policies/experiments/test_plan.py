@@ -105,6 +105,7 @@ ppo = 100
     ("[conditions]\np_right = []", "field 'conditions.p_right' is an empty sweep"),
     ("[conditions]\np_right = [0.2, 1.5]", "field 'targets.p_right' must be at most 1, got 1.5"),
     ("[train]\nnet = [512, 0]", "field 'train.net'[1] must be within 1..4096, got 0"),
+    ("[train]\nlearning_rate = 0", "field 'train.learning_rate' must be a positive number, got 0"),
     ("[train]\ncheckpoint_every = -5", "field 'train.checkpoint_every' must be within 0.."),
     ("[budgets]\nppo = 1", "unknown section [budgets] (did you mean [budget]?)"),
     ("[conditions]\nseed = [1, 2]", "field 'seed' is the run's"),
