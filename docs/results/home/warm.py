@@ -1,5 +1,5 @@
-"""A cloned-first home plan (home-warm-local, home-warm-slow-local): each agent's clone against what
-10,240 decisions of PPO made of it. Prints the table of docs/results.md ("Cloned first") and draws
+"""A cloned-first home plan (home-warm-local, home-warm-slow-local, home-warm-long-local): each agent's
+clone against what PPO made of it. Prints the table of docs/results.md ("Cloned first") and draws
 docs/results/home/warm/PLAN.png.
 
     python docs/results/home/warm.py OUT
@@ -79,34 +79,35 @@ def main() -> None:
     parser.add_argument("out", type=Path, help="the plan's folder")
     args = parser.parse_args()
     plan = plans.load(args.out / "plan.toml")
+    levels = [level for level in SPARSITIES if level in plan.conditions["sparsity"]]
     play_clones(plan, args.out)
     summaries = lambda path: json.loads(path.read_text())["summaries"]  # noqa: E731
     rows: dict[str, dict[str, list]] = {}
     for run in plan.runs():
         for label, path in ((f"{_method(run)}, the clone", HERE / "warm" / plan.name / f"{run.name}.json"),
-                            (f"{_method(run)}, after 10,240 decisions",
+                            (f"{_method(run)}, after {run.steps:,} decisions",
                              evaluations_folder(args.out) / f"{run.name}.json")):
             rows.setdefault(label, {}).setdefault(_sparsity(run), []).append(summaries(path))
     for policy in BASELINES:
         rows[policy] = {level: [summaries(evaluations_folder(args.out) / f"{policy}-sparsity={level}.json")]
-                        for level in SPARSITIES}
+                        for level in levels}
     cells = {label: {level: _cell(groups) for level, groups in by_level.items()} for label, by_level in rows.items()}
     (HERE / "warm" / f"{plan.name}.json").write_text(json.dumps(cells, indent=1) + "\n")
-    print("| method | " + " | ".join(SPARSITIES) + " |\n|---|---|---|---|")
+    print("| method | " + " | ".join(levels) + " |\n|---|" + "---|" * len(levels))
     for label, by_level in cells.items():
         print(f"| {label} | " + " | ".join(
             f"{percent(c['completion'])} ({', '.join(f'{100 * s:.0f}' for s in c['completion_by_seed'])})"
-            for c in by_level.values()) + " |")
+            for c in (by_level[level] for level in levels)) + " |")
     figure, ax = plt.subplots(figsize=(7.5, 4))
     width = 0.8 / len(cells)
     for i, (label, by_level) in enumerate(cells.items()):
-        means = np.array([100 * by_level[level]["completion"]["mean"] for level in SPARSITIES])
-        low = np.array([100 * max(0.0, by_level[level]["completion"]["ci"][0]) for level in SPARSITIES])
-        high = np.array([100 * min(1.0, by_level[level]["completion"]["ci"][1]) for level in SPARSITIES])
-        ax.bar(np.arange(3) + (i - len(cells) / 2 + 0.5) * width, means, width, yerr=[means - low, high - means],
-               capsize=2, label=label)
+        means = np.array([100 * by_level[level]["completion"]["mean"] for level in levels])
+        low = np.array([100 * max(0.0, by_level[level]["completion"]["ci"][0]) for level in levels])
+        high = np.array([100 * min(1.0, by_level[level]["completion"]["ci"][1]) for level in levels])
+        ax.bar(np.arange(len(levels)) + (i - len(cells) / 2 + 0.5) * width, means, width,
+               yerr=[means - low, high - means], capsize=2, label=label)
     ax.axhline(78.14, color="grey", linestyle=":", label="the study at heavy sparsity: 78.14 %")
-    ax.set_xticks(range(3), SPARSITIES)
+    ax.set_xticks(range(len(levels)), levels)
     ax.set_ylabel("task completion per episode (%, 95 % CI)")
     ax.set_title(f"{plan.name}: cloned from the scripted robot, then PPO", fontsize=9)
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1, 1))
