@@ -315,6 +315,12 @@ def _cmd_train(args) -> int:
     from policies.agents.train import TrainOptions, default_envs, resume, train
 
     if args.resume:
+        # A resumed agent goes on as it was trained (its agent.json): any other option would be ignored.
+        given = [flag for name, (default, flag) in args.train_options.items()
+                 if name not in ("resume", "steps") and getattr(args, name) != default]
+        if given:
+            raise TwinError(f"--resume continues an agent as it was trained; only --steps applies, drop "
+                            f"{', '.join(given)}")
         folder = resume(Path(args.resume), args.steps)
     else:
         if not args.scenario:
@@ -922,7 +928,9 @@ def build_parser() -> argparse.ArgumentParser:
                        help="episodes per periodic evaluation (0: none)")
     train.add_argument("--checkpoint-every", type=_non_negative_int, default=0, help="steps between checkpoints "
                                                                                     "(default: a fifth of the run)")
-    train.set_defaults(func=_cmd_train)
+    train.set_defaults(func=_cmd_train, train_options={  # dest -> (default, how it is given), for --resume
+        a.dest: (a.default, a.option_strings[0] if a.option_strings else a.dest.upper())
+        for a in train._actions if a.dest != "help"})
 
     evaluate = commands.add_parser("eval", help="a trained agent's scenario metrics over episodes, as a table and JSON")
     evaluate.add_argument("folder", nargs="?", default=None, help="the agent's folder (twin train --out)")

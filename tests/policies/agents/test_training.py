@@ -143,7 +143,6 @@ def test_the_learning_rate_is_the_scenarios_unless_asked():
     (["home", "--soft-update", "0"], "must be within (0, 1], got 0"),
     (["hallway", "--algo", "sac", "--safe-kl", "1"], "--algo sac does not fit"),
     (["reaching", "--algo", "sac", "--safe-kl", "1"], "--safe-kl is a PPO mechanism"),
-    (["--resume", "/nonexistent"], "is not a trained agent"),
     ([], "name a scenario to train"),
     (["home", "--gradient-steps", "4"], "--train-freq and --gradient-steps are SAC settings"),
     (["reaching", "--algo", "sac", "--gradient-steps", "0"], "must be positive"),
@@ -154,6 +153,18 @@ def test_bad_training_requests_are_one_line_errors(tmp_path, args, message):
     result = run_twin("train", *args, "--out", str(tmp_path / "out"))
     assert result.returncode != 0 and message in result.stderr and "Traceback" not in result.stderr
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("args, message", [
+    ([], "is not a trained agent"),
+    (["--steps", "512"], "is not a trained agent"),
+    (["--learning-rate", "1e-4", "--warm-start"], "only --steps applies, drop --learning-rate, --warm-start"),
+    (["home", "--out", "elsewhere"], "only --steps applies, drop SCENARIO, --out"),
+])
+def test_a_resume_takes_only_its_steps(args, message):
+    """A resumed agent goes on as its agent.json says: an option that would be ignored is refused."""
+    result = run_twin("train", "--resume", "/nonexistent", *args)
+    assert result.returncode == 1 and message in result.stderr and "Traceback" not in result.stderr
 
 
 def test_a_used_output_folder_is_refused(tmp_path):
