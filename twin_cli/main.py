@@ -332,7 +332,8 @@ def _cmd_train(args) -> int:
             net=args.net, learning_rate=args.learning_rate,
             config=args.config, belief=args.belief,
             belief_episodes=args.belief_episodes, safe_kl=args.safe_kl, demo_episodes=args.demo_episodes,
-            warm_start=args.warm_start, masking=not args.no_masking, entropy_schedule=not args.constant_entropy,
+            warm_start=args.warm_start, dagger_rounds=args.dagger_rounds, masking=not args.no_masking,
+            entropy_schedule=not args.constant_entropy,
             consistency_discount=None if args.constant_discount else args.gamma_min, soft_update=args.soft_update,
             history=args.history, action_embedding=args.action_embedding, long_term=args.long_term,
             automaton=args.automaton, automaton_every=args.automaton_every,
@@ -900,6 +901,10 @@ def build_parser() -> argparse.ArgumentParser:
                                                                   "learns (learning from demonstration)")
     train.add_argument("--demo-episodes", type=_positive_int, default=4, help="scripted episodes to clone "
                                                                                "(--safe-kl, --warm-start)")
+    train.add_argument("--dagger-rounds", type=_non_negative_int, default=0, metavar="ROUNDS",
+                       help="after --warm-start's clone, ROUNDS rounds of --demo-episodes episodes that the clone "
+                            "drives while the scripted policy labels each state, the clone refitted to all labels "
+                            "(DAgger; home); 0: none")
     train.add_argument("--no-masking", action="store_true", help="do not mask unsafe actions")
     train.add_argument("--constant-entropy", action="store_true",
                        help="PPO: a constant entropy coefficient, not eq. 17")

@@ -52,6 +52,7 @@ class AgentInfo:
     wall_time_s: float = 0.0
     kl_weight: float | None = None  # λ_δ, None: no KL penalty
     warm_start: bool = False  # cloned from the scripted policy before learning
+    dagger_rounds: int = 0  # rounds of DAgger's aggregation after the clone (the clone drove, scripted labelled)
     masking: bool = True
     entropy_schedule: bool = False
     consistency_discount: float | None = None

@@ -10,6 +10,7 @@ demonstrations, and with --warm-start the agent itself is.
 from __future__ import annotations
 
 import json
+import math
 import os
 import shutil
 import time
@@ -27,13 +28,13 @@ from tqdm import tqdm
 from policies.agents.common.automaton import CounterexampleAutomaton
 from policies.agents.common.callbacks import ProgressBar, ProgressFile, StopFile, write_phase
 from policies.agents.common.context import View
-from policies.agents.common.demonstrations import demonstrations
+from policies.agents.common.demonstrations import can_label, demonstrations
 from policies.agents.common.entropy import EntropySchedule, default_target
 from policies.agents.common.features import IntentFeatures
 from policies.agents.common.long_term import MultiTimescalePolicy
 from policies.agents.common.safety import fit_safe_policy
 from policies.agents.common.view import agent_env
-from policies.agents.common.warm_start import warm_start
+from policies.agents.common.warm_start import EPOCHS, warm_start
 from policies.agents.store import (
     AUTOMATON_FILE,
     BELIEF_FILE,
@@ -72,6 +73,7 @@ class TrainOptions:
     safe_kl: float | None = None  # λ_δ of eq. (9); None: no KL penalty
     demo_episodes: int = 4
     warm_start: bool = False  # clone the scripted policy into the agent before it learns
+    dagger_rounds: int = 0  # with warm_start: rounds of demo_episodes the clone drives, scripted labels (DAgger)
     masking: bool = True
     entropy_schedule: bool = True  # PPO: eq. (17)
     consistency_discount: float | None = 0.9  # PPO with a belief: γ_min; None: constant γ
@@ -252,8 +254,19 @@ def _check_algorithm(options: TrainOptions, task) -> None:
         raise TwinError("--train-freq and --gradient-steps are SAC settings; PPO updates once per rollout")
 
 
-def _check(options: TrainOptions, task) -> Path:
+def _check_dagger(options: TrainOptions, config) -> None:
+    if not options.dagger_rounds:
+        return
+    if not options.warm_start:
+        raise TwinError("--dagger-rounds refines the clone of --warm-start; add --warm-start")
+    if not can_label(options.scenario, config):
+        raise TwinError(f"--dagger-rounds needs a scripted policy that labels states another driver reached; "
+                        f"the {options.scenario} scenario's cannot (home's can)")
+
+
+def _check(options: TrainOptions, task, config) -> Path:
     _check_algorithm(options, task)
+    _check_dagger(options, config)
     out = Path(options.out or f"runs/{options.scenario}-{options.algo}{'' if options.intent else '-no-intent'}")
     if out.exists() and any(out.iterdir()):
         raise TwinError(f"{out} exists and is not empty; pick another --out, or continue it with --resume {out}")
@@ -265,7 +278,7 @@ def train(options: TrainOptions) -> Path:
     cls = scenarios.get(options.scenario)
     config = cls.configure(options.config, seed=options.seed)
     task = cls.make_task(config)
-    out = _check(options, task)
+    out = _check(options, task, config)
     if options.intent and options.belief:
         given = IntentBelief.load(options.belief)  # a clear error now rather than in every environment
         if given.scenario != options.scenario:
@@ -297,7 +310,8 @@ def train(options: TrainOptions) -> Path:
         safe = fit_safe_policy(demos.observations["state"], demos.actions, task.action_space, seed=options.seed)
         save_safe_policy(safe, out)
     info = AgentInfo(options.scenario, options.algo, options.intent, options.seed, options.envs, options.steps,
-                     kl_weight=options.safe_kl, warm_start=options.warm_start, masking=options.masking,
+                     kl_weight=options.safe_kl, warm_start=options.warm_start, dagger_rounds=options.dagger_rounds,
+                     masking=options.masking,
                      entropy_schedule=options.algo == "ppo" and options.entropy_schedule,
                      consistency_discount=options.consistency_discount if options.algo == "ppo" and options.intent
                      else None, hyperparameters=params, curriculum=options.curriculum,
@@ -311,21 +325,36 @@ def train(options: TrainOptions) -> Path:
     try:
         model = _model(options, task, env, params, info, safe, out / "tb")
         if options.warm_start:
-            with tqdm(desc="cloning the demonstrations", unit="epoch", leave=False,
-                      disable=not options.progress) as bar:
-                def cloned(epoch: int, epochs: int) -> None:
-                    bar.total = epochs
-                    bar.update()
-                    phase(f"cloning, epoch {epoch}/{epochs}")
-
-                warm_start(model, demos.observations, demos.actions, demos.returns, seed=options.seed,
-                           on_epoch=cloned)
             if options.algo == "sac":  # its critics learn from the demonstrated touches too
                 demos.seed_replay_buffer(model.replay_buffer)
+            recorded = len(demos.actions)
+            _clone(model, demos, options, phase, "", EPOCHS)
+            for stage in range(1, options.dagger_rounds + 1):
+                # DAgger: the clone drives, the scripted policy labels, the clone goes on learning from all the
+                # labels so far, in as many minibatches as its first fit (each round costs what that cost)
+                phase(f"DAgger round {stage}/{options.dagger_rounds}: the agent drives "
+                      f"{options.demo_episodes} episodes, the scripted policy labels")
+                demos += demonstrations(options.scenario, config, options.demo_episodes, options.seed,
+                                        params["gamma"], belief, options.safe_kl, _view(options), driver=model,
+                                        first_episode=stage * options.demo_episodes)
+                _clone(model, demos, options, phase, f" (DAgger round {stage})",
+                       math.ceil(EPOCHS * recorded / len(demos.actions)))
         _learn(model, info, options, config, belief, out, options.steps, automaton=automaton)
     finally:
         env.close()
     return out
+
+
+def _clone(model, demos, options: TrainOptions, phase, what: str, epochs: int) -> None:
+    with tqdm(desc=f"cloning the demonstrations{what}", unit="epoch", leave=False,
+              disable=not options.progress) as bar:
+        def cloned(epoch: int, epochs: int) -> None:
+            bar.total = epochs
+            bar.update()
+            phase(f"cloning{what}, epoch {epoch}/{epochs}")
+
+        warm_start(model, demos.observations, demos.actions, demos.returns, epochs, seed=options.seed,
+                   on_epoch=cloned)
 
 
 def _model(options: TrainOptions, task, env, params: dict[str, Any], info: AgentInfo, safe=None,

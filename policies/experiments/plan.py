@@ -154,7 +154,8 @@ TRAIN_OPTIONS: dict[str, Callable] = {
     "train_freq": _whole(1), "gradient_steps": _whole(1, allow=(-1,)),
     "history": _whole(0, 100), "action_embedding": _bool, "long_term": _whole(0, 100),
     "automaton": _bool, "automaton_every": _whole(1, 100_000), "belief_episodes": _whole(1, 1000),
-    "demo_episodes": _whole(1, 1000), "eval_episodes": _whole(0, 1000), "checkpoint_every": _whole(0),
+    "demo_episodes": _whole(1, 1000), "dagger_rounds": _whole(0, 100), "eval_episodes": _whole(0, 1000),
+    "checkpoint_every": _whole(0),
 }
 
 

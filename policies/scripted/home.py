@@ -15,6 +15,12 @@ heard again within 6 s is the person finishing the sentence, not a new ask.
 Success feedback, when it comes, confirms it. Asked while an action runs
 (interruptible runs), it lets the action run on unless it has understood a
 new request, which it turns to at once.
+
+It can also label another driver's run (DAgger: the agent drives, it says
+what it would have done): advise(obs) is its decision, carried_out(decision)
+tells it what was done instead. Its memory follows what was done: a request
+counts as done only when its last action was carried out, and an action it
+did not choose serves nothing, so that it turns from it to the request.
 """
 
 from __future__ import annotations
@@ -48,6 +54,7 @@ class HomeBaseline(Policy):
         self._done: tuple[tuple[int, int], float] | None = None
         self._clock = 0.0
         self._serving: tuple[int, int] | None = None  # the request the running action serves
+        self._advised: tuple[int, str | None] | None = None  # the last advice and what carrying it out means
 
     def _listen(self, v: np.ndarray) -> None:
         if v[o.SEMANTIC_MISSING] > 0.5:
@@ -68,11 +75,13 @@ class HomeBaseline(Policy):
                 return
             self.request, self.chatting = heard, False
 
-    def _finish(self, action: int) -> int:
-        self._done, self.request = (self.request, self._clock), None
-        return action
-
     def act(self, obs: Observation) -> int:
+        decision = self.advise(obs)
+        self.carried_out(decision)
+        return decision
+
+    def advise(self, obs: Observation) -> int:
+        """What it would decide on `obs`; its memory changes as carried_out(decision) says."""
         v = obs.vector
         self._clock = obs.tick * self.dt
         self._listen(v)
@@ -80,41 +89,58 @@ class HomeBaseline(Policy):
             self.request = None
         running = int(np.argmax(v[o.ACTION])) != K["none"]
         if self.interruptible and running and self.request in (None, self._serving):
-            return CONTINUE
-        self._serving = self.request
-        return self._plan(o.room(v), o.holding(v))
+            decision, outcome = CONTINUE, None
+        else:
+            decision, outcome = self._plan(o.room(v), o.holding(v))
+        self._advised = (decision, outcome)
+        return decision
 
-    def _plan(self, room: int, holding: int) -> int:
+    def carried_out(self, decision: int) -> None:
+        """Tells it the decision made on the observation it last advised on (its own, or a driver's)."""
+        advised, outcome = self._advised
+        if decision == CONTINUE:  # the running action runs on, serving what it served
+            return
+        if decision != advised:  # not its plan: the action serves no request of its
+            self._serving = object()
+            return
+        self._serving = self.request
+        if outcome == "finishes":
+            self._done, self.request = (self.request, self._clock), None
+        elif outcome == "chats":
+            self.chatting = False
+
+    def _plan(self, room: int, holding: int) -> tuple[int, str | None]:
+        """The next decision, and what carrying it out means: "finishes" the request, "chats", or None."""
         at_user = room == self.user_room  # speech and placing walk up to the person from there
+        finishes = "finishes"
         if self.request is None:
             if self.chatting:
                 if at_user:
-                    self.chatting = False
-                    return index("chat")
-                return index("navigate", self.user_room)
+                    return index("chat"), "chats"
+                return index("navigate", self.user_room), None
             if holding >= 0:  # hands full with nothing asked: hand it over
-                return index("place") if at_user else index("navigate", self.user_room)
-            return index("wait")
+                return (index("place") if at_user else index("navigate", self.user_room)), None
+            return index("wait"), None
         intent, target = self.request
         if intent == NAVIGATION:
             if target >= len(ROOMS):
-                return self._finish(index("clarify"))
-            return self._finish(index("navigate", target))
+                return index("clarify"), finishes
+            return index("navigate", target), finishes
         if intent == INFORMATION:
             if target >= len(TOPICS):
-                return self._finish(index("clarify"))
+                return index("clarify"), finishes
             if not at_user:
-                return index("navigate", self.user_room)
-            return self._finish(index("answer", target))
+                return index("navigate", self.user_room), None
+            return index("answer", target), finishes
         if target >= len(OBJECTS):  # action request for an object that does not exist
-            return self._finish(index("clarify"))
+            return index("clarify"), finishes
         if holding == target:
             if at_user:
-                return self._finish(index("place"))
-            return index("navigate", self.user_room)
+                return index("place"), finishes
+            return index("navigate", self.user_room), None
         if holding >= 0:
-            return index("place") if at_user else index("navigate", self.user_room)
+            return (index("place") if at_user else index("navigate", self.user_room)), None
         object_room = self.map.room_of(*self.map.approach[target])
         if room != object_room:
-            return index("navigate", object_room)
-        return index("pick", target)
+            return index("navigate", object_room), None
+        return index("pick", target), None

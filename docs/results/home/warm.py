@@ -1,6 +1,6 @@
-"""A cloned-first home plan (home-warm-local, home-warm-slow-local, home-warm-long-local): each agent's
-clone against what PPO made of it. Prints the table of docs/results.md ("Cloned first") and draws
-docs/results/home/warm/PLAN.png.
+"""A cloned-first home plan (home-warm-local, home-warm-slow-local, home-warm-long-local,
+home-warm-dagger-local): each agent's clone (after DAgger's rounds, if any) against what PPO made of it.
+Prints the table of docs/results.md ("Cloned first") and draws docs/results/home/warm/PLAN.png.
 
     python docs/results/home/warm.py OUT
 
@@ -84,7 +84,9 @@ def main() -> None:
     summaries = lambda path: json.loads(path.read_text())["summaries"]  # noqa: E731
     rows: dict[str, dict[str, list]] = {}
     for run in plan.runs():
-        for label, path in ((f"{_method(run)}, the clone", HERE / "warm" / plan.name / f"{run.name}.json"),
+        clone = f"the clone after {run.train['dagger_rounds']} DAgger rounds" if run.train.get("dagger_rounds") \
+            else "the clone"
+        for label, path in ((f"{_method(run)}, {clone}", HERE / "warm" / plan.name / f"{run.name}.json"),
                             (f"{_method(run)}, after {run.steps:,} decisions",
                              evaluations_folder(args.out) / f"{run.name}.json")):
             rows.setdefault(label, {}).setdefault(_sparsity(run), []).append(summaries(path))

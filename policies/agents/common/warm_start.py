@@ -30,6 +30,7 @@ from torch.nn import functional as F
 from policies.agents.common.masking import MASKED
 
 PPO_STD = 0.1  # PPO's Gaussian after the clone, in units of the action range [−1, 1]
+EPOCHS = 100  # passes over the demonstrations
 
 
 def _is_sac(model) -> bool:
@@ -55,7 +56,7 @@ def _losses(model, obs: dict[str, torch.Tensor], actions: torch.Tensor, returns:
 
 
 def warm_start(model, observations: dict[str, np.ndarray], actions: np.ndarray, returns: np.ndarray,
-               epochs: int = 100, batch_size: int = 256, learning_rate: float = 1e-3, seed: int = 0,
+               epochs: int = EPOCHS, batch_size: int = 256, learning_rate: float = 1e-3, seed: int = 0,
                on_epoch: Callable[[int, int], None] | None = None) -> float:
     """Clones (observation, action, return) triples into a Stable-Baselines3 PPO or SAC model; returns the
     final minibatch loss (action error plus value error). on_epoch(done, epochs) is called after each epoch,

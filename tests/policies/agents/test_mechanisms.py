@@ -316,6 +316,38 @@ def test_warm_start_leaves_out_demonstrated_actions_the_mask_forbids():
     assert (predicted == actions[64:]).mean() > 0.9
 
 
+def test_dagger_keeps_every_state_the_agent_drove_to_labelled_by_the_scripted_robot(user_fmu):
+    """With a driver the agent drives and every step is kept, its action the scripted robot's label."""
+    import dataclasses
+    from pathlib import Path
+
+    from policies.agents.common.demonstrations import demonstrations
+    from policies.agents.common.inference import act
+    from policies.agents.common.view import agent_env
+    from policies.agents.store import AgentInfo, belief_file, load_model, view_of
+    from policies.scripted import baseline
+    from twin import scenarios
+
+    folder = Path(__file__).resolve().parents[2] / "fixtures" / "agents" / "home-ppo"
+    info = AgentInfo.load(folder)
+    config = dataclasses.replace(scenarios.get("home").configure(str(folder / "config.toml")), steps=600)
+    model = load_model(folder, info)
+    same = dict(belief=belief_file(folder, info), kl_weight=info.kl_weight, view=view_of(info), first_episode=3)
+    driven = demonstrations("home", config, 1, 0, 0.99, driver=model, **same)
+    assert len(driven.actions) > 10
+    # every step kept, those that drew negative feedback too: each return is the next one's discounted plus its reward
+    np.testing.assert_allclose(driven.returns[:-1], driven.rewards[:-1] + 0.99 * driven.returns[1:], rtol=1e-5)
+    env = agent_env("home", config, same["belief"], info.kl_weight, view_of(info))
+    first, _ = env.reset(options={"run_seed": 50_003})  # run seed 50,000 + first_episode
+    np.testing.assert_array_equal(driven.observations["state"][0], first["state"])
+    assert driven.actions[0] == baseline("home", config).act(env.unwrapped.last_observation)
+    env.close()
+    rows = [{key: value[i] for key, value in driven.observations.items()} for i in range(len(driven.actions))]
+    own = np.ravel(act(model, rows))
+    assert (own != driven.actions).any()  # the labels are not what the driver did
+    assert len(set(driven.actions.tolist())) > 1
+
+
 def test_an_agent_without_intent_sees_no_intent_axes_in_the_home_state():
     """--no-intent: the semantic embedding's intent axes are gone from the state, the target slots stay."""
     import gymnasium

@@ -104,14 +104,17 @@ def test_a_home_agent_with_the_studys_mechanisms_and_interruptible_actions_train
         tmp_path, user_fmu):
     config = tmp_path / "home.toml"
     text = run_twin("config", "show", "home", check=True).stdout
-    config.write_text(text.replace("decision_period = 0.0", "decision_period = 1.0"))
+    assert "\nsteps = 3000\n" in text and "decision_period = 0.0" in text
+    # 100 s episodes: the clone of one and DAgger's round of one are fitted in seconds
+    config.write_text(text.replace("decision_period = 0.0", "decision_period = 1.0").replace("\nsteps = 3000\n",
+                                                                                           "\nsteps = 1000\n"))
     folder = tmp_path / "home"
     run_twin("train", "home", "--no-intent", "--steps", "128", "--envs", "1", "--eval-every", "1000000",
              "--history", "10", "--soft-update", "0.5", "--action-embedding", "--long-term", "4",
              "--automaton", "--automaton-every", "1", "--learning-rate", "1e-4", "--config", str(config),
-             "--out", str(folder), check=True)
+             "--warm-start", "--demo-episodes", "1", "--dagger-rounds", "1", "--out", str(folder), check=True)
     info = json.loads((folder / "agent.json").read_text())
-    assert info["hyperparameters"]["learning_rate"] == 1e-4
+    assert info["hyperparameters"]["learning_rate"] == 1e-4 and (info["warm_start"], info["dagger_rounds"]) == (True, 1)
     assert (info["history"], info["soft_update"], info["intent_in_state"], info["previous_action"],
             info["long_term"], info["automaton"]) == (10, 0.5, False, True, 4, True)
     automaton = json.loads((folder / "automaton.json").read_text())
@@ -119,7 +122,7 @@ def test_a_home_agent_with_the_studys_mechanisms_and_interruptible_actions_train
     run_twin("train", "--resume", str(folder), "--steps", "256", check=True)
     assert json.loads((folder / "agent.json").read_text())["steps"] == 256
     mean = evaluation(folder, 1)
-    assert mean["steps"] == 3000 and mean["policy_timeouts"] == 0
+    assert mean["steps"] == 1000 and mean["policy_timeouts"] == 0
 
 
 def test_the_learning_rate_is_the_scenarios_unless_asked():
@@ -148,6 +151,9 @@ def test_the_learning_rate_is_the_scenarios_unless_asked():
     (["reaching", "--algo", "sac", "--gradient-steps", "0"], "must be positive"),
     (["home", "--steps", "0"], "must be positive"),
     (["home", "--learning-rate", "0"], "must be a positive number, got 0"),
+    (["home", "--dagger-rounds", "1"], "--dagger-rounds refines the clone of --warm-start; add --warm-start"),
+    (["reaching", "--warm-start", "--dagger-rounds", "2"], "the reaching scenario's cannot (home's can)"),
+    (["home", "--warm-start", "--dagger-rounds", "-1"], "must be"),
 ])
 def test_bad_training_requests_are_one_line_errors(tmp_path, args, message):
     result = run_twin("train", *args, "--out", str(tmp_path / "out"))
