@@ -28,7 +28,7 @@ from tqdm import tqdm
 from policies.agents.common.automaton import CounterexampleAutomaton
 from policies.agents.common.callbacks import ProgressBar, ProgressFile, StopFile, write_phase
 from policies.agents.common.context import View
-from policies.agents.common.demonstrations import can_label, demonstrations
+from policies.agents.common.demonstrations import demonstrations
 from policies.agents.common.entropy import EntropySchedule, default_target
 from policies.agents.common.features import IntentFeatures
 from policies.agents.common.long_term import MultiTimescalePolicy
@@ -48,6 +48,7 @@ from policies.agents.store import (
 )
 from policies.belief.fit import fit_belief
 from policies.belief.model import IntentBelief
+from policies.scripted import can_label
 from twin import config as configuration
 from twin import scenarios
 from twin.errors import TwinError
@@ -254,19 +255,19 @@ def _check_algorithm(options: TrainOptions, task) -> None:
         raise TwinError("--train-freq and --gradient-steps are SAC settings; PPO updates once per rollout")
 
 
-def _check_dagger(options: TrainOptions, config) -> None:
+def _check_dagger(options: TrainOptions) -> None:
     if not options.dagger_rounds:
         return
     if not options.warm_start:
         raise TwinError("--dagger-rounds refines the clone of --warm-start; add --warm-start")
-    if not can_label(options.scenario, config):
+    if not can_label(options.scenario):
         raise TwinError(f"--dagger-rounds needs a scripted policy that labels states another driver reached; "
                         f"the {options.scenario} scenario's cannot (home's can)")
 
 
-def _check(options: TrainOptions, task, config) -> Path:
+def _check(options: TrainOptions, task) -> Path:
     _check_algorithm(options, task)
-    _check_dagger(options, config)
+    _check_dagger(options)
     out = Path(options.out or f"runs/{options.scenario}-{options.algo}{'' if options.intent else '-no-intent'}")
     if out.exists() and any(out.iterdir()):
         raise TwinError(f"{out} exists and is not empty; pick another --out, or continue it with --resume {out}")
@@ -278,7 +279,7 @@ def train(options: TrainOptions) -> Path:
     cls = scenarios.get(options.scenario)
     config = cls.configure(options.config, seed=options.seed)
     task = cls.make_task(config)
-    out = _check(options, task, config)
+    out = _check(options, task)
     if options.intent and options.belief:
         given = IntentBelief.load(options.belief)  # a clear error now rather than in every environment
         if given.scenario != options.scenario:

@@ -56,6 +56,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
+from policies.scripted import can_label
 from twin import config as configuration
 from twin import scenarios
 from twin.errors import TwinError
@@ -548,7 +549,16 @@ def from_mapping(data: dict[str, Any], source: str = "plan", text: str = "") -> 
                         f"analysis; this plan's is {kind!r}")
     evaluation_episodes = {"home": {"episodes": 25, "baseline_episodes": 50, **episodes},
                            "hallway": {"episodes": 10, **episodes}}.get(kind, {})
-    return Plan(name, scenario, str(experiment.get("description", "")), tuple(deviations), tuple(algorithms),
+    plan = Plan(name, scenario, str(experiment.get("description", "")), tuple(deviations), tuple(algorithms),
                 tuple(seeds),
                 {a: int(budget[a]) for a in algorithms}, envs, float(cpus), fixed_config, fixed_train, curriculum,
                 conditions, final, kind, text, variants, evaluation_episodes, study)
+    for run in plan.runs():
+        if run.train.get("dagger_rounds"):  # twin train would refuse the run only once the plan is under way
+            if not run.train.get("warm_start"):
+                raise PlanError(f"{source}: run {run.name}: 'dagger_rounds' refines the clone of 'warm_start'; set "
+                                f"warm_start = true")
+            if not can_label(scenario):
+                raise PlanError(f"{source}: run {run.name}: 'dagger_rounds' needs a scripted policy that labels "
+                                f"states another driver reached; the {scenario} scenario's cannot (home's can)")
+    return plan

@@ -17,6 +17,13 @@ def baseline(scenario: str, config) -> Policy:
     return plugins.load(GROUP, scenario, "scripted baseline for scenario")(config)
 
 
+def can_label(scenario: str) -> bool:
+    """Whether the scripted baseline of `scenario` can label states another driver reached (advise and
+    carried_out, as the home robot's): DAgger needs it."""
+    cls = plugins.load(GROUP, scenario, "scripted baseline for scenario")
+    return hasattr(cls, "advise") and hasattr(cls, "carried_out")
+
+
 def make(argument: str, request: PolicyRequest) -> Policy:
     """The `twin.policies` factory of `--policy scripted`."""
     return baseline(request.scenario, request.config)

@@ -68,13 +68,6 @@ def discounted_returns(rewards: np.ndarray, gamma: float) -> np.ndarray:
     return returns
 
 
-def can_label(scenario: str, config) -> bool:
-    """Whether the scenario's scripted policy can label states another driver reached (advise and
-    carried_out, as the home robot's): DAgger needs it."""
-    scripted = baseline(scenario, config)
-    return hasattr(scripted, "advise") and hasattr(scripted, "carried_out")
-
-
 def demonstrations(scenario: str, config, episodes: int, seed: int, gamma: float, belief: Path | None = None,
                    kl_weight: float | None = None, view: View = DEFAULT_VIEW, driver=None,
                    first_episode: int = 0) -> Demonstrations:
@@ -83,7 +76,7 @@ def demonstrations(scenario: str, config, episodes: int, seed: int, gamma: float
 
     driver: a Stable-Baselines3 model that drives instead, deterministically; then every step is kept, its
     action the scripted policy's label (what it would have decided there), its reward and return the
-    driver's (see can_label)."""
+    driver's; the scripted policy must be one that can label (policies.scripted.can_label)."""
     env = agent_env(scenario, config, belief, kl_weight, view)
     scripted = baseline(scenario, config)
     kept = []

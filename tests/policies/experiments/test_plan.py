@@ -113,6 +113,10 @@ ppo = 100
     ("[variants]\nfull = {intnet = false}", "field 'variants.full': unknown field 'intnet' (did you mean 'intent'?)"),
     ("[variants]\nfull = 3", "field 'variants.full' must be a table of train options"),
     ("[conditions]\nintent = [true, false]\n[variants]\nx = {intent = false}", "sets 'intent', which [conditions]"),
+    ("[train]\ndagger_rounds = 2", "run ppo-seed0: 'dagger_rounds' refines the clone of 'warm_start'"),
+    ("[train]\nwarm_start = true\n[variants]\nd = {dagger_rounds = 1}", "'dagger_rounds' needs a scripted policy "
+                                                                      "that labels states another driver reached; "
+                                                                      "the reaching scenario's cannot"),
 ])
 def test_a_bad_plan_is_one_line_naming_the_field(tmp_path, extra, message):
     path = tmp_path / "bad.toml"
