@@ -100,8 +100,8 @@ class HomeBaseline(Policy):
         advised, outcome = self._advised
         if decision == CONTINUE:  # the running action runs on, serving what it served
             return
-        if decision != advised:  # not its plan: the action serves no request of its
-            self._serving = object()
+        if decision != advised:  # not its plan: the action serves no request, so it turns to the one it has
+            self._serving = None
             return
         self._serving = self.request
         if outcome == "finishes":
@@ -112,7 +112,6 @@ class HomeBaseline(Policy):
     def _plan(self, room: int, holding: int) -> tuple[int, str | None]:
         """The next decision, and what carrying it out means: "finishes" the request, "chats", or None."""
         at_user = room == self.user_room  # speech and placing walk up to the person from there
-        finishes = "finishes"
         if self.request is None:
             if self.chatting:
                 if at_user:
@@ -124,19 +123,19 @@ class HomeBaseline(Policy):
         intent, target = self.request
         if intent == NAVIGATION:
             if target >= len(ROOMS):
-                return index("clarify"), finishes
-            return index("navigate", target), finishes
+                return index("clarify"), "finishes"
+            return index("navigate", target), "finishes"
         if intent == INFORMATION:
             if target >= len(TOPICS):
-                return index("clarify"), finishes
+                return index("clarify"), "finishes"
             if not at_user:
                 return index("navigate", self.user_room), None
-            return index("answer", target), finishes
+            return index("answer", target), "finishes"
         if target >= len(OBJECTS):  # action request for an object that does not exist
-            return index("clarify"), finishes
+            return index("clarify"), "finishes"
         if holding == target:
             if at_user:
-                return index("place"), finishes
+                return index("place"), "finishes"
             return index("navigate", self.user_room), None
         if holding >= 0:
             return (index("place") if at_user else index("navigate", self.user_room)), None
