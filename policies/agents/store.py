@@ -67,6 +67,10 @@ class AgentInfo:
     automaton: bool = False  # a counterexample automaton (section 3.4) masks its illegal transitions
     automaton_every: int = 0  # policy updates between the automaton's rebuilds in training
     soft_update: float | None = None  # PPO: τ of the soft update (section 3.5), None: none
+    # The run's schedule, which --resume keeps (agents saved before these fields had the defaults)
+    eval_every: int = 0  # steps between periodic evaluations (0: ten in the run)
+    eval_episodes: int = 2  # episodes per periodic evaluation (0: none)
+    checkpoint_every: int = 0  # steps between checkpoints (0: five in the run)
 
     def save(self, folder: Path) -> None:
         (Path(folder) / AGENT_FILE).write_text(json.dumps(self.__dict__, indent=2) + "\n")

@@ -319,7 +319,9 @@ def train(options: TrainOptions) -> Path:
                      intent_in_state=_view(options).intent_in_state, history=options.history,
                      previous_action=options.action_embedding, long_term=options.long_term,
                      automaton=options.automaton, automaton_every=options.automaton_every if options.automaton else 0,
-                     soft_update=options.soft_update if options.algo == "ppo" else None)
+                     soft_update=options.soft_update if options.algo == "ppo" else None,
+                     eval_every=options.eval_every, eval_episodes=options.eval_episodes,
+                     checkpoint_every=options.checkpoint_every)
     automaton = CounterexampleAutomaton(int(task.action_space.n), seed=options.seed) if options.automaton else None
     env = vector_env(options, _config_at(config, options.curriculum, 0, options.steps), belief, out / "monitor",
                      options.envs, automaton)
@@ -410,9 +412,10 @@ def training_rate(scenario: str, algo: str, steps: int, envs: int, seed: int = 0
             env.close()
 
 
-def resume(folder: Path, steps: int | None = None, progress: bool = True, eval_episodes: int = 2) -> Path:
+def resume(folder: Path, steps: int | None = None, progress: bool = True, eval_episodes: int | None = None) -> Path:
     """Continues the agent in `folder` up to `steps` in all (default: the steps it was started for), with
-    its curriculum; eval_episodes: per periodic evaluation (0: none)."""
+    its curriculum and its schedule of evaluations and checkpoints; eval_episodes: per periodic evaluation
+    (0: none; None: as the run was started)."""
     folder = Path(folder)
     if not is_agent(folder):
         raise TwinError(f"{folder} is not a trained agent (no agent.json)")
@@ -424,7 +427,9 @@ def resume(folder: Path, steps: int | None = None, progress: bool = True, eval_e
     config = scenarios.get(info.scenario).configure(folder / "config.toml")
     options = TrainOptions(info.scenario, info.algo, info.intent, target, info.seed, str(folder), info.envs,
                            safe_kl=info.kl_weight, masking=info.masking, progress=progress,
-                           eval_episodes=eval_episodes, curriculum=info.curriculum,
+                           eval_every=info.eval_every,
+                           eval_episodes=info.eval_episodes if eval_episodes is None else eval_episodes,
+                           checkpoint_every=info.checkpoint_every, curriculum=info.curriculum,
                            intent_in_state=info.intent_in_state, history=info.history,
                            action_embedding=info.previous_action, long_term=info.long_term,
                            automaton=info.automaton, automaton_every=info.automaton_every or 50,

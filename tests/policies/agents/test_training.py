@@ -94,6 +94,8 @@ def test_a_run_resumes_where_it_stopped(tmp_path, user_fmu):
     result = run_twin("train", "--resume", str(folder), "--steps", "256", check=True)
     resumed = json.loads((folder / "agent.json").read_text())
     assert resumed["steps"] == 256 and resumed["wall_time_s"] > first["wall_time_s"]
+    assert resumed["eval_every"] == 1_000_000  # its schedule kept: no evaluation in the resumed leg either
+    assert not (folder / "eval" / "evaluations.npz").exists()
     assert "256 steps" in result.stdout
     again = run_twin("train", "--resume", str(folder), "--steps", "256")
     assert again.returncode == 1 and "has trained 256 steps already" in again.stderr
