@@ -335,6 +335,7 @@ def _cmd_train(args) -> int:
             warm_start=args.warm_start, dagger_rounds=args.dagger_rounds, masking=not args.no_masking,
             entropy_schedule=not args.constant_entropy,
             consistency_discount=None if args.constant_discount else args.gamma_min, soft_update=args.soft_update,
+            critic_warmup=args.critic_warmup,
             history=args.history, action_embedding=args.action_embedding, long_term=args.long_term,
             automaton=args.automaton, automaton_every=args.automaton_every,
             eval_every=args.eval_every, eval_episodes=args.eval_episodes, checkpoint_every=args.checkpoint_every))
@@ -927,6 +928,9 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--soft-update", type=_unit_interval, default=None, metavar="TAU",
                        help="PPO: train an online copy and move the acting network TAU of the way to it after each "
                             "update (the study's soft update, section 3.5; 1 is plain PPO)")
+    train.add_argument("--critic-warmup", type=_non_negative_int, default=0, metavar="DECISIONS",
+                       help="PPO: the updates of the first DECISIONS decisions train the value alone, the policy held "
+                            "still (for a cloned policy, whose value knows the demonstrator's returns; default 0)")
     train.add_argument("--eval-every", type=_non_negative_int, default=0, help="steps between evaluations (default: "
                                                                               "a tenth of the run)")
     train.add_argument("--eval-episodes", type=_non_negative_int, default=2,

@@ -67,6 +67,7 @@ class AgentInfo:
     automaton: bool = False  # a counterexample automaton (section 3.4) masks its illegal transitions
     automaton_every: int = 0  # policy updates between the automaton's rebuilds in training
     soft_update: float | None = None  # PPO: τ of the soft update (section 3.5), None: none
+    critic_warmup: int = 0  # PPO: decisions whose updates trained only the value
     # The run's schedule, which --resume keeps (agents saved before these fields had the defaults)
     eval_every: int = 0  # steps between periodic evaluations (0: ten in the run)
     eval_episodes: int = 2  # episodes per periodic evaluation (0: none)

@@ -79,6 +79,7 @@ class TrainOptions:
     entropy_schedule: bool = True  # PPO: eq. (17)
     consistency_discount: float | None = 0.9  # PPO with a belief: γ_min; None: constant γ
     soft_update: float | None = None  # PPO: τ of the soft update of the acting network (section 3.5); None: none
+    critic_warmup: int = 0  # PPO: decisions whose updates train only the value (IntentPPO), 0: none
     intent_in_state: bool | None = None  # None: as `intent` (View); a resumed agent's own otherwise
     history: int = 0  # the GRU-encoded interaction history's length (View; the study: 10), 0: none
     action_embedding: bool = False  # the previous decision embedded, eq. (1) (View.previous_action)
@@ -251,6 +252,11 @@ def _check_algorithm(options: TrainOptions, task) -> None:
         raise TwinError("--long-term is this PPO's value (eqs. 10-13); SAC's critics take no trajectories")
     if options.soft_update is not None and options.algo != "ppo":
         raise TwinError("--soft-update is this PPO's mechanism (section 3.5); SAC's target networks have their own tau")
+    if options.critic_warmup and options.algo != "ppo":
+        raise TwinError("--critic-warmup holds this PPO's policy still while its value learns; SAC has no such phase")
+    if options.critic_warmup >= options.steps:
+        raise TwinError(f"--critic-warmup {options.critic_warmup} leaves the policy no decision to learn from in a "
+                        f"run of {options.steps} steps; ask for fewer, or more --steps")
     if options.algo != "sac" and (options.train_freq, options.gradient_steps) != (None, None):
         raise TwinError("--train-freq and --gradient-steps are SAC settings; PPO updates once per rollout")
 
@@ -320,6 +326,7 @@ def train(options: TrainOptions) -> Path:
                      previous_action=options.action_embedding, long_term=options.long_term,
                      automaton=options.automaton, automaton_every=options.automaton_every if options.automaton else 0,
                      soft_update=options.soft_update if options.algo == "ppo" else None,
+                     critic_warmup=options.critic_warmup,
                      eval_every=options.eval_every, eval_episodes=options.eval_episodes,
                      checkpoint_every=options.checkpoint_every)
     automaton = CounterexampleAutomaton(int(task.action_space.n), seed=options.seed) if options.automaton else None
@@ -372,7 +379,7 @@ def _model(options: TrainOptions, task, env, params: dict[str, Any], info: Agent
             kwargs["policy"] = MultiTimescalePolicy
         return algorithm("ppo")(env=env, entropy_schedule=schedule, safe_policy=safe,
                                 consistency_discount=info.consistency_discount, soft_update=info.soft_update,
-                                **kwargs)
+                                critic_warmup=info.critic_warmup, **kwargs)
     return algorithm("sac")(env=env, **kwargs)
 
 
@@ -433,7 +440,7 @@ def resume(folder: Path, steps: int | None = None, progress: bool = True, eval_e
                            intent_in_state=info.intent_in_state, history=info.history,
                            action_embedding=info.previous_action, long_term=info.long_term,
                            automaton=info.automaton, automaton_every=info.automaton_every or 50,
-                           soft_update=info.soft_update)
+                           soft_update=info.soft_update, critic_warmup=info.critic_warmup)
     belief = belief_file(folder, info)
     automaton = None
     if info.automaton:  # its structure goes on; its window of samples starts again

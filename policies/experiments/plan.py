@@ -156,7 +156,7 @@ TRAIN_OPTIONS: dict[str, Callable] = {
     "history": _whole(0, 100), "action_embedding": _bool, "long_term": _whole(0, 100),
     "automaton": _bool, "automaton_every": _whole(1, 100_000), "belief_episodes": _whole(1, 1000),
     "demo_episodes": _whole(1, 1000), "dagger_rounds": _whole(0, 100), "eval_episodes": _whole(0, 1000),
-    "checkpoint_every": _whole(0),
+    "checkpoint_every": _whole(0), "critic_warmup": _whole(0),
 }
 
 
@@ -561,4 +561,8 @@ def from_mapping(data: dict[str, Any], source: str = "plan", text: str = "") -> 
             if not can_label(scenario):
                 raise PlanError(f"{source}: run {run.name}: 'dagger_rounds' needs a scripted policy that labels "
                                 f"states another driver reached; the {scenario} scenario's cannot (home's can)")
+        warmup = run.train.get("critic_warmup", 0)
+        if warmup and (run.algo != "ppo" or warmup >= run.steps):
+            raise PlanError(f"{source}: run {run.name}: 'critic_warmup' holds PPO's policy still for {warmup} of "
+                            f"its {run.steps} steps; it needs a PPO run longer than that")
     return plan

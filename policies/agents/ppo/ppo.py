@@ -9,7 +9,10 @@
 - consistency_discount: γ_min of the consistency-modulated discount (policies.agents.common.discount);
 - soft_update: τ of the soft update of section 3.5: the gradient steps train an online copy (the learner),
   whose parameters then move the acting network (the one that collects rollouts, is saved and serves)
-  by θ_act ← τ θ_learner + (1 − τ) θ_act after each update. τ = 1 is plain PPO.
+  by θ_act ← τ θ_learner + (1 − τ) θ_act after each update. τ = 1 is plain PPO;
+- critic_warmup: the updates of the first critic_warmup decisions train the value alone, the action
+  distribution held still (not in the study: a policy cloned before it learns starts with a value fitted
+  to the demonstrator's returns, not to its own, and its first advantages are noise).
 
 Everything else is PPO as Stable-Baselines3 implements it (Schulman et al. 2017).
 """
@@ -36,14 +39,18 @@ class IntentPPO(PPO):
 
     entropy_schedule: eq. (17) in place of a constant ent_coef. safe_policy: π_safe for eq. (8).
     consistency_discount: γ_min; needs the observation's "consistency" (a belief). soft_update: τ in (0, 1]
-    (None: none), see the module's docstring.
+    (None: none), see the module's docstring. critic_warmup: decisions (over all envs) whose updates
+    train only the value: every parameter the action distribution depends on is left as it is.
     """
 
     def __init__(self, policy=MaskedPolicy, env=None, entropy_schedule: EntropySchedule | None = None,
                  safe_policy: SafePolicy | None = None, consistency_discount: float | None = None,
-                 soft_update: float | None = None, **kwargs) -> None:
+                 soft_update: float | None = None, critic_warmup: int = 0, **kwargs) -> None:
         if soft_update is not None and not 0.0 < soft_update <= 1.0:
             raise ValueError(f"the soft update's tau must be in (0, 1], got {soft_update}")
+        if critic_warmup < 0:
+            raise ValueError(f"the critic's warm-up is a number of decisions >= 0, got {critic_warmup}")
+        self.critic_warmup = critic_warmup
         self.soft_update = soft_update
         self.learner = None  # the online network of the soft update, made from the acting one at its first update
         if consistency_discount is not None:
@@ -73,6 +80,7 @@ class IntentPPO(PPO):
             self.ent_coef = self.entropy_schedule.update(entropy)
             self.logger.record("train/policy_entropy", entropy)
         self.logger.record("train/ent_coef", self.ent_coef)
+        self.logger.record("train/value_only", int(self.value_only))
         if self.soft_update is None:
             self._train()
             return
@@ -85,8 +93,23 @@ class IntentPPO(PPO):
             self.policy = acting
         polyak_update(self.learner.parameters(), self.policy.parameters(), self.soft_update)
 
+    @property
+    def value_only(self) -> bool:
+        """Whether this update is one of the critic's warm-up (it trains the value alone)."""
+        return self.num_timesteps <= self.critic_warmup
+
+    def _action_parameters(self, observations) -> list[th.nn.Parameter]:
+        """The parameters the action distribution depends on (found by autograd, so shared feature
+        extractors, history encoders and embeddings count, whatever the policy class)."""
+        distribution = self.policy.get_distribution(observations)
+        parameters = [p for p in self.policy.parameters() if p.requires_grad]
+        grads = th.autograd.grad(distribution.log_prob(distribution.get_actions()).sum(), parameters,
+                                 allow_unused=True)
+        return [p for p, g in zip(parameters, grads) if g is not None]
+
     def _train(self) -> None:
-        """Stable-Baselines3's PPO.train with the KL penalty of eq. (8) added to the loss."""
+        """Stable-Baselines3's PPO.train with the KL penalty of eq. (8) added to the loss; in the critic's
+        warm-up, the value loss alone, the action parameters' gradients dropped (Adam skips them)."""
         self.policy.set_training_mode(True)
         self._update_learning_rate(self.policy.optimizer)
         clip_range = self.clip_range(self._current_progress_remaining)
@@ -95,6 +118,9 @@ class IntentPPO(PPO):
 
         entropy_losses, pg_losses, value_losses, kl_losses, clip_fractions = [], [], [], [], []
         continue_training = True
+        value_only = self.value_only
+        held = self._action_parameters(next(self.rollout_buffer.get(self.batch_size)).observations) \
+            if value_only else []
         for _ in range(self.n_epochs):
             approx_kl_divs = []
             for rollout_data in self.rollout_buffer.get(self.batch_size):
@@ -127,7 +153,9 @@ class IntentPPO(PPO):
                 entropy_losses.append(entropy_loss.item())
 
                 loss = policy_loss + self.ent_coef * entropy_loss + self.vf_coef * value_loss
-                if self.safe_policy is not None:
+                if value_only:
+                    loss = self.vf_coef * value_loss
+                elif self.safe_policy is not None:
                     obs = rollout_data.observations
                     kl = self.safe_policy.kl(self.policy.get_distribution(obs), obs["state"].float())
                     kl_loss = (obs["kl_weight"].flatten() * kl).mean()  # eq. (8), α_t per sample
@@ -144,6 +172,8 @@ class IntentPPO(PPO):
 
                 self.policy.optimizer.zero_grad()
                 loss.backward()
+                for parameter in held:
+                    parameter.grad = None
                 th.nn.utils.clip_grad_norm_(self.policy.parameters(), self.max_grad_norm)
                 self.policy.optimizer.step()
 

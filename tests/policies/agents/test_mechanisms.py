@@ -395,6 +395,43 @@ def test_a_soft_update_outside_zero_to_one_is_refused():
         IntentPPO(env=_Env(gymnasium.spaces.Discrete(5)), n_steps=32, batch_size=32, soft_update=0.0)
 
 
+# --- the critic's warm-up (not the study's: for a policy cloned before it learns) -------------------------
+
+def test_the_critics_warmup_trains_the_value_alone_then_the_policy_learns():
+    from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
+
+    from policies.agents.ppo.ppo import IntentPPO
+
+    class Shared(BaseFeaturesExtractor):  # learnt features both heads read: the warm-up must hold them too
+        def __init__(self, space):
+            super().__init__(space, features_dim=8)
+            self.linear = torch.nn.Linear(6, 8)
+
+        def forward(self, observations):
+            return torch.tanh(self.linear(observations["state"]))
+
+    class Paid(_Env):  # a return the value can learn: the reward is the state's first number
+        def step(self, action):
+            obs = self.observation_space.sample()
+            return obs, float(obs["state"][0]), False, False, {}
+
+    model = IntentPPO(env=Paid(gymnasium.spaces.Discrete(5)), n_steps=32, batch_size=16, n_epochs=3, seed=0,
+                      device="cpu", critic_warmup=64, policy_kwargs={"features_extractor_class": Shared})
+    obs = {"state": torch.randn(16, 6), "action_mask": torch.ones(16, 5)}
+    probabilities = lambda: model.policy.get_distribution(obs).distribution.probs.detach().clone()  # noqa: E731
+    start, value = probabilities(), [p.detach().clone() for p in model.policy.value_net.parameters()]
+    held = {id(p) for p in model._action_parameters(obs)}
+    assert id(model.policy.features_extractor.linear.weight) in held  # shared, so on the action's path
+    assert not held & {id(p) for p in model.policy.value_net.parameters()}
+    model.learn(64)  # two updates, at 32 and 64 decisions: both the warm-up's
+    torch.testing.assert_close(probabilities(), start, rtol=0, atol=0)  # the policy bit for bit as it was
+    assert any(not torch.equal(a, b) for a, b in zip(value, model.policy.value_net.parameters()))  # the value learnt
+    model.learn(32, reset_num_timesteps=False)  # at 96 decisions: past the warm-up, PPO's own update
+    assert not torch.equal(probabilities(), start)
+    with pytest.raises(ValueError, match="warm-up is a number of decisions >= 0"):
+        IntentPPO(env=_Env(gymnasium.spaces.Discrete(5)), n_steps=32, batch_size=32, critic_warmup=-1)
+
+
 # --- the interaction history (section 3.1) ----------------------------------------------------------------
 
 def test_the_history_is_the_last_states_oldest_first_zeros_before_the_first():

@@ -156,6 +156,10 @@ def test_the_learning_rate_is_the_scenarios_unless_asked():
     (["home", "--dagger-rounds", "1"], "--dagger-rounds refines the clone of --warm-start; add --warm-start"),
     (["reaching", "--warm-start", "--dagger-rounds", "2"], "the reaching scenario's cannot (home's can)"),
     (["home", "--warm-start", "--dagger-rounds", "-1"], "must be"),
+    (["reaching", "--algo", "sac", "--critic-warmup", "512"], "--critic-warmup holds this PPO's policy still"),
+    (["home", "--steps", "512", "--critic-warmup", "512"], "--critic-warmup 512 leaves the policy no decision to "
+                                                           "learn from in a run of 512 steps"),
+    (["home", "--critic-warmup", "-1"], "must be"),
 ])
 def test_bad_training_requests_are_one_line_errors(tmp_path, args, message):
     result = run_twin("train", *args, "--out", str(tmp_path / "out"))

@@ -117,6 +117,8 @@ ppo = 100
     ("[train]\nwarm_start = true\n[variants]\nd = {dagger_rounds = 1}", "'dagger_rounds' needs a scripted policy "
                                                                       "that labels states another driver reached; "
                                                                       "the reaching scenario's cannot"),
+    ("[train]\ncritic_warmup = 100", "run ppo-seed0: 'critic_warmup' holds PPO's policy still for 100 of its 100 "
+                                     "steps; it needs a PPO run longer than that"),
 ])
 def test_a_bad_plan_is_one_line_naming_the_field(tmp_path, extra, message):
     path = tmp_path / "bad.toml"
