@@ -331,7 +331,8 @@ def _cmd_train(args) -> int:
             processes=args.env_processes, train_freq=args.train_freq, gradient_steps=args.gradient_steps,
             net=args.net, learning_rate=args.learning_rate,
             config=args.config, belief=args.belief,
-            belief_episodes=args.belief_episodes, safe_kl=args.safe_kl, demo_episodes=args.demo_episodes,
+            belief_episodes=args.belief_episodes, safe_kl=args.safe_kl, safe_from=args.safe_from,
+            demo_episodes=args.demo_episodes,
             warm_start=args.warm_start, dagger_rounds=args.dagger_rounds, masking=not args.no_masking,
             entropy_schedule=not args.constant_entropy,
             consistency_discount=None if args.constant_discount else args.gamma_min, soft_update=args.soft_update,
@@ -898,6 +899,10 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--belief-episodes", type=_positive_int, default=8, help="FMU episodes to fit the belief on")
     train.add_argument("--safe-kl", type=_positive_float, default=None, metavar="LAMBDA",
                        help="PPO: KL penalty towards a cloned safe policy, weight lambda_delta (eqs. 7-9)")
+    train.add_argument("--safe-from", choices=("demonstrations", "clone"), default="demonstrations",
+                       help="the KL penalty's safe policy: an MLP cloned from the scripted demonstrations (the "
+                            "study's, default), or the agent itself as --warm-start and --dagger-rounds left it, "
+                            "frozen")
     train.add_argument("--warm-start", action="store_true", help="clone the scripted policy into the agent before it "
                                                                   "learns (learning from demonstration)")
     train.add_argument("--demo-episodes", type=_positive_int, default=4, help="scripted episodes to clone "

@@ -4,7 +4,7 @@
     config.toml       the scenario configuration it was trained with
     model.zip         the Stable-Baselines3 model (its own format)
     belief.pt         the intent belief (unless --no-intent)
-    safe_policy.pt    π_safe of the KL penalty (with --safe-kl)
+    safe_policy.pt    π_safe of the KL penalty (with --safe-kl; --safe-from clone: the clone's weights)
     checkpoints/      model_<steps>_steps.zip, every --checkpoint-every steps
     monitor/          per-episode returns and lengths (Stable-Baselines3 Monitor CSV)
     measures.csv      the scenario's moments of interest through training (reaching: the hand at each ISI end)
@@ -25,7 +25,7 @@ import torch
 
 from policies.agents.common.automaton import CounterexampleAutomaton
 from policies.agents.common.context import AgentContext, View
-from policies.agents.common.safety import SafePolicy
+from policies.agents.common.safety import ClonedSafePolicy, SafePolicy
 from policies.agents.common.view import make_context
 from policies.agents.ppo.ppo import IntentPPO
 from policies.agents.sac.sac import IntentSAC
@@ -51,6 +51,7 @@ class AgentInfo:
     steps: int = 0
     wall_time_s: float = 0.0
     kl_weight: float | None = None  # λ_δ, None: no KL penalty
+    safe_from: str = "demonstrations"  # π_safe: an MLP cloned from them, or "clone": the warm-started agent, frozen
     warm_start: bool = False  # cloned from the scripted policy before learning
     dagger_rounds: int = 0  # rounds of DAgger's aggregation after the clone (the clone drove, scripted labelled)
     masking: bool = True
@@ -121,14 +122,24 @@ def algorithm(name: str):
                         "serves; it runs with twin run --policy DIR and twin eval DIR") from None
 
 
-def save_safe_policy(policy, folder: Path) -> None:
-    torch.save({"state_size": policy.net[0].in_features, "hidden": policy.net[0].out_features, "std": policy.std,
-                "weights": policy.state_dict()}, Path(folder) / "safe_policy.pt")
+def save_safe_policy(policy: SafePolicy | ClonedSafePolicy, folder: Path) -> None:
+    if isinstance(policy, ClonedSafePolicy):
+        saved = {"kind": "clone", "weights": policy.policy.state_dict()}
+    else:
+        saved = {"state_size": policy.net[0].in_features, "hidden": policy.net[0].out_features, "std": policy.std,
+                 "weights": policy.state_dict()}
+    torch.save(saved, Path(folder) / "safe_policy.pt")
 
 
-def load_safe_policy(folder: Path, action_space):
+def load_safe_policy(folder: Path, model) -> SafePolicy | ClonedSafePolicy:
+    """π_safe of the agent in `folder`, whose loaded model is `model` (a cloned π_safe is a copy of its
+    policy's structure with the saved weights)."""
     saved = torch.load(Path(folder) / "safe_policy.pt", weights_only=True)
-    policy = SafePolicy(saved["state_size"], action_space, saved["hidden"], saved["std"])
+    if saved.get("kind") == "clone":
+        policy = ClonedSafePolicy(model.policy)
+        policy.policy.load_state_dict(saved["weights"])
+        return policy
+    policy = SafePolicy(saved["state_size"], model.action_space, saved["hidden"], saved["std"])
     policy.load_state_dict(saved["weights"])
     policy.eval()
     return policy
@@ -143,5 +154,5 @@ def load_model(folder: Path, info: AgentInfo, env=None, space=None):
         raise TwinError(f"{folder}: the agent's observation space does not match this version of twin "
                         f"or its agent.json")
     if info.kl_weight is not None:
-        model.safe_policy = load_safe_policy(folder, model.action_space)
+        model.safe_policy = load_safe_policy(folder, model)
     return model

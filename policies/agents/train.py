@@ -32,7 +32,7 @@ from policies.agents.common.demonstrations import demonstrations
 from policies.agents.common.entropy import EntropySchedule, default_target
 from policies.agents.common.features import IntentFeatures
 from policies.agents.common.long_term import MultiTimescalePolicy
-from policies.agents.common.safety import fit_safe_policy
+from policies.agents.common.safety import ClonedSafePolicy, fit_safe_policy
 from policies.agents.common.view import agent_env
 from policies.agents.common.warm_start import EPOCHS, warm_start
 from policies.agents.store import (
@@ -53,6 +53,10 @@ from twin import config as configuration
 from twin import scenarios
 from twin.errors import TwinError
 
+# Where π_safe of the KL term comes from: the study's MLP cloned from the scripted policy's demonstrations,
+# or the agent itself as its warm start (and DAgger) left it, frozen (common.safety.ClonedSafePolicy)
+SAFE_FROM = ("demonstrations", "clone")
+
 
 @dataclass
 class TrainOptions:
@@ -72,6 +76,7 @@ class TrainOptions:
     belief: str | None = None  # a belief model to use instead of fitting one
     belief_episodes: int = 8
     safe_kl: float | None = None  # λ_δ of eq. (9); None: no KL penalty
+    safe_from: str = "demonstrations"  # π_safe: an MLP cloned from them (the study's), or "clone" (see train)
     demo_episodes: int = 4
     warm_start: bool = False  # clone the scripted policy into the agent before it learns
     dagger_rounds: int = 0  # with warm_start: rounds of demo_episodes the clone drives, scripted labels (DAgger)
@@ -261,7 +266,12 @@ def _check_algorithm(options: TrainOptions, task) -> None:
         raise TwinError("--train-freq and --gradient-steps are SAC settings; PPO updates once per rollout")
 
 
-def _check_dagger(options: TrainOptions) -> None:
+def _check_warm_start(options: TrainOptions) -> None:
+    if options.safe_from not in SAFE_FROM:
+        raise TwinError(f"--safe-from is one of {', '.join(SAFE_FROM)}, got {options.safe_from!r}")
+    if options.safe_from == "clone" and (options.safe_kl is None or not options.warm_start):
+        raise TwinError("--safe-from clone makes the warm start's clone the KL term's pi_safe; add --safe-kl and "
+                        "--warm-start")
     if not options.dagger_rounds:
         return
     if not options.warm_start:
@@ -273,7 +283,7 @@ def _check_dagger(options: TrainOptions) -> None:
 
 def _check(options: TrainOptions, task) -> Path:
     _check_algorithm(options, task)
-    _check_dagger(options)
+    _check_warm_start(options)
     out = Path(options.out or f"runs/{options.scenario}-{options.algo}{'' if options.intent else '-no-intent'}")
     if out.exists() and any(out.iterdir()):
         raise TwinError(f"{out} exists and is not empty; pick another --out, or continue it with --resume {out}")
@@ -313,11 +323,12 @@ def train(options: TrainOptions) -> Path:
         phase(f"recording {options.demo_episodes} demonstrations")
         demos = demonstrations(options.scenario, config, options.demo_episodes, options.seed, params["gamma"],
                                belief, options.safe_kl, _view(options))
-    if options.safe_kl is not None:
+    if options.safe_kl is not None and options.safe_from == "demonstrations":
         safe = fit_safe_policy(demos.observations["state"], demos.actions, task.action_space, seed=options.seed)
         save_safe_policy(safe, out)
     info = AgentInfo(options.scenario, options.algo, options.intent, options.seed, options.envs, options.steps,
-                     kl_weight=options.safe_kl, warm_start=options.warm_start, dagger_rounds=options.dagger_rounds,
+                     kl_weight=options.safe_kl, safe_from=options.safe_from, warm_start=options.warm_start,
+                     dagger_rounds=options.dagger_rounds,
                      masking=options.masking,
                      entropy_schedule=options.algo == "ppo" and options.entropy_schedule,
                      consistency_discount=options.consistency_discount if options.algo == "ppo" and options.intent
@@ -349,6 +360,9 @@ def train(options: TrainOptions) -> Path:
                                         first_episode=stage * options.demo_episodes)
                 _clone(model, demos, options, phase, f" (DAgger round {stage})",
                        math.ceil(EPOCHS * recorded / len(demos.actions)))
+            if options.safe_kl is not None and options.safe_from == "clone":  # the KL keeps PPO near it
+                model.safe_policy = ClonedSafePolicy(model.policy)
+                save_safe_policy(model.safe_policy, out)
         _learn(model, info, options, config, belief, out, options.steps, automaton=automaton)
     finally:
         env.close()
@@ -433,7 +447,7 @@ def resume(folder: Path, steps: int | None = None, progress: bool = True, eval_e
         raise TwinError(f"{folder} has trained {info.steps} steps already; ask for more with --steps")
     config = scenarios.get(info.scenario).configure(folder / "config.toml")
     options = TrainOptions(info.scenario, info.algo, info.intent, target, info.seed, str(folder), info.envs,
-                           safe_kl=info.kl_weight, masking=info.masking, progress=progress,
+                           safe_kl=info.kl_weight, safe_from=info.safe_from, masking=info.masking, progress=progress,
                            eval_every=info.eval_every,
                            eval_episodes=info.eval_episodes if eval_episodes is None else eval_episodes,
                            checkpoint_every=info.checkpoint_every, curriculum=info.curriculum,

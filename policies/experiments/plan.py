@@ -141,6 +141,12 @@ def _tau_or_off(value, where):
     return _fraction(low_open=True)(value, where)
 
 
+def _safe_from(value, where):
+    if value not in ("demonstrations", "clone"):  # policies.agents.train.SAFE_FROM
+        raise PlanError(f"{where} must be \"demonstrations\" or \"clone\", got {value!r}")
+    return value
+
+
 def _net(value, where):
     if not isinstance(value, list) or not value:
         raise PlanError(f"{where} must be a list of layer sizes, e.g. [512, 512, 512], got {value!r}")
@@ -150,7 +156,8 @@ def _net(value, where):
 # The `twin train` options a plan may set or sweep, with their checks (policies.agents.train.TrainOptions).
 TRAIN_OPTIONS: dict[str, Callable] = {
     "intent": _bool, "warm_start": _bool, "masking": _bool, "entropy_schedule": _bool,
-    "consistency_discount": _discount, "safe_kl": _positive_or_off, "soft_update": _tau_or_off, "net": _net,
+    "consistency_discount": _discount, "safe_kl": _positive_or_off, "safe_from": _safe_from,
+    "soft_update": _tau_or_off, "net": _net,
     "learning_rate": _positive,
     "train_freq": _whole(1), "gradient_steps": _whole(1, allow=(-1,)),
     "history": _whole(0, 100), "action_embedding": _bool, "long_term": _whole(0, 100),
@@ -561,6 +568,9 @@ def from_mapping(data: dict[str, Any], source: str = "plan", text: str = "") -> 
             if not can_label(scenario):
                 raise PlanError(f"{source}: run {run.name}: 'dagger_rounds' needs a scripted policy that labels "
                                 f"states another driver reached; the {scenario} scenario's cannot (home's can)")
+        if run.train.get("safe_from") == "clone" and not (run.train.get("safe_kl") and run.train.get("warm_start")):
+            raise PlanError(f"{source}: run {run.name}: 'safe_from = \"clone\"' makes the warm start's clone the "
+                            f"KL term's pi_safe; set safe_kl and warm_start = true")
         warmup = run.train.get("critic_warmup", 0)
         if warmup and (run.algo != "ppo" or warmup >= run.steps):
             raise PlanError(f"{source}: run {run.name}: 'critic_warmup' holds PPO's policy still for {warmup} of "

@@ -10,11 +10,14 @@ the sigmoid (7). As the study's engineering rules say, δ is smoothed by an
 exponential average of strength 0.2, raised when the intent belief is
 unsure (low consistency), its change is capped at ±10 % a step, and α stays
 within [0.1, 2.0]. π_safe is a two-layer MLP cloned from the steps of a
-scripted policy that drew no negative feedback.
+scripted policy that drew no negative feedback (SafePolicy), or, not the
+study's, the agent's own network as its warm start left it, frozen
+(ClonedSafePolicy).
 """
 
 from __future__ import annotations
 
+import copy
 from collections import deque
 
 import gymnasium
@@ -98,14 +101,46 @@ class SafePolicy(nn.Module):
         actions = actions.long().reshape(len(state), -1)
         return -sum(d.log_prob(actions[:, i]) for i, d in enumerate(parts)).mean()
 
-    def kl(self, policy_distribution, state: torch.Tensor) -> torch.Tensor:
-        """KL[π_θ ‖ π_safe] per sample; policy_distribution: a Stable-Baselines3 distribution."""
+    def kl(self, policy_distribution, observations: dict[str, torch.Tensor]) -> torch.Tensor:
+        """KL[π_θ ‖ π_safe] per sample; policy_distribution: a Stable-Baselines3 distribution of the
+        observations (π_safe reads their "state")."""
         with torch.no_grad():
-            safe = self.distributions(state)
-        theta = policy_distribution.distribution
-        theta = theta if isinstance(theta, list) else [theta]
-        kls = [kl_divergence(t, s) for t, s in zip(theta, safe)]
-        return sum(k.sum(dim=1) if k.dim() > 1 else k for k in kls)
+            safe = self.distributions(observations["state"].float())
+        return _kl(policy_distribution, safe)
+
+
+class ClonedSafePolicy(nn.Module):
+    """π_safe as a frozen copy of the agent's own policy (a Stable-Baselines3 policy) when its warm start
+    and DAgger's rounds are done: KL[π_θ ‖ π_clone] keeps PPO near the clone in every state, through the
+    same history, embeddings and mask the agent sees. The study's π_safe is the two-layer MLP above."""
+
+    def __init__(self, policy) -> None:
+        super().__init__()
+        # Not copied: the optimiser (the copy never learns) and the last distribution the policy's action_dist
+        # made (a tensor of a graph, which deepcopy refuses)
+        optimiser, policy.optimizer = policy.optimizer, None
+        last = policy.action_dist.__dict__.pop("distribution", None)
+        try:
+            self.policy = copy.deepcopy(policy)
+        finally:
+            policy.optimizer = optimiser
+            if last is not None:
+                policy.action_dist.distribution = last
+        self.policy.set_training_mode(False)
+        self.policy.requires_grad_(False)
+
+    def kl(self, policy_distribution, observations: dict[str, torch.Tensor]) -> torch.Tensor:
+        """KL[π_θ ‖ π_clone] per sample, π_clone's distribution of the same observations."""
+        with torch.no_grad():
+            safe = self.policy.get_distribution(observations).distribution
+        return _kl(policy_distribution, safe if isinstance(safe, list) else [safe])
+
+
+def _kl(policy_distribution, safe: list) -> torch.Tensor:
+    theta = policy_distribution.distribution
+    theta = theta if isinstance(theta, list) else [theta]
+    kls = [kl_divergence(t, s) for t, s in zip(theta, safe)]
+    return sum(k.sum(dim=1) if k.dim() > 1 else k for k in kls)
 
 
 def fit_safe_policy(states: np.ndarray, actions: np.ndarray, action_space: gymnasium.Space, epochs: int = 200,

@@ -31,7 +31,7 @@ from torch.nn import functional as F
 from policies.agents.common.discount import ConsistencyRolloutBuffer
 from policies.agents.common.entropy import EntropySchedule
 from policies.agents.common.masking import MaskedPolicy
-from policies.agents.common.safety import SafePolicy
+from policies.agents.common.safety import ClonedSafePolicy, SafePolicy
 
 
 class IntentPPO(PPO):
@@ -44,7 +44,7 @@ class IntentPPO(PPO):
     """
 
     def __init__(self, policy=MaskedPolicy, env=None, entropy_schedule: EntropySchedule | None = None,
-                 safe_policy: SafePolicy | None = None, consistency_discount: float | None = None,
+                 safe_policy: SafePolicy | ClonedSafePolicy | None = None, consistency_discount: float | None = None,
                  soft_update: float | None = None, critic_warmup: int = 0, **kwargs) -> None:
         if soft_update is not None and not 0.0 < soft_update <= 1.0:
             raise ValueError(f"the soft update's tau must be in (0, 1], got {soft_update}")
@@ -157,7 +157,7 @@ class IntentPPO(PPO):
                     loss = self.vf_coef * value_loss
                 elif self.safe_policy is not None:
                     obs = rollout_data.observations
-                    kl = self.safe_policy.kl(self.policy.get_distribution(obs), obs["state"].float())
+                    kl = self.safe_policy.kl(self.policy.get_distribution(obs), obs)
                     kl_loss = (obs["kl_weight"].flatten() * kl).mean()  # eq. (8), α_t per sample
                     kl_losses.append(kl_loss.item())
                     loss = loss + kl_loss

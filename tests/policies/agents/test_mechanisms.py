@@ -94,7 +94,7 @@ def test_safe_policy_clones_demonstrations_and_its_kl_is_zero_against_itself():
     class Same:  # a Stable-Baselines3 distribution wrapping the same categorical
         distribution = safe.distributions(torch.as_tensor(states[:8]))[0]
 
-    np.testing.assert_allclose(safe.kl(Same, torch.as_tensor(states[:8])).detach().numpy(), 0.0, atol=1e-6)
+    np.testing.assert_allclose(safe.kl(Same, {"state": torch.as_tensor(states[:8])}).detach().numpy(), 0.0, atol=1e-6)
 
 
 def test_safe_policy_kl_for_torques_is_the_gaussian_kl():
@@ -106,7 +106,28 @@ def test_safe_policy_kl_for_torques_is_the_gaussian_kl():
         distribution = torch.distributions.Normal(safe.net(state).detach() + 0.6, torch.full((1, 2), 0.3))
 
     # KL of two Gaussians with equal sigma: (mu1 - mu2)^2 / (2 sigma^2) per dimension
-    assert safe.kl(Theta, state).item() == pytest.approx(2 * 0.6**2 / (2 * 0.3**2), rel=1e-5)
+    assert safe.kl(Theta, {"state": state}).item() == pytest.approx(2 * 0.6**2 / (2 * 0.3**2), rel=1e-5)
+
+
+def test_a_cloned_safe_policy_is_the_agent_frozen_and_its_kl_the_categorical_kl(tmp_path):
+    from policies.agents.common.safety import ClonedSafePolicy
+    from policies.agents.store import load_safe_policy, save_safe_policy
+
+    model = _ppo(gymnasium.spaces.Discrete(5))
+    obs = {"state": torch.randn(8, 6), "action_mask": torch.ones(8, 5)}
+    safe = ClonedSafePolicy(model.policy)
+    assert model.policy.optimizer is not None and safe.policy.optimizer is None  # the copy has none
+    assert not any(p.requires_grad for p in safe.policy.parameters())
+    torch.testing.assert_close(safe.kl(model.policy.get_distribution(obs), obs), torch.zeros(8))
+    with torch.no_grad():  # the agent learns on; its clone stays as it was
+        model.policy.action_net.bias += torch.tensor([1.0, 0.0, -1.0, 0.5, 0.0])
+    p = model.policy.get_distribution(obs).distribution.probs
+    q = safe.policy.get_distribution(obs).distribution.probs
+    torch.testing.assert_close(safe.kl(model.policy.get_distribution(obs), obs), (p * (p / q).log()).sum(1))
+    assert torch.all(safe.kl(model.policy.get_distribution(obs), obs) > 0)
+    save_safe_policy(safe, tmp_path)
+    loaded = load_safe_policy(tmp_path, model)  # the model's structure, the clone's weights
+    torch.testing.assert_close(loaded.policy.get_distribution(obs).distribution.probs, q)
 
 
 # --- consistency-modulated discount -----------------------------------------------------------------------

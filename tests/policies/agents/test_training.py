@@ -11,6 +11,7 @@ yet); the reward is a touch, and the study trains for millions of steps.
 import json
 
 import pytest
+import torch
 
 from tests.helpers import run_twin
 
@@ -114,8 +115,11 @@ def test_a_home_agent_with_the_studys_mechanisms_and_interruptible_actions_train
     run_twin("train", "home", "--no-intent", "--steps", "128", "--envs", "1", "--eval-every", "1000000",
              "--history", "10", "--soft-update", "0.5", "--action-embedding", "--long-term", "4",
              "--automaton", "--automaton-every", "1", "--learning-rate", "1e-4", "--config", str(config),
-             "--warm-start", "--demo-episodes", "1", "--dagger-rounds", "1", "--out", str(folder), check=True)
+             "--warm-start", "--demo-episodes", "1", "--dagger-rounds", "1", "--safe-kl", "1.0", "--safe-from", "clone",
+             "--out", str(folder), check=True)
     info = json.loads((folder / "agent.json").read_text())
+    assert (info["kl_weight"], info["safe_from"]) == (1.0, "clone")
+    assert torch.load(folder / "safe_policy.pt", weights_only=True)["kind"] == "clone"  # resumed with it below
     assert info["hyperparameters"]["learning_rate"] == 1e-4 and (info["warm_start"], info["dagger_rounds"]) == (True, 1)
     assert (info["history"], info["soft_update"], info["intent_in_state"], info["previous_action"],
             info["long_term"], info["automaton"]) == (10, 0.5, False, True, 4, True)
@@ -160,6 +164,9 @@ def test_the_learning_rate_is_the_scenarios_unless_asked():
     (["home", "--steps", "512", "--critic-warmup", "512"], "--critic-warmup 512 leaves the policy no decision to "
                                                            "learn from in a run of 512 steps"),
     (["home", "--critic-warmup", "-1"], "must be"),
+    (["home", "--safe-kl", "1", "--safe-from", "clone"], "--safe-from clone makes the warm start's clone the KL "
+                                                         "term's pi_safe; add --safe-kl and --warm-start"),
+    (["home", "--safe-from", "scripted"], "invalid choice: 'scripted'"),
 ])
 def test_bad_training_requests_are_one_line_errors(tmp_path, args, message):
     result = run_twin("train", *args, "--out", str(tmp_path / "out"))

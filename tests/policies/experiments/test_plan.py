@@ -119,6 +119,8 @@ ppo = 100
                                                                       "the reaching scenario's cannot"),
     ("[train]\ncritic_warmup = 100", "run ppo-seed0: 'critic_warmup' holds PPO's policy still for 100 of its 100 "
                                      "steps; it needs a PPO run longer than that"),
+    ("[train]\nsafe_from = \"clone\"", "'safe_from = \"clone\"' makes the warm start's clone the KL term's pi_safe"),
+    ("[train]\nsafe_from = \"scripted\"", "field 'train.safe_from' must be \"demonstrations\" or \"clone\", got"),
 ])
 def test_a_bad_plan_is_one_line_naming_the_field(tmp_path, extra, message):
     path = tmp_path / "bad.toml"
