@@ -899,7 +899,7 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--belief-episodes", type=_positive_int, default=8, help="FMU episodes to fit the belief on")
     train.add_argument("--safe-kl", type=_positive_float, default=None, metavar="LAMBDA",
                        help="PPO: KL penalty towards a cloned safe policy, weight lambda_delta (eqs. 7-9)")
-    train.add_argument("--safe-from", choices=("demonstrations", "clone"), default="demonstrations",
+    train.add_argument("--safe-from", default="demonstrations", metavar="demonstrations|clone",
                        help="the KL penalty's safe policy: an MLP cloned from the scripted demonstrations (the "
                             "study's, default), or the agent itself as --warm-start and --dagger-rounds left it, "
                             "frozen")

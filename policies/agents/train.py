@@ -259,9 +259,14 @@ def _check_algorithm(options: TrainOptions, task) -> None:
         raise TwinError("--soft-update is this PPO's mechanism (section 3.5); SAC's target networks have their own tau")
     if options.critic_warmup and options.algo != "ppo":
         raise TwinError("--critic-warmup holds this PPO's policy still while its value learns; SAC has no such phase")
-    if options.critic_warmup >= options.steps:
+    if options.critic_warmup and options.critic_warmup >= options.steps:
         raise TwinError(f"--critic-warmup {options.critic_warmup} leaves the policy no decision to learn from in a "
                         f"run of {options.steps} steps; ask for fewer, or more --steps")
+    if options.critic_warmup:  # the warm-up is of whole updates: those at or before its decisions
+        rollout = hyperparameters(options, task, options.steps)["n_steps"] * options.envs
+        if options.critic_warmup < rollout:
+            raise TwinError(f"--critic-warmup {options.critic_warmup} ends before PPO's first update, after one "
+                            f"rollout of {rollout} decisions; ask for {rollout} or more")
     if options.algo != "sac" and (options.train_freq, options.gradient_steps) != (None, None):
         raise TwinError("--train-freq and --gradient-steps are SAC settings; PPO updates once per rollout")
 

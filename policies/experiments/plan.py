@@ -142,8 +142,10 @@ def _tau_or_off(value, where):
 
 
 def _safe_from(value, where):
-    if value not in ("demonstrations", "clone"):  # policies.agents.train.SAFE_FROM
-        raise PlanError(f"{where} must be \"demonstrations\" or \"clone\", got {value!r}")
+    from policies.agents.train import SAFE_FROM  # here, not at the top: a plan without it needs no torch
+
+    if value not in SAFE_FROM:
+        raise PlanError(f"{where} must be one of {', '.join(map(repr, SAFE_FROM))}, got {value!r}")
     return value
 
 
@@ -572,7 +574,10 @@ def from_mapping(data: dict[str, Any], source: str = "plan", text: str = "") -> 
             raise PlanError(f"{source}: run {run.name}: 'safe_from = \"clone\"' makes the warm start's clone the "
                             f"KL term's pi_safe; set safe_kl and warm_start = true")
         warmup = run.train.get("critic_warmup", 0)
-        if warmup and (run.algo != "ppo" or warmup >= run.steps):
+        if warmup and run.algo != "ppo":
+            raise PlanError(f"{source}: run {run.name}: 'critic_warmup' holds PPO's policy still while its value "
+                            f"learns; {run.algo.upper()} has no such phase")
+        if warmup and warmup >= run.steps:
             raise PlanError(f"{source}: run {run.name}: 'critic_warmup' holds PPO's policy still for {warmup} of "
-                            f"its {run.steps} steps; it needs a PPO run longer than that")
+                            f"its {run.steps} steps; it needs a run longer than that")
     return plan

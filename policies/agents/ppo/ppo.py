@@ -88,28 +88,32 @@ class IntentPPO(PPO):
             self.learner = copy.deepcopy(self.policy)
         acting, self.policy = self.policy, self.learner
         try:
-            self._train()
+            held = {id(p) for p in self._train()}
         finally:
             self.policy = acting
-        polyak_update(self.learner.parameters(), self.policy.parameters(), self.soft_update)
+        # In the critic's warm-up the held parameters are not averaged either: (1 − τ)θ + τθ need not round to θ
+        pairs = [(learnt, act) for learnt, act in zip(self.learner.parameters(), self.policy.parameters())
+                 if id(learnt) not in held]
+        polyak_update([learnt for learnt, _ in pairs], [act for _, act in pairs], self.soft_update)
 
     @property
     def value_only(self) -> bool:
         """Whether this update is one of the critic's warm-up (it trains the value alone)."""
         return self.num_timesteps <= self.critic_warmup
 
-    def _action_parameters(self, observations) -> list[th.nn.Parameter]:
-        """The parameters the action distribution depends on (found by autograd, so shared feature
-        extractors, history encoders and embeddings count, whatever the policy class)."""
-        distribution = self.policy.get_distribution(observations)
+    def _action_parameters(self, observations, actions) -> list[th.nn.Parameter]:
+        """The parameters the log-probability of `actions` depends on (found by autograd, so shared feature
+        extractors, history encoders and embeddings count, whatever the policy class; draws no random
+        numbers, so the update's minibatches are those it would have had)."""
         parameters = [p for p in self.policy.parameters() if p.requires_grad]
-        grads = th.autograd.grad(distribution.log_prob(distribution.get_actions()).sum(), parameters,
-                                 allow_unused=True)
+        log_prob = self.policy.get_distribution(observations).log_prob(actions)
+        grads = th.autograd.grad(log_prob.sum(), parameters, allow_unused=True)
         return [p for p, g in zip(parameters, grads) if g is not None]
 
-    def _train(self) -> None:
+    def _train(self) -> list[th.nn.Parameter]:
         """Stable-Baselines3's PPO.train with the KL penalty of eq. (8) added to the loss; in the critic's
-        warm-up, the value loss alone, the action parameters' gradients dropped (Adam skips them)."""
+        warm-up, the value loss alone, the action parameters' gradients dropped (Adam skips them). Returns
+        the parameters it held (none outside the warm-up)."""
         self.policy.set_training_mode(True)
         self._update_learning_rate(self.policy.optimizer)
         clip_range = self.clip_range(self._current_progress_remaining)
@@ -118,9 +122,7 @@ class IntentPPO(PPO):
 
         entropy_losses, pg_losses, value_losses, kl_losses, clip_fractions = [], [], [], [], []
         continue_training = True
-        value_only = self.value_only
-        held = self._action_parameters(next(self.rollout_buffer.get(self.batch_size)).observations) \
-            if value_only else []
+        value_only, held = self.value_only, []
         for _ in range(self.n_epochs):
             approx_kl_divs = []
             for rollout_data in self.rollout_buffer.get(self.batch_size):
@@ -128,6 +130,8 @@ class IntentPPO(PPO):
                 if isinstance(self.action_space, spaces.Discrete):
                     actions = rollout_data.actions.long().flatten()
 
+                if value_only and not held:
+                    held = self._action_parameters(rollout_data.observations, actions)
                 values, log_prob, entropy = self.policy.evaluate_actions(rollout_data.observations, actions)
                 values = values.flatten()
                 advantages = rollout_data.advantages
@@ -195,3 +199,4 @@ class IntentPPO(PPO):
             self.logger.record("train/std", th.exp(self.policy.log_std).mean().item())
         self.logger.record("train/n_updates", self._n_updates, exclude="tensorboard")
         self.logger.record("train/clip_range", clip_range)
+        return held

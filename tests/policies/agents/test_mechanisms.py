@@ -418,7 +418,8 @@ def test_a_soft_update_outside_zero_to_one_is_refused():
 
 # --- the critic's warm-up (not the study's: for a policy cloned before it learns) -------------------------
 
-def test_the_critics_warmup_trains_the_value_alone_then_the_policy_learns():
+@pytest.mark.parametrize("tau", [None, 0.1])  # with a soft update, the acting network is held as well
+def test_the_critics_warmup_trains_the_value_alone_then_the_policy_learns(tau):
     from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
 
     from policies.agents.ppo.ppo import IntentPPO
@@ -437,11 +438,12 @@ def test_the_critics_warmup_trains_the_value_alone_then_the_policy_learns():
             return obs, float(obs["state"][0]), False, False, {}
 
     model = IntentPPO(env=Paid(gymnasium.spaces.Discrete(5)), n_steps=32, batch_size=16, n_epochs=3, seed=0,
-                      device="cpu", critic_warmup=64, policy_kwargs={"features_extractor_class": Shared})
+                      device="cpu", critic_warmup=64, soft_update=tau,
+                      policy_kwargs={"features_extractor_class": Shared})
     obs = {"state": torch.randn(16, 6), "action_mask": torch.ones(16, 5)}
     probabilities = lambda: model.policy.get_distribution(obs).distribution.probs.detach().clone()  # noqa: E731
     start, value = probabilities(), [p.detach().clone() for p in model.policy.value_net.parameters()]
-    held = {id(p) for p in model._action_parameters(obs)}
+    held = {id(p) for p in model._action_parameters(obs, torch.zeros(16, dtype=torch.long))}
     assert id(model.policy.features_extractor.linear.weight) in held  # shared, so on the action's path
     assert not held & {id(p) for p in model.policy.value_net.parameters()}
     model.learn(64)  # two updates, at 32 and 64 decisions: both the warm-up's

@@ -166,7 +166,9 @@ def test_the_learning_rate_is_the_scenarios_unless_asked():
     (["home", "--critic-warmup", "-1"], "must be"),
     (["home", "--safe-kl", "1", "--safe-from", "clone"], "--safe-from clone makes the warm start's clone the KL "
                                                          "term's pi_safe; add --safe-kl and --warm-start"),
-    (["home", "--safe-from", "scripted"], "invalid choice: 'scripted'"),
+    (["home", "--safe-from", "scripted"], "--safe-from is one of demonstrations, clone, got 'scripted'"),
+    (["reaching", "--critic-warmup", "512"], "--critic-warmup 512 ends before PPO's first update, after one rollout "
+                                             "of"),
 ])
 def test_bad_training_requests_are_one_line_errors(tmp_path, args, message):
     result = run_twin("train", *args, "--out", str(tmp_path / "out"))

@@ -118,9 +118,10 @@ ppo = 100
                                                                       "that labels states another driver reached; "
                                                                       "the reaching scenario's cannot"),
     ("[train]\ncritic_warmup = 100", "run ppo-seed0: 'critic_warmup' holds PPO's policy still for 100 of its 100 "
-                                     "steps; it needs a PPO run longer than that"),
+                                     "steps; it needs a run longer than that"),
     ("[train]\nsafe_from = \"clone\"", "'safe_from = \"clone\"' makes the warm start's clone the KL term's pi_safe"),
-    ("[train]\nsafe_from = \"scripted\"", "field 'train.safe_from' must be \"demonstrations\" or \"clone\", got"),
+    ("[train]\nsafe_from = \"scripted\"", "field 'train.safe_from' must be one of 'demonstrations', 'clone', "
+                                         "got 'scripted'"),
 ])
 def test_a_bad_plan_is_one_line_naming_the_field(tmp_path, extra, message):
     path = tmp_path / "bad.toml"
@@ -130,6 +131,15 @@ def test_a_bad_plan_is_one_line_naming_the_field(tmp_path, extra, message):
     assert result.returncode == 1, result.stderr
     assert len(result.stderr.strip().splitlines()) == 1 and message in result.stderr, result.stderr
     assert "Traceback" not in result.stderr and not out.exists()
+
+
+def test_a_critics_warmup_for_sac_is_refused(tmp_path):
+    path = tmp_path / "sac.toml"
+    sac = BASE.replace('["ppo"]', '["sac"]').replace("ppo = 100", "sac = 100")
+    path.write_text(sac + "[train]\ncritic_warmup = 10\n")
+    result = run_twin("experiment", "run", str(path), "--dry-run")
+    assert result.returncode == 1 and "run sac-seed0: 'critic_warmup' holds PPO's policy still while its value " \
+                                      "learns; SAC has no such phase" in result.stderr, result.stderr
 
 
 def test_an_algorithm_the_scenario_cannot_train_is_refused(tmp_path):
