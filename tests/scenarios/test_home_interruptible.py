@@ -1,6 +1,8 @@
 """Interruptible home actions (HomeConfig.decision_period > 0): the policy is asked again while an action runs,
 may let it run on (CONTINUE) or replace it at once."""
 
+import json
+
 import gymnasium
 import numpy as np
 import pytest
@@ -70,15 +72,16 @@ def test_continue_is_masked_when_nothing_runs():
 
 @pytest.mark.slow
 def test_the_scripted_robot_turns_to_a_changed_intent_sooner(tmp_path, user_fmu):
-    from tests.helpers import run_summary
+    from tests.helpers import run_twin
 
-    path = tmp_path / "home.toml"
     latencies = {}
-    for period in (0.0, 1.0):
-        text = configuration.dump(configuration.replace(HomeConfig(), decision_period=period), "home", "home")
-        path.write_text(text)
-        latencies[period] = [run_summary(tmp_path, "--config", str(path), "--seed", str(seed))
-                             for seed in range(1, 9)]
+    for period in (0.0, 1.0):  # 8 episodes each, seeds 1-8, in one twin eval (one process, not eight)
+        path, out = tmp_path / f"home-{period}.toml", tmp_path / f"eval-{period}.json"
+        path.write_text(configuration.dump(configuration.replace(HomeConfig(), decision_period=period), "home", "home"))
+        run_twin("eval", "--scenario", "home", "--policy", "scripted", "--config", str(path), "--episodes", "8",
+                 "--seed", "1", "--json", str(out), check=True)
+        latencies[period] = json.loads(out.read_text())["runs"]
+        assert len(latencies[period]) == 8
     means = {p: np.mean([s["intent_change_latency_s"] for s in runs if s["intent_change_latency_s"] is not None])
              for p, runs in latencies.items()}
     assert means[1.0] < means[0.0]

@@ -1,0 +1,54 @@
+"""The final agents of a cloned-first home plan, played as the plan evaluates them (25 episodes from seed
+100,000 at the run's sparsity, policies.experiments.home._play) but with an automaton of no states in place
+of the one training left them: what the automaton's masks cost at evaluation.
+
+    python docs/results/home/automaton_off.py OUT INTO
+
+OUT is the plan's folder after `twin experiment run`; the agents' copies and their summaries (INTO/RUN.json,
+as the plan's own OUT/evaluations/RUN.json) go to INTO.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+from policies.agents.common.automaton import CounterexampleAutomaton
+from policies.agents.store import AUTOMATON_FILE
+from policies.experiments import plan as plans
+from policies.experiments.home import _cell, _play, _sparsity, evaluations_folder, percent
+
+
+def without_automaton(run: Path, into: Path) -> Path:
+    """A copy of the agent in `run` whose automaton has no states (it masks nothing, shapes nothing)."""
+    if into.exists():
+        shutil.rmtree(into)
+    shutil.copytree(run, into, ignore=shutil.ignore_patterns("checkpoints", "tb", "monitor"))
+    saved = json.loads((into / AUTOMATON_FILE).read_text())
+    CounterexampleAutomaton(saved["n_actions"], **saved["settings"]).save(into / AUTOMATON_FILE)
+    return into
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("out", type=Path, help="the plan's folder")
+    parser.add_argument("into", type=Path, help="where the copies and their summaries go")
+    args = parser.parse_args()
+    plan = plans.load(args.out / "plan.toml")
+    with ProcessPoolExecutor(2) as pool:
+        jobs = {run.name: pool.submit(_play, str(without_automaton(args.out / "runs" / run.name, args.into / run.name)),
+                                      None, None, plan.evaluation["episodes"], _sparsity(run),
+                                      str(args.into / f"{run.name}.json"), run.steps) for run in plan.runs()}
+    summaries = lambda path: [json.loads(Path(path).read_text())["summaries"]]  # noqa: E731
+    for name, job in jobs.items():
+        print(f"{name}: without its automaton {percent(_cell(summaries(job.result()))['completion'])}, with it "
+              f"{percent(_cell(summaries(evaluations_folder(args.out) / f'{name}.json'))['completion'])}",
+              file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
