@@ -28,8 +28,7 @@ def without_automaton(run: Path, into: Path) -> Path:
     if into.exists():
         shutil.rmtree(into)
     shutil.copytree(run, into, ignore=shutil.ignore_patterns("checkpoints", "tb", "monitor"))
-    saved = json.loads((into / AUTOMATON_FILE).read_text())
-    CounterexampleAutomaton(saved["n_actions"], **saved["settings"]).save(into / AUTOMATON_FILE)
+    CounterexampleAutomaton.emptied(into / AUTOMATON_FILE).save(into / AUTOMATON_FILE)
     return into
 
 

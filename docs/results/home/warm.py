@@ -58,8 +58,7 @@ def clone_folder(run: Path, into: Path) -> Path:
     shutil.copy(run / "checkpoints" / f"model_{CLONE}_steps.zip", into / "model.zip")
     info = AgentInfo.load(run)
     if info.automaton:
-        saved = json.loads((run / AUTOMATON_FILE).read_text())
-        CounterexampleAutomaton(saved["n_actions"], **saved["settings"]).save(into / AUTOMATON_FILE)
+        CounterexampleAutomaton.emptied(run / AUTOMATON_FILE).save(into / AUTOMATON_FILE)
     return into
 
 

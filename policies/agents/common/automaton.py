@@ -211,6 +211,13 @@ class CounterexampleAutomaton:
         Path(path).write_text(json.dumps(data) + "\n")
 
     @classmethod
+    def emptied(cls, path: Path) -> "CounterexampleAutomaton":
+        """The automaton saved at `path` with its settings but no states yet: as it was at its run's start
+        (it masks nothing, shapes nothing)."""
+        data = json.loads(Path(path).read_text())
+        return cls(data["n_actions"], **data["settings"])
+
+    @classmethod
     def load(cls, path: Path) -> "CounterexampleAutomaton":
         data = json.loads(Path(path).read_text())
         automaton = cls(data["n_actions"], **data["settings"])

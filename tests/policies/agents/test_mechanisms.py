@@ -741,6 +741,10 @@ def test_a_saved_automaton_masks_the_same_and_stays_frozen(tmp_path):
     CounterexampleAutomaton(4).save(tmp_path / "empty.json")
     empty = CounterexampleAutomaton.load(tmp_path / "empty.json")
     assert empty.centres.shape == (0, 0) and list(empty.mask(np.ones(3))) == [1.0] * 4
+    # emptied: the built one's settings, none of its states (what docs/results/home/ play clones with)
+    fresh = CounterexampleAutomaton.emptied(tmp_path / "automaton.json")
+    assert (fresh.n_actions, fresh.k, fresh.seed) == (4, 4, a.seed) and fresh.rebuilds == 0
+    assert all(list(fresh.mask(state)) == [1.0] * 4 for state in (np.array([1.0, 0.02, 0.0]), np.ones(3)))
 
 
 def test_the_automaton_forbids_only_what_fails_more_than_the_rest_does_there():
