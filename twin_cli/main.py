@@ -611,15 +611,16 @@ def _cmd_experiment_run(args) -> int:
               + "; nothing was run (--dry-run)")
         return 0
     out = Path(args.out or f"experiments/{plan.name}")
-    if plan.analysis == "hallway":  # seed 001's demonstrations, reward and IRL come before the runs train
-        from policies.experiments import hallway
+    with engine.one_ray():
+        if plan.analysis == "hallway":  # seed 001's demonstrations, reward and IRL come before the runs train
+            from policies.experiments import hallway
 
-        engine.prepare(plan, out, args.resume)  # the folder is checked (and claimed) before anything is written
-        hallway.prepare(plan, out, address=args.address)
-    record = engine.run(plan, out, address=args.address, resume=args.resume or plan.analysis == "hallway",
-                        progress=True)
-    if plan.analysis in writeup.STUDIES:  # their figures come from evaluation episodes of every trained agent
-        writeup.STUDIES[plan.analysis].evaluate(plan, out, address=args.address)
+            engine.prepare(plan, out, args.resume)  # the folder is checked (and claimed) before anything is written
+            hallway.prepare(plan, out, address=args.address)
+        record = engine.run(plan, out, address=args.address, resume=args.resume or plan.analysis == "hallway",
+                            progress=True)
+        if plan.analysis in writeup.STUDIES:  # their figures come from evaluation episodes of every trained agent
+            writeup.STUDIES[plan.analysis].evaluate(plan, out, address=args.address)
     path = writeup.write(plan, out, record)
     print(f"{plan.name}: {len(record['runs'])} runs in {out}; wrote {path} (numbers in {out / 'results.json'})")
     return 0

@@ -172,10 +172,14 @@ def start_ray(address: str | None, cpus: int | None = None):
     return ray.init(address="local", num_cpus=cpus or os.cpu_count(), _node_ip_address="127.0.0.1", **kwargs)
 
 
+_held = 0  # how many `one_ray` blocks are open: inside one, a session's Ray outlives the session
+
+
 @contextmanager
 def ray_session(address: str | None = None, cpus: int | None = None):
     """Ray for the duration of a `with`: the cluster at `address`, or a local one on 127.0.0.1. Inside
-    another session this one is that session (twin report runs plans and then its evaluations in one)."""
+    another session this one is that session (twin report runs plans and then its evaluations in one);
+    inside `one_ray` the Ray it starts is kept for the sessions after it."""
     import ray
 
     if ray.is_initialized():
@@ -185,7 +189,27 @@ def ray_session(address: str | None = None, cpus: int | None = None):
     try:
         yield
     finally:
-        ray.shutdown()
+        if not _held:
+            ray.shutdown()
+
+
+@contextmanager
+def one_ray():
+    """One Ray for the stages of one command (a hallway plan's recording, runs and evaluations): the
+    first `ray_session` inside starts it, the later ones join it, and it is shut down at the end. A local
+    Ray's start costs about 10 s here, with its workers' imports; a command whose stages are all done
+    already starts none."""
+    global _held
+    _held += 1
+    try:
+        yield
+    finally:
+        _held -= 1
+        if not _held and "ray" in sys.modules:
+            import ray
+
+            if ray.is_initialized():
+                ray.shutdown()
 
 
 def _cancel(refs: list, grace_s: float = STOP_GRACE_S) -> None:

@@ -155,14 +155,17 @@ def prepare(plan: Plan, out: Path, address: str | None = None, progress: bool = 
 
     out = Path(out)
     _write_config(plan, out)
+    record = not (demonstrations(out) / "data").is_dir()
+    # the reward first: with DAgger's rounds it is the longest call
+    calls = [] if (out / "reward" / "reward.json").is_file() else [("reward", _fit_reward, (plan, out))]
+    calls += [] if (out / "bc" / "agent.json").is_file() else [("bc", _clone, (plan, out))]
+    calls += [(name, _cross_validate, (plan, out, name)) for name in plan.study["irl"]
+              if not (out / "irl" / name / "results.json").is_file()]
+    if not (record or calls):
+        return  # all done: no Ray to start
     with ray_session(address):
-        if not (demonstrations(out) / "data").is_dir():
+        if record:
             map_calls([("demonstrations", _record, (plan, out))], "recording", progress=progress)
-        # the reward first: with DAgger's rounds it is the longest call
-        calls = [] if (out / "reward" / "reward.json").is_file() else [("reward", _fit_reward, (plan, out))]
-        calls += [] if (out / "bc" / "agent.json").is_file() else [("bc", _clone, (plan, out))]
-        calls += [(name, _cross_validate, (plan, out, name)) for name in plan.study["irl"]
-                  if not (out / "irl" / name / "results.json").is_file()]
         if calls:
             map_calls(calls, "fitting", progress=progress)
 

@@ -63,7 +63,10 @@ def test_the_ci_plan_runs_end_to_end_and_is_analysed(tmp_path):
 
 @pytest.mark.slow
 def test_ctrl_c_keeps_what_is_done_and_resume_finishes_without_redoing_it(tmp_path):
-    plan = _plan(tmp_path, **{"ppo = 600": "ppo = 5000", "sac = 300": "sac = 200"})
+    # One run at a time (each takes every CPU) and one seed: a PPO run finishes, the other is under way and
+    # the two SAC runs are queued when Ctrl-C comes; half the training of two seeds' runs two at a time.
+    plan = _plan(tmp_path, **{"ppo = 600": "ppo = 5000", "sac = 300": "sac = 200", "seeds = 2": "seeds = 1",
+                              "cpus_per_run = 1": f"cpus_per_run = {os.cpu_count()}"})
     out = tmp_path / "exp"
     process = subprocess.Popen([sys.executable, "-m", "twin_cli", "experiment", "run", plan, "--out", str(out)],
                                cwd=REPO, start_new_session=True, preexec_fn=_as_in_a_terminal,
@@ -90,13 +93,13 @@ def test_ctrl_c_keeps_what_is_done_and_resume_finishes_without_redoing_it(tmp_pa
     finished = dict(json.loads((out / "experiment.json").read_text())["runs"])
     stopped = [f for f in (out / "runs").iterdir() if f.is_dir() and f.name not in finished and
                (f / "agent.json").exists()]
-    assert finished and stopped and len(finished) + len(stopped) < 8
+    assert finished and stopped and len(finished) + len(stopped) < 4
     steps = {f.name: json.loads((f / "agent.json").read_text())["steps"] for f in stopped}
     assert max(steps.values()) > 1000 and min(steps.values()) < 5000  # saved on the way out, where they were
     assert all((f / "model.zip").is_file() and not (f / "stop").exists() for f in stopped)  # stop file taken
     run_twin("experiment", "run", plan, "--out", str(out), "--resume", timeout=900, check=True)
     record = json.loads((out / "experiment.json").read_text())
-    assert len(record["runs"]) == 8
+    assert len(record["runs"]) == 4
     for name, result in finished.items():
         assert record["runs"][name] == result  # not run again
     for folder in stopped:  # continued from where it stopped, to its budget
