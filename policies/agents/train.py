@@ -210,6 +210,12 @@ def vector_env(options: TrainOptions, config, belief: Path | None, monitor: Path
     return DummyVecEnv(factories)
 
 
+def ppo_rollout(n_steps: int, envs: int, steps: int) -> int:
+    """Decisions between two PPO updates: the study's n_steps (split over the envs), no longer than a run
+    of `steps` (so a short run still learns), at least 32 an env."""
+    return max(32, min(n_steps // envs, steps // envs)) * envs
+
+
 def hyperparameters(options: TrainOptions, task, steps: int) -> dict[str, Any]:
     """The studies' defaults, with the rollout no longer than the run (so a short run still learns)."""
     params = json.loads(json.dumps(task.defaults[options.algo]))
@@ -219,9 +225,9 @@ def hyperparameters(options: TrainOptions, task, steps: int) -> dict[str, Any]:
     if options.learning_rate is not None:
         params["learning_rate"] = options.learning_rate
     if options.algo == "ppo":
-        per_env = max(32, min(params["n_steps"] // options.envs, steps // options.envs))
-        params["n_steps"] = per_env
-        params["batch_size"] = min(params["batch_size"], per_env * options.envs)
+        rollout = ppo_rollout(params["n_steps"], options.envs, steps)
+        params["n_steps"] = rollout // options.envs
+        params["batch_size"] = min(params["batch_size"], rollout)
     else:
         params["learning_starts"] = min(params["learning_starts"], max(steps // 10, 1))
         for name in ("train_freq", "gradient_steps"):

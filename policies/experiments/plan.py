@@ -580,4 +580,11 @@ def from_mapping(data: dict[str, Any], source: str = "plan", text: str = "") -> 
         if warmup and warmup >= run.steps:
             raise PlanError(f"{source}: run {run.name}: 'critic_warmup' holds PPO's policy still for {warmup} of "
                             f"its {run.steps} steps; it needs a run longer than that")
+        if warmup:
+            from policies.agents.train import ppo_rollout  # here, not at the top: a plan without it needs no torch
+
+            rollout = ppo_rollout(scenarios.get(scenario).task.defaults["ppo"]["n_steps"], envs, run.steps)
+            if warmup < rollout:
+                raise PlanError(f"{source}: run {run.name}: 'critic_warmup' = {warmup} ends before PPO's first "
+                                f"update, after one rollout of {rollout} decisions; ask for {rollout} or more")
     return plan

@@ -119,6 +119,8 @@ ppo = 100
                                                                       "the reaching scenario's cannot"),
     ("[train]\ncritic_warmup = 100", "run ppo-seed0: 'critic_warmup' holds PPO's policy still for 100 of its 100 "
                                      "steps; it needs a run longer than that"),
+    ("[train]\ncritic_warmup = 50", "run ppo-seed0: 'critic_warmup' = 50 ends before PPO's first update, after one "
+                                    "rollout of 100 decisions; ask for 100 or more"),
     ("[train]\nsafe_from = \"clone\"", "'safe_from = \"clone\"' makes the warm start's clone the KL term's pi_safe"),
     ("[train]\nsafe_from = \"scripted\"", "field 'train.safe_from' must be one of 'demonstrations', 'clone', "
                                          "got 'scripted'"),
