@@ -146,13 +146,12 @@ def load_safe_policy(folder: Path, model) -> SafePolicy | ClonedSafePolicy:
 
 
 def load_model(folder: Path, info: AgentInfo, env=None, space=None):
-    """The Stable-Baselines3 model of an agent folder, with its π_safe attached. space: the observation
-    space it will be given (its AgentContext's); a model trained on another is refused."""
+    """The Stable-Baselines3 model of an agent folder, for acting (π_safe, which only training uses, is
+    attached by a resumed run: load_safe_policy). space: the observation space it will be given (its
+    AgentContext's); a model trained on another is refused."""
     folder = Path(folder)
     model = algorithm(info.algo).load(folder / "model.zip", env=env, device="cpu")
     if space is not None and model.observation_space != space:
         raise TwinError(f"{folder}: the agent's observation space does not match this version of twin "
                         f"or its agent.json")
-    if info.kl_weight is not None:
-        model.safe_policy = load_safe_policy(folder, model)
     return model

@@ -44,6 +44,7 @@ from policies.agents.store import (
     belief_file,
     is_agent,
     load_model,
+    load_safe_policy,
     save_safe_policy,
 )
 from policies.belief.fit import fit_belief
@@ -475,6 +476,8 @@ def resume(folder: Path, steps: int | None = None, progress: bool = True, eval_e
                      folder / "monitor" / f"resume{info.steps}", info.envs, automaton)
     try:
         model = load_model(folder, info, env)
+        if info.kl_weight is not None:
+            model.safe_policy = load_safe_policy(folder, model)
         model.tensorboard_log = str(folder / "tb")
         info.target_steps = target
         _learn(model, info, options, config, belief, folder, target - model.num_timesteps, resumed=True,

@@ -125,8 +125,16 @@ def test_a_home_agent_with_the_studys_mechanisms_and_interruptible_actions_train
             info["long_term"], info["automaton"]) == (10, 0.5, False, True, 4, True)
     automaton = json.loads((folder / "automaton.json").read_text())
     assert automaton["rebuilds"] >= 1 and len(automaton["centres"]) >= 1  # rebuilt from the run's decisions
-    run_twin("train", "--resume", str(folder), "--steps", "256", check=True)
-    assert json.loads((folder / "agent.json").read_text())["steps"] == 256
+    # two updates: SB3 writes an update's losses out when the next rollout is collected
+    run_twin("train", "--resume", str(folder), "--steps", "384", check=True)
+    assert json.loads((folder / "agent.json").read_text())["steps"] == 384
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    (log,) = (folder / "tb").iterdir()  # the resumed leg logs on in the first leg's folder
+    logged = [EventAccumulator(str(f)).Reload() for f in log.iterdir()]
+    kl = [e.step for a in logged if "train/safe_kl_loss" in a.Tags()["scalars"]
+          for e in a.Scalars("train/safe_kl_loss")]
+    assert kl and min(kl) > 128  # the resumed leg learnt with its pi_safe
     mean = evaluation(folder, 1)
     assert mean["steps"] == 1000 and mean["policy_timeouts"] == 0
 
