@@ -48,11 +48,11 @@ def evaluations_folder(out: Path) -> Path:
     return Path(out) / "evaluations"
 
 
-def _method(run: Run) -> str:
+def method_of(run: Run) -> str:
     return dict(run.condition).get("variant", run.algo)
 
 
-def _sparsity(run: Run) -> str:
+def sparsity_of(run: Run) -> str:
     return dict(run.condition).get("sparsity", run.config.get("sparsity", "moderate"))
 
 
@@ -63,7 +63,7 @@ def _slim(summary: dict[str, Any]) -> dict[str, Any]:
     return {key: summary.get(key) for key in keys}
 
 
-def _play(folder: str | None, policy: str | None, config: str | None, episodes: int, sparsity: str,
+def play(folder: str | None, policy: str | None, config: str | None, episodes: int, sparsity: str,
           path: str, steps: int | None) -> str:
     """One evaluation job, in a Ray worker: plays the episodes and writes what the analysis reads to path."""
     import torch
@@ -107,12 +107,12 @@ def _jobs(plan: Plan, out: Path) -> dict[str, tuple]:
                                                                 plan.config.get("steps")))}
     for run in plan.runs():
         agent = out / "runs" / run.name
-        jobs[f"{run.name}.json"] = (_play, (str(agent), None, None, plan.evaluation["episodes"], _sparsity(run),
+        jobs[f"{run.name}.json"] = (play, (str(agent), None, None, plan.evaluation["episodes"], sparsity_of(run),
                                             str(folder / f"{run.name}.json"), run.steps))
     for policy in BASELINES:
         for level in plan.conditions.get("sparsity", [plan.config.get("sparsity", "moderate")]):
             name = f"{policy}-sparsity={level}.json"
-            jobs[name] = (_play, (None, policy, str(config_file), plan.evaluation["baseline_episodes"], level,
+            jobs[name] = (play, (None, policy, str(config_file), plan.evaluation["baseline_episodes"], level,
                                   str(folder / name), None))
     return jobs
 
@@ -150,7 +150,7 @@ def evaluate(plan: Plan, out: Path, address: str | None = None, progress: bool =
     trained = trained_runs(plan, out)
     jobs = _jobs(plan, out)
     todo = [(name, *jobs[name]) for name in missing(plan, out)
-            if jobs[name][0] is not _play or jobs[name][1][0] is None or Path(jobs[name][1][0]).name in trained]
+            if jobs[name][0] is not play or jobs[name][1][0] is None or Path(jobs[name][1][0]).name in trained]
     if todo:
         _write_config(plan, out)
         with ray_session(address):
@@ -160,7 +160,7 @@ def evaluate(plan: Plan, out: Path, address: str | None = None, progress: bool =
 
 # --- the analysis -----------------------------------------------------------------------------------
 
-def _episode_rates(summaries: list[dict], task: str | None) -> list[float]:
+def episode_rates(summaries: list[dict], task: str | None) -> list[float]:
     """Per episode, tasks completed over requested (of one type, or all); episodes with none requested
     have no rate."""
     rates = []
@@ -172,12 +172,12 @@ def _episode_rates(summaries: list[dict], task: str | None) -> list[float]:
     return rates
 
 
-def _cell(groups: list[list[dict]]) -> dict[str, Any]:
+def cell_of(groups: list[list[dict]]) -> dict[str, Any]:
     """A (method, sparsity) cell from its seeds' episode summaries."""
     summaries = [s for group in groups for s in group]
-    cell: dict[str, Any] = {"episodes": len(summaries), "completion": mean_ci(_episode_rates(summaries, None)),
-                            "completion_by_task": {t: mean_ci(_episode_rates(summaries, t)) for t in TASKS},
-                            "completion_by_seed": [mean_ci(_episode_rates(g, None))["mean"] for g in groups],
+    cell: dict[str, Any] = {"episodes": len(summaries), "completion": mean_ci(episode_rates(summaries, None)),
+                            "completion_by_task": {t: mean_ci(episode_rates(summaries, t)) for t in TASKS},
+                            "completion_by_seed": [mean_ci(episode_rates(g, None))["mean"] for g in groups],
                             "return": mean_ci([s["episode_return"] for s in summaries]),
                             "requested": sum(sum(s["tasks_requested"].values()) for s in summaries),
                             "completed": sum(sum(s["tasks_completed"].values()) for s in summaries)}
@@ -209,7 +209,7 @@ def analyse(plan: Plan, out: Path) -> dict[str, Any]:
     for run in plan.runs():
         summaries = kept(f"{run.name}.json")
         if summaries is not None:
-            cells.setdefault(_method(run), {}).setdefault(_sparsity(run), []).append(summaries)
+            cells.setdefault(method_of(run), {}).setdefault(sparsity_of(run), []).append(summaries)
     for policy in BASELINES:
         for level in SPARSITIES:
             summaries = kept(f"{policy}-sparsity={level}.json")
@@ -217,7 +217,7 @@ def analyse(plan: Plan, out: Path) -> dict[str, Any]:
                 cells.setdefault(policy, {})[level] = [summaries]
     results: dict[str, Any] = {
         "episodes": plan.evaluation, "eval_seed": EVAL_SEED, "missing": missing(plan, out),
-        "cells": {m: {level: _cell(groups) for level, groups in by.items()} for m, by in cells.items()},
+        "cells": {m: {level: cell_of(groups) for level, groups in by.items()} for m, by in cells.items()},
         "latency": {m: _latencies([g for groups in by.values() for g in groups]) for m, by in cells.items()}}
     if (folder / "recognition.json").is_file():
         recognition = json.loads((folder / "recognition.json").read_text())

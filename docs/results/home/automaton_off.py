@@ -1,5 +1,5 @@
 """The final agents of a cloned-first home plan, played as the plan evaluates them (25 episodes from seed
-100,000 at the run's sparsity, policies.experiments.home._play) but with an automaton of no states in place
+100,000 at the run's sparsity, policies.experiments.home.play) but with an automaton of no states in place
 of the one training left them: what the automaton's masks cost at evaluation.
 
     python docs/results/home/automaton_off.py OUT INTO
@@ -20,7 +20,7 @@ from pathlib import Path
 from policies.agents.common.automaton import CounterexampleAutomaton
 from policies.agents.store import AUTOMATON_FILE
 from policies.experiments import plan as plans
-from policies.experiments.home import _cell, _play, _sparsity, evaluations_folder, percent
+from policies.experiments.home import cell_of, evaluations_folder, percent, play, sparsity_of
 
 
 def without_automaton(run: Path, into: Path) -> Path:
@@ -39,13 +39,13 @@ def main() -> None:
     args = parser.parse_args()
     plan = plans.load(args.out / "plan.toml")
     with ProcessPoolExecutor(2) as pool:
-        jobs = {run.name: pool.submit(_play, str(without_automaton(args.out / "runs" / run.name, args.into / run.name)),
-                                      None, None, plan.evaluation["episodes"], _sparsity(run),
+        jobs = {run.name: pool.submit(play, str(without_automaton(args.out / "runs" / run.name, args.into / run.name)),
+                                      None, None, plan.evaluation["episodes"], sparsity_of(run),
                                       str(args.into / f"{run.name}.json"), run.steps) for run in plan.runs()}
     summaries = lambda path: [json.loads(Path(path).read_text())["summaries"]]  # noqa: E731
     for name, job in jobs.items():
-        print(f"{name}: without its automaton {percent(_cell(summaries(job.result()))['completion'])}, with it "
-              f"{percent(_cell(summaries(evaluations_folder(args.out) / f'{name}.json'))['completion'])}",
+        print(f"{name}: without its automaton {percent(cell_of(summaries(job.result()))['completion'])}, with it "
+              f"{percent(cell_of(summaries(evaluations_folder(args.out) / f'{name}.json'))['completion'])}",
               file=sys.stderr)
 
 

@@ -41,7 +41,7 @@ PLAN_CELLS = {"plain PPO, 10,240 decisions": "plain-ppo", "scripted": "scripted"
 
 def run(seed: int, out: Path, warm: bool = False) -> None:
     from policies.agents.evaluate import episodes_of
-    from policies.experiments.home import _cell
+    from policies.experiments.home import cell_of
 
     name, budgets = ("warm", WARM_BUDGETS) if warm else ("plain", BUDGETS)
     agent = out / f"{name}-seed{seed}"
@@ -58,7 +58,7 @@ def run(seed: int, out: Path, warm: bool = False) -> None:
             shutil.copy(agent / file, at / file)
         model = agent / "model.zip" if k == budgets[-1] else agent / "checkpoints" / f"model_{k}_steps.zip"
         shutil.copy(model, at / "model.zip")
-        cell = _cell([episodes_of("home", str(at.resolve()), str(at / "config.toml"), 25, 100_000)])
+        cell = cell_of([episodes_of("home", str(at.resolve()), str(at / "config.toml"), 25, 100_000)])
         (HERE / "budget" / f"{name}-seed{seed}-{k}.json").write_text(json.dumps(cell, indent=1, default=str))
 
 

@@ -7,7 +7,7 @@ Prints the table of docs/results.md ("Cloned first") and draws docs/results/home
 OUT is the plan's folder after `twin experiment run configs/experiments/PLAN.toml --out OUT`.
 Every run's checkpoint at 512 decisions is its clone: saved before PPO's first update, with no automaton
 state yet (the automaton is first built after 2 updates). Each clone plays the plan's evaluation (25
-episodes from seed 100,000 at its run's sparsity; policies.experiments.home._play), two at a time; the
+episodes from seed 100,000 at its run's sparsity; policies.experiments.home.play), two at a time; the
 cells are kept in warm/PLAN/ beside this script, and only missing ones are played again. The trained agents'
 cells are the plan's own evaluations (OUT/evaluations), the scripted and random robots' too.
 """
@@ -30,12 +30,12 @@ from policies.experiments import plan as plans
 from policies.experiments.home import (
     BASELINES,
     SPARSITIES,
-    _cell,
-    _method,
-    _play,
-    _sparsity,
+    cell_of,
     evaluations_folder,
+    method_of,
     percent,
+    play,
+    sparsity_of,
 )
 
 matplotlib.use("Agg")
@@ -67,8 +67,8 @@ def play_clones(plan, out: Path) -> None:
     kept.mkdir(parents=True, exist_ok=True)
     todo = [(run, kept / f"{run.name}.json") for run in plan.runs() if not (kept / f"{run.name}.json").exists()]
     with ProcessPoolExecutor(2) as pool:
-        jobs = [pool.submit(_play, str(clone_folder(out / "runs" / run.name, out / "clones" / run.name)), None, None,
-                            plan.evaluation["episodes"], _sparsity(run), str(path), CLONE) for run, path in todo]
+        jobs = [pool.submit(play, str(clone_folder(out / "runs" / run.name, out / "clones" / run.name)), None, None,
+                            plan.evaluation["episodes"], sparsity_of(run), str(path), CLONE) for run, path in todo]
         for job in jobs:
             print(f"played {Path(job.result()).name}", file=sys.stderr)
 
@@ -85,14 +85,14 @@ def main() -> None:
     for run in plan.runs():
         clone = f"the clone after {run.train['dagger_rounds']} DAgger rounds" if run.train.get("dagger_rounds") \
             else "the clone"
-        for label, path in ((f"{_method(run)}, {clone}", HERE / "warm" / plan.name / f"{run.name}.json"),
-                            (f"{_method(run)}, after {run.steps:,} decisions",
+        for label, path in ((f"{method_of(run)}, {clone}", HERE / "warm" / plan.name / f"{run.name}.json"),
+                            (f"{method_of(run)}, after {run.steps:,} decisions",
                              evaluations_folder(args.out) / f"{run.name}.json")):
-            rows.setdefault(label, {}).setdefault(_sparsity(run), []).append(summaries(path))
+            rows.setdefault(label, {}).setdefault(sparsity_of(run), []).append(summaries(path))
     for policy in BASELINES:
         rows[policy] = {level: [summaries(evaluations_folder(args.out) / f"{policy}-sparsity={level}.json")]
                         for level in levels}
-    cells = {label: {level: _cell(groups) for level, groups in by_level.items()} for label, by_level in rows.items()}
+    cells = {label: {level: cell_of(groups) for level, groups in by_level.items()} for label, by_level in rows.items()}
     (HERE / "warm" / f"{plan.name}.json").write_text(json.dumps(cells, indent=1) + "\n")
     print("| method | " + " | ".join(levels) + " |\n|---|" + "---|" * len(levels))
     for label, by_level in cells.items():

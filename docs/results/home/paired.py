@@ -1,0 +1,45 @@
+"""A home plan's trained agents against the scripted robot, episode by episode: each run's evaluation
+episodes (seeds 100,000 on) and the scripted robot's on the same seeds, at the run's sparsity, paired. Prints
+per run the mean difference in task completion (points) with its 95 % t interval's half-width, as
+docs/results.md ("Cloned first") quotes it.
+
+    python docs/results/home/paired.py OUT
+
+OUT is the plan's folder after `twin experiment run configs/experiments/PLAN.toml --out OUT`. An episode in
+which either robot was asked nothing has no completion rate and drops out of the pairs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from policies.experiments import plan as plans
+from policies.experiments.analysis import mean_ci
+from policies.experiments.home import episode_rates, evaluations_folder, sparsity_of
+
+
+def rates(path: Path) -> list[float | None]:
+    """Per episode in seed order, tasks completed over requested, or None where none was requested."""
+    return [rate[0] if rate else None for rate in
+            (episode_rates([summary], None) for summary in json.loads(path.read_text())["summaries"])]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("out", type=Path, help="the plan's folder")
+    args = parser.parse_args()
+    plan = plans.load(args.out / "plan.toml")
+    for run in plan.runs():
+        agent = rates(evaluations_folder(args.out) / f"{run.name}.json")
+        scripted = rates(evaluations_folder(args.out) / f"scripted-sparsity={sparsity_of(run)}.json")
+        differences = [100 * (a - s) for a, s in zip(agent, scripted) if a is not None and s is not None]
+        c = mean_ci(differences)
+        half = (c["ci"][1] - c["ci"][0]) / 2 if c["ci"] else float("nan")
+        print(f"{run.name}: {c['mean']:+.1f} ± {half:.1f} points from the scripted robot over {c['n']} paired "
+              f"episodes")
+
+
+if __name__ == "__main__":
+    main()
