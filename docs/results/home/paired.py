@@ -3,10 +3,11 @@ episodes (seeds 100,000 on) and the scripted robot's on the same seeds, at the r
 per run the mean difference in task completion (points) with its 95 % t interval's half-width, as
 docs/results.md ("Cloned first") quotes it.
 
-    python docs/results/home/paired.py OUT
+    python docs/results/home/paired.py OUT [--at DECISIONS]
 
-OUT is the plan's folder after `twin experiment run configs/experiments/PLAN.toml --out OUT`. An episode in
-which either robot was asked nothing has no completion rate and drops out of the pairs.
+OUT is the plan's folder after `twin experiment run configs/experiments/PLAN.toml --out OUT`. With --at, the
+runs' checkpoints at DECISIONS as warm.py played them (warm/PLAN/RUN@DECISIONS.json) instead of the final
+agents. An episode in which either robot was asked nothing has no completion rate and drops out of the pairs.
 """
 
 from __future__ import annotations
@@ -19,6 +20,8 @@ from policies.experiments import plan as plans
 from policies.experiments.analysis import mean_ci
 from policies.experiments.home import episode_rates, evaluations_folder, sparsity_of
 
+HERE = Path(__file__).resolve().parent
+
 
 def rates(path: Path) -> list[float | None]:
     """Per episode in seed order, tasks completed over requested, or None where none was requested."""
@@ -29,10 +32,15 @@ def rates(path: Path) -> list[float | None]:
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("out", type=Path, help="the plan's folder")
+    parser.add_argument("--at", type=int, metavar="DECISIONS", help="the checkpoints warm.py --at played")
     args = parser.parse_args()
     plan = plans.load(args.out / "plan.toml")
     for run in plan.runs():
-        agent = rates(evaluations_folder(args.out) / f"{run.name}.json")
+        played = HERE / "warm" / plan.name / f"{run.name}@{args.at}.json" if args.at else \
+            evaluations_folder(args.out) / f"{run.name}.json"
+        if not played.is_file():
+            raise SystemExit(f"paired.py: {played} is missing (warm.py {args.out} --at {args.at} plays it)")
+        agent = rates(played)
         scripted = rates(evaluations_folder(args.out) / f"scripted-sparsity={sparsity_of(run)}.json")
         differences = [100 * (a - s) for a, s in zip(agent, scripted) if a is not None and s is not None]
         c = mean_ci(differences)

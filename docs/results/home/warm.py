@@ -2,7 +2,7 @@
 home-warm-dagger-local): each agent's clone (after DAgger's rounds, if any) against what PPO made of it.
 Prints the table of docs/results.md ("Cloned first") and draws docs/results/home/warm/PLAN.png.
 
-    python docs/results/home/warm.py OUT
+    python docs/results/home/warm.py OUT [--at DECISIONS ...]
 
 OUT is the plan's folder after `twin experiment run configs/experiments/PLAN.toml --out OUT`.
 Every run's checkpoint at 512 decisions is its clone: saved before PPO's first update, with no automaton
@@ -10,6 +10,11 @@ state yet (the automaton is first built after 2 updates). Each clone plays the p
 episodes from seed 100,000 at its run's sparsity; policies.experiments.home.play), two at a time; the
 cells are kept in warm/PLAN/ beside this script, and only missing ones are played again. The trained agents'
 cells are the plan's own evaluations (OUT/evaluations), the scripted and random robots' too.
+
+--at plays the checkpoints at those decisions as well (cells warm/PLAN/RUN@DECISIONS.json), for the trend
+over training, drawn with the clone and the final agents in warm/PLAN-curve.png. A checkpoint plays with
+an automaton of no states: the run saves its automaton only at the end (the final automata of
+home-warm-dagger-local mask nothing, automaton_off.py, so this is how those agents act as well).
 """
 
 from __future__ import annotations
@@ -46,49 +51,89 @@ CLONE = 512  # decisions at the first checkpoint: the first rollout, before any 
 LEFT_BEHIND = {"checkpoints", "monitor", "tb", "model.zip", "progress.json"}
 
 
-def clone_folder(run: Path, into: Path) -> Path:
-    """An agent folder of the run's clone: the run's files, the 512-decision checkpoint as its model, and an
-    automaton with no states (the one it acted with then)."""
+def clone_folder(run: Path, into: Path, decisions: int = CLONE) -> Path:
+    """An agent folder of the run's checkpoint at `decisions` (default its clone): the run's files, the
+    checkpoint as its model, and an automaton with no states (the one the clone acted with)."""
+    checkpoint = run / "checkpoints" / f"model_{decisions}_steps.zip"
+    if not checkpoint.is_file():
+        sys.exit(f"warm.py: {run.name} has no checkpoint at {decisions:,} decisions ({checkpoint.name})")
     if into.exists():
         shutil.rmtree(into)
     into.mkdir(parents=True)
     for item in run.iterdir():
         if item.name not in LEFT_BEHIND:
             (shutil.copytree if item.is_dir() else shutil.copy)(item, into / item.name)
-    shutil.copy(run / "checkpoints" / f"model_{CLONE}_steps.zip", into / "model.zip")
+    shutil.copy(checkpoint, into / "model.zip")
     info = AgentInfo.load(run)
     if info.automaton:
         CounterexampleAutomaton.emptied(run / AUTOMATON_FILE).save(into / AUTOMATON_FILE)
     return into
 
 
-def play_clones(plan, out: Path) -> None:
-    kept = HERE / "warm" / plan.name
-    kept.mkdir(parents=True, exist_ok=True)
-    todo = [(run, kept / f"{run.name}.json") for run in plan.runs() if not (kept / f"{run.name}.json").exists()]
+def cell_file(plan, run, decisions: int) -> Path:
+    return HERE / "warm" / plan.name / (f"{run.name}.json" if decisions == CLONE else f"{run.name}@{decisions}.json")
+
+
+def play_checkpoints(plan, out: Path, checkpoints: list[int]) -> None:
+    (HERE / "warm" / plan.name).mkdir(parents=True, exist_ok=True)
+    todo = [(run, n) for n in checkpoints for run in plan.runs() if not cell_file(plan, run, n).exists()]
+    folders = [clone_folder(out / "runs" / run.name, out / "clones" / f"{run.name}@{n}", n) for run, n in todo]
     with ProcessPoolExecutor(2) as pool:
-        jobs = [pool.submit(play, str(clone_folder(out / "runs" / run.name, out / "clones" / run.name)), None, None,
-                            plan.evaluation["episodes"], sparsity_of(run), str(path), CLONE) for run, path in todo]
+        jobs = [pool.submit(play, str(folder), None, None, plan.evaluation["episodes"], sparsity_of(run),
+                            str(cell_file(plan, run, n)), n) for (run, n), folder in zip(todo, folders)]
         for job in jobs:
             print(f"played {Path(job.result()).name}", file=sys.stderr)
+
+
+def plot_curve(plan, cells: dict, points: list[tuple[int, str]], path: Path) -> None:
+    """Completion (mean and 95 % CI over the seeds' episodes) at each decision count played, of the plan's
+    first run's method and sparsity, with the scripted robot's (and at heavy sparsity the study's)."""
+    level = sparsity_of(plan.runs()[0])
+    x = np.array([n for n, _ in points])
+    cs = [cells[label][level]["completion"] for _, label in points]
+    mean = np.array([100 * c["mean"] for c in cs])
+    low, high = np.array([100 * c["ci"][0] for c in cs]), np.array([100 * c["ci"][1] for c in cs])
+    figure, ax = plt.subplots(figsize=(7, 4))
+    ax.fill_between(x, low, high, alpha=0.25)
+    ax.plot(x, mean, marker="o", label=f"{method_of(plan.runs()[0])}: the clone, then PPO")
+    scripted = cells["scripted"][level]["completion"]
+    ax.axhline(100 * scripted["mean"], color="green", linestyle="--",
+               label=f"scripted robot: {percent(scripted)}")
+    if level == "heavy":
+        ax.axhline(78.14, color="grey", linestyle=":", label="the study at heavy sparsity: 78.14 %")
+    ax.set_xlabel("PPO decisions (512: the clone, before the first update)")
+    ax.set_ylabel("task completion per episode (%, 95 % CI)")
+    ax.set_title(f"{plan.name}: over training, {level} sparsity", fontsize=9)
+    ax.legend(fontsize=7)
+    figure.tight_layout()
+    figure.savefig(path, dpi=120)
+    print(f"wrote {path}", file=sys.stderr)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("out", type=Path, help="the plan's folder")
+    parser.add_argument("--at", type=int, nargs="+", default=[], metavar="DECISIONS",
+                        help="checkpoints to play as well, for the trend over training")
     args = parser.parse_args()
     plan = plans.load(args.out / "plan.toml")
     levels = [level for level in SPARSITIES if level in plan.conditions["sparsity"]]
-    play_clones(plan, args.out)
+    at = sorted(set(args.at) - {CLONE})
+    play_checkpoints(plan, args.out, [CLONE, *at])
     summaries = lambda path: json.loads(path.read_text())["summaries"]  # noqa: E731
     rows: dict[str, dict[str, list]] = {}
+    points: list[tuple[int, str]] = []  # (decisions, row label) of one method, for the curve
     for run in plan.runs():
         clone = f"the clone after {run.train['dagger_rounds']} DAgger rounds" if run.train.get("dagger_rounds") \
             else "the clone"
-        for label, path in ((f"{method_of(run)}, {clone}", HERE / "warm" / plan.name / f"{run.name}.json"),
-                            (f"{method_of(run)}, after {run.steps:,} decisions",
-                             evaluations_folder(args.out) / f"{run.name}.json")):
+        played = [(CLONE, f"{method_of(run)}, {clone}", cell_file(plan, run, CLONE))]
+        played += [(n, f"{method_of(run)}, checkpoint at {n:,} decisions", cell_file(plan, run, n)) for n in at]
+        played += [(run.steps, f"{method_of(run)}, after {run.steps:,} decisions",
+                    evaluations_folder(args.out) / f"{run.name}.json")]
+        for n, label, path in played:
             rows.setdefault(label, {}).setdefault(sparsity_of(run), []).append(summaries(path))
+            if run.name == plan.runs()[0].name:
+                points.append((n, label))
     for policy in BASELINES:
         rows[policy] = {level: [summaries(evaluations_folder(args.out) / f"{policy}-sparsity={level}.json")]
                         for level in levels}
@@ -115,6 +160,8 @@ def main() -> None:
     figure.tight_layout()
     figure.savefig(HERE / "warm" / f"{plan.name}.png", dpi=120)
     print(f"wrote {HERE / 'warm' / plan.name}.png", file=sys.stderr)
+    if at:
+        plot_curve(plan, cells, points, HERE / "warm" / f"{plan.name}-curve.png")
 
 
 if __name__ == "__main__":
