@@ -70,14 +70,19 @@ def clone_folder(run: Path, into: Path, decisions: int = CLONE) -> Path:
     return into
 
 
+def played_name(run, decisions: int) -> str:
+    """A checkpoint's name in warm/PLAN/ and OUT/clones/: the run's own for its clone, RUN@DECISIONS else."""
+    return run.name if decisions == CLONE else f"{run.name}@{decisions}"
+
+
 def cell_file(plan, run, decisions: int) -> Path:
-    return HERE / "warm" / plan.name / (f"{run.name}.json" if decisions == CLONE else f"{run.name}@{decisions}.json")
+    return HERE / "warm" / plan.name / f"{played_name(run, decisions)}.json"
 
 
 def play_checkpoints(plan, out: Path, checkpoints: list[int]) -> None:
     (HERE / "warm" / plan.name).mkdir(parents=True, exist_ok=True)
     todo = [(run, n) for n in checkpoints for run in plan.runs() if not cell_file(plan, run, n).exists()]
-    folders = [clone_folder(out / "runs" / run.name, out / "clones" / f"{run.name}@{n}", n) for run, n in todo]
+    folders = [clone_folder(out / "runs" / run.name, out / "clones" / played_name(run, n), n) for run, n in todo]
     with ProcessPoolExecutor(2) as pool:
         jobs = [pool.submit(play, str(folder), None, None, plan.evaluation["episodes"], sparsity_of(run),
                             str(cell_file(plan, run, n)), n) for (run, n), folder in zip(todo, folders)]
