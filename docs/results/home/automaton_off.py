@@ -12,24 +12,19 @@ from __future__ import annotations
 
 import argparse
 import json
-import shutil
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from policies.agents.common.automaton import CounterexampleAutomaton
-from policies.agents.store import AUTOMATON_FILE
+from warm import agent_copy  # beside this script (python puts the script's folder first on sys.path)
+
 from policies.experiments import plan as plans
 from policies.experiments.home import cell_of, evaluations_folder, percent, play, sparsity_of
 
 
 def without_automaton(run: Path, into: Path) -> Path:
     """A copy of the agent in `run` whose automaton has no states (it masks nothing, shapes nothing)."""
-    if into.exists():
-        shutil.rmtree(into)
-    shutil.copytree(run, into, ignore=shutil.ignore_patterns("checkpoints", "tb", "monitor"))
-    CounterexampleAutomaton.emptied(into / AUTOMATON_FILE).save(into / AUTOMATON_FILE)
-    return into
+    return agent_copy(run, into, run / "model.zip")
 
 
 def main() -> None:

@@ -51,23 +51,27 @@ CLONE = 512  # decisions at the first checkpoint: the first rollout, before any 
 LEFT_BEHIND = {"checkpoints", "monitor", "tb", "model.zip", "progress.json"}
 
 
-def clone_folder(run: Path, into: Path, decisions: int = CLONE) -> Path:
-    """An agent folder of the run's checkpoint at `decisions` (default its clone): the run's files, the
-    checkpoint as its model, and an automaton with no states (the one the clone acted with)."""
-    checkpoint = run / "checkpoints" / f"model_{decisions}_steps.zip"
-    if not checkpoint.is_file():
-        sys.exit(f"warm.py: {run.name} has no checkpoint at {decisions:,} decisions ({checkpoint.name})")
+def agent_copy(run: Path, into: Path, model: Path) -> Path:
+    """An agent folder in `into`: the run's files with `model` as its model and an automaton with no states
+    (it masks nothing, shapes nothing; the one a clone acted with). automaton_off.py plays these too."""
     if into.exists():
         shutil.rmtree(into)
     into.mkdir(parents=True)
     for item in run.iterdir():
         if item.name not in LEFT_BEHIND:
             (shutil.copytree if item.is_dir() else shutil.copy)(item, into / item.name)
-    shutil.copy(checkpoint, into / "model.zip")
-    info = AgentInfo.load(run)
-    if info.automaton:
+    shutil.copy(model, into / "model.zip")
+    if AgentInfo.load(run).automaton:
         CounterexampleAutomaton.emptied(run / AUTOMATON_FILE).save(into / AUTOMATON_FILE)
     return into
+
+
+def clone_folder(run: Path, into: Path, decisions: int = CLONE) -> Path:
+    """An agent folder of the run's checkpoint at `decisions` (default its clone)."""
+    checkpoint = run / "checkpoints" / f"model_{decisions}_steps.zip"
+    if not checkpoint.is_file():
+        sys.exit(f"warm.py: {run.name} has no checkpoint at {decisions:,} decisions ({checkpoint.name})")
+    return agent_copy(run, into, checkpoint)
 
 
 def played_name(run, decisions: int) -> str:
