@@ -337,7 +337,8 @@ def _cmd_train(args) -> int:
             entropy_schedule=not args.constant_entropy,
             consistency_discount=None if args.constant_discount else args.gamma_min, soft_update=args.soft_update,
             critic_warmup=args.critic_warmup,
-            history=args.history, action_embedding=args.action_embedding, long_term=args.long_term,
+            history=args.history, history_of=args.history_of, action_embedding=args.action_embedding,
+            long_term=args.long_term,
             automaton=args.automaton, automaton_every=args.automaton_every,
             eval_every=args.eval_every, eval_episodes=args.eval_episodes, checkpoint_every=args.checkpoint_every))
     from policies.agents.store import AgentInfo
@@ -921,6 +922,9 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument("--history", type=_non_negative_int, default=0, metavar="STATES",
                        help="encode the last STATES states with a GRU into the agent's features (the study's "
                             "interaction history, section 3.1: 10); 0: none")
+    train.add_argument("--history-of", choices=("ticks", "decisions"), default="ticks",
+                       help="what --history's states are: one a control step (default), or the state at each of "
+                            "the agent's last decisions (the study's window of interactions)")
     train.add_argument("--long-term", type=_non_negative_int, default=0, metavar="SEGMENTS",
                        help="PPO: the multi-timescale value V_short + W_r e_long + b_r, e_long a BiGRU with attention "
                             "over the last SEGMENTS sub-trajectories of 10 states (eqs. 10-13); 0: none")

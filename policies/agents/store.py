@@ -63,6 +63,7 @@ class AgentInfo:
     state_version: int = STATE_VERSION  # agents saved before the field existed had version 1
     intent_in_state: bool = True  # False: a --no-intent agent whose state has the intent removed (see View)
     history: int = 0  # states in the GRU-encoded interaction history (see View), 0: none
+    history_of: str = "ticks"  # what the history's states are: "ticks" or "decisions" (see View)
     previous_action: bool = False  # the previous decision embedded (eq. 1; see View)
     long_term: int = 0  # sub-trajectories the multi-timescale value attends over (eqs. 10-13; see View), 0: none
     automaton: bool = False  # a counterexample automaton (section 3.4) masks its illegal transitions
@@ -106,7 +107,8 @@ def agent_context(folder: Path, info: AgentInfo, config, belief=None) -> AgentCo
 
 def view_of(info: AgentInfo) -> View:
     """How the agent saw its scenario in training."""
-    return View(info.masking, info.intent_in_state, info.history, info.previous_action, info.long_term)
+    return View(info.masking, info.intent_in_state, info.history, info.previous_action, info.long_term,
+                info.history_of)
 
 
 def is_agent(folder) -> bool:

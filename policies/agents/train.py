@@ -27,7 +27,7 @@ from tqdm import tqdm
 
 from policies.agents.common.automaton import CounterexampleAutomaton
 from policies.agents.common.callbacks import ProgressBar, ProgressFile, StopFile, write_phase
-from policies.agents.common.context import View
+from policies.agents.common.context import HISTORY_OF, View
 from policies.agents.common.demonstrations import demonstrations
 from policies.agents.common.entropy import EntropySchedule, default_target
 from policies.agents.common.features import IntentFeatures
@@ -88,6 +88,7 @@ class TrainOptions:
     critic_warmup: int = 0  # PPO: decisions whose updates train only the value (IntentPPO), 0: none
     intent_in_state: bool | None = None  # None: as `intent` (View); a resumed agent's own otherwise
     history: int = 0  # the GRU-encoded interaction history's length (View; the study: 10), 0: none
+    history_of: str = "ticks"  # its states: one a control step, or one a decision (the study's; View)
     action_embedding: bool = False  # the previous decision embedded, eq. (1) (View.previous_action)
     long_term: int = 0  # PPO: sub-trajectories of the multi-timescale value, eqs. (10)-(13) (View), 0: none
     automaton: bool = False  # PPO, one discrete decision: the counterexample automaton (section 3.4)
@@ -198,7 +199,8 @@ def _env_factory(options: TrainOptions, config, belief: Path | None, rank: int, 
 
 def _view(options: TrainOptions) -> View:
     intent_in_state = options.intent if options.intent_in_state is None else options.intent_in_state
-    return View(options.masking, intent_in_state, options.history, options.action_embedding, options.long_term)
+    return View(options.masking, intent_in_state, options.history, options.action_embedding, options.long_term,
+                options.history_of)
 
 
 def vector_env(options: TrainOptions, config, belief: Path | None, monitor: Path | None, count: int,
@@ -296,6 +298,10 @@ def _check_warm_start(options: TrainOptions) -> None:
 def _check(options: TrainOptions, task) -> Path:
     _check_algorithm(options, task)
     _check_warm_start(options)
+    if options.history_of not in HISTORY_OF:
+        raise TwinError(f"--history-of is one of {', '.join(HISTORY_OF)}, got {options.history_of!r}")
+    if options.history_of != "ticks" and not options.history:
+        raise TwinError(f"--history-of {options.history_of} says what --history's states are; add --history STATES")
     out = Path(options.out or f"runs/{options.scenario}-{options.algo}{'' if options.intent else '-no-intent'}")
     if out.exists() and any(out.iterdir()):
         raise TwinError(f"{out} exists and is not empty; pick another --out, or continue it with --resume {out}")
@@ -346,6 +352,7 @@ def train(options: TrainOptions) -> Path:
                      consistency_discount=options.consistency_discount if options.algo == "ppo" and options.intent
                      else None, hyperparameters=params, curriculum=options.curriculum,
                      intent_in_state=_view(options).intent_in_state, history=options.history,
+                     history_of=options.history_of,
                      previous_action=options.action_embedding, long_term=options.long_term,
                      automaton=options.automaton, automaton_every=options.automaton_every if options.automaton else 0,
                      soft_update=options.soft_update if options.algo == "ppo" else None,
@@ -463,7 +470,7 @@ def resume(folder: Path, steps: int | None = None, progress: bool = True, eval_e
                            eval_every=info.eval_every,
                            eval_episodes=info.eval_episodes if eval_episodes is None else eval_episodes,
                            checkpoint_every=info.checkpoint_every, curriculum=info.curriculum,
-                           intent_in_state=info.intent_in_state, history=info.history,
+                           intent_in_state=info.intent_in_state, history=info.history, history_of=info.history_of,
                            action_embedding=info.previous_action, long_term=info.long_term,
                            automaton=info.automaton, automaton_every=info.automaton_every or 50,
                            soft_update=info.soft_update, critic_warmup=info.critic_warmup)

@@ -149,6 +149,14 @@ def _safe_from(value, where):
     return value
 
 
+def _history_of(value, where):
+    from policies.agents.common.context import HISTORY_OF  # here, not at the top: a plan without it needs no torch
+
+    if value not in HISTORY_OF:
+        raise PlanError(f"{where} must be one of {', '.join(map(repr, HISTORY_OF))}, got {value!r}")
+    return value
+
+
 def _net(value, where):
     if not isinstance(value, list) or not value:
         raise PlanError(f"{where} must be a list of layer sizes, e.g. [512, 512, 512], got {value!r}")
@@ -162,7 +170,7 @@ TRAIN_OPTIONS: dict[str, Callable] = {
     "soft_update": _tau_or_off, "net": _net,
     "learning_rate": _positive,
     "train_freq": _whole(1), "gradient_steps": _whole(1, allow=(-1,)),
-    "history": _whole(0, 100), "action_embedding": _bool, "long_term": _whole(0, 100),
+    "history": _whole(0, 100), "history_of": _history_of, "action_embedding": _bool, "long_term": _whole(0, 100),
     "automaton": _bool, "automaton_every": _whole(1, 100_000), "belief_episodes": _whole(1, 1000),
     "demo_episodes": _whole(1, 1000), "dagger_rounds": _whole(0, 100), "eval_episodes": _whole(0, 1000),
     "checkpoint_every": _whole(0), "critic_warmup": _whole(0),
@@ -573,6 +581,9 @@ def from_mapping(data: dict[str, Any], source: str = "plan", text: str = "") -> 
         if run.train.get("safe_from") == "clone" and not (run.train.get("safe_kl") and run.train.get("warm_start")):
             raise PlanError(f"{source}: run {run.name}: 'safe_from = \"clone\"' makes the warm start's clone the "
                             f"KL term's pi_safe; set safe_kl and warm_start = true")
+        if run.train.get("history_of", "ticks") != "ticks" and not run.train.get("history"):
+            raise PlanError(f"{source}: run {run.name}: 'history_of' says what the history's states are; set "
+                            f"history to their number")
         warmup = run.train.get("critic_warmup", 0)
         if warmup and run.algo != "ppo":
             raise PlanError(f"{source}: run {run.name}: 'critic_warmup' holds PPO's policy still while its value "

@@ -26,6 +26,9 @@ from twin.scenarios.task import Task
 Box = gymnasium.spaces.Box
 
 
+HISTORY_OF = ("ticks", "decisions")
+
+
 @dataclass(frozen=True)
 class View:
     """How an agent sees a scenario besides its belief and KL weight.
@@ -34,6 +37,10 @@ class View:
     has what encodes the intent removed (Task.without_intent; agents saved before that was so, True).
     history: the interaction history of section 3.1, the last `history` states (oldest first, zeros before
     the episode's first), for a GRU encoder (policies.agents.common.features); 0: none. The study: 10.
+    history_of: what the history's states are: "ticks", one a control step (the current one last), so 10 span
+    a second; or "decisions", the state at each of the agent's last decisions (not the current one), the
+    study's window of interactions ("At each interaction, the system receives ... behavioral history"), so
+    that a request heard seconds ago is still in view after the person falls silent.
     previous_action: the agent's previous decision as a one-hot (per dimension, concatenated; zeros before
     the first), which the features embed as ψ(a) = W_a · one_hot(a) (eq. 1); discrete actions only.
     long_term: the last `long_term` sub-trajectories of the episode (SEGMENT states each, oldest first, all
@@ -45,6 +52,11 @@ class View:
     history: int = 0
     previous_action: bool = False
     long_term: int = 0
+    history_of: str = "ticks"
+
+    def __post_init__(self) -> None:
+        if self.history_of not in HISTORY_OF:
+            raise TwinError(f"the history is of {' or '.join(HISTORY_OF)}, got {self.history_of!r}")
 
 
 DEFAULT_VIEW = View()
@@ -102,7 +114,10 @@ class AgentContext:
         self._segments.clear()
 
     def acted(self, action) -> None:
-        """The decision the agent took (in its action space), for the next observation's previous_action."""
+        """The decision the agent took (in its action space), for the next observation's previous_action;
+        with a history of decisions, the state it was taken in joins the history."""
+        if self.view.history and self.view.history_of == "decisions":
+            self._history.append(self.state())
         if not self.view.previous_action:
             return
         space, self._previous_action[:] = self.task.action_space, 0.0
@@ -114,7 +129,7 @@ class AgentContext:
         """Every tick, decision or not."""
         vector = np.asarray(observation.vector, dtype=np.float64)
         self._previous, self._vector = self._vector, vector
-        if self.view.history:
+        if self.view.history and self.view.history_of == "ticks":
             self._history.append(self.state())
         if self.view.long_term:
             self._segment.append(self.state())

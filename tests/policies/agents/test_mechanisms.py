@@ -480,6 +480,38 @@ def test_the_history_is_the_last_states_oldest_first_zeros_before_the_first():
     assert np.all(context.observation()["history"][:2] == 0)  # a new episode forgets the last one's
 
 
+def test_a_history_of_decisions_holds_the_states_the_last_decisions_were_taken_in():
+    """Ticks between decisions pass it by: what was heard at a decision stays in view through silence."""
+    from policies.agents.common.context import AgentContext, View
+    from twin.policy.core import Observation
+    from twin.scenarios.home import observation as o
+    from twin.scenarios.home.actions import ACTIONS
+    from twin.scenarios.home.config import HomeConfig
+    from twin.scenarios.home.task import HomeTask
+
+    context = AgentContext(HomeTask(HomeConfig(), gymnasium.spaces.Discrete(len(ACTIONS))),
+                           view=View(history=3, history_of="decisions"))
+    context.reset(0)
+    for tick in range(40):
+        context.observe(Observation(tick, np.full(o.SIZE, float(tick)), [], []))
+        if tick % 10 == 0:  # a decision every tenth tick
+            window = context.observation()["history"]
+            assert np.all(window[-1] == (tick - 10 if tick else 0.0))  # the previous decision's, not this one's
+            context.acted(0)
+    assert [row[0] for row in context.observation()["history"]] == [10.0, 20.0, 30.0]
+    context.reset(1)
+    context.observe(Observation(0, np.full(o.SIZE, 9.0), [], []))
+    assert np.all(context.observation()["history"] == 0)  # a new episode forgets the last one's decisions
+
+
+def test_a_history_of_anything_else_is_refused():
+    from policies.agents.common.context import View
+    from twin.errors import TwinError
+
+    with pytest.raises(TwinError, match="the history is of ticks or decisions, got 'words'"):
+        View(history=3, history_of="words")
+
+
 def test_the_history_summary_is_the_grus_last_hidden_state():
     space = gymnasium.spaces.Dict({"state": Box(-np.inf, np.inf, (4,), np.float32),
                                    "history": Box(-np.inf, np.inf, (5, 4), np.float32)})

@@ -113,7 +113,8 @@ def test_a_home_agent_with_the_studys_mechanisms_and_interruptible_actions_train
                                                                                            "\nsteps = 1000\n"))
     folder = tmp_path / "home"
     run_twin("train", "home", "--no-intent", "--steps", "128", "--envs", "1", "--eval-every", "1000000",
-             "--history", "10", "--soft-update", "0.5", "--action-embedding", "--long-term", "4",
+             "--history", "10", "--history-of", "decisions", "--soft-update", "0.5", "--action-embedding",
+             "--long-term", "4",
              "--automaton", "--automaton-every", "1", "--learning-rate", "1e-4", "--config", str(config),
              "--warm-start", "--demo-episodes", "1", "--dagger-rounds", "1", "--safe-kl", "1.0", "--safe-from", "clone",
              "--out", str(folder), check=True)
@@ -121,8 +122,8 @@ def test_a_home_agent_with_the_studys_mechanisms_and_interruptible_actions_train
     assert (info["kl_weight"], info["safe_from"]) == (1.0, "clone")
     assert torch.load(folder / "safe_policy.pt", weights_only=True)["kind"] == "clone"  # resumed with it below
     assert info["hyperparameters"]["learning_rate"] == 1e-4 and (info["warm_start"], info["dagger_rounds"]) == (True, 1)
-    assert (info["history"], info["soft_update"], info["intent_in_state"], info["previous_action"],
-            info["long_term"], info["automaton"]) == (10, 0.5, False, True, 4, True)
+    assert (info["history"], info["history_of"], info["soft_update"], info["intent_in_state"], info["previous_action"],
+            info["long_term"], info["automaton"]) == (10, "decisions", 0.5, False, True, 4, True)
     automaton = json.loads((folder / "automaton.json").read_text())
     assert automaton["rebuilds"] >= 1 and len(automaton["centres"]) >= 1  # rebuilt from the run's decisions
     # two updates: SB3 writes an update's losses out when the next rollout is collected
@@ -175,6 +176,9 @@ def test_the_learning_rate_is_the_scenarios_unless_asked():
     (["home", "--safe-kl", "1", "--safe-from", "clone"], "--safe-from clone makes the warm start's clone the KL "
                                                          "term's pi_safe; add --safe-kl and --warm-start"),
     (["home", "--safe-from", "scripted"], "--safe-from is one of demonstrations, clone, got 'scripted'"),
+    (["home", "--history-of", "decisions"], "--history-of decisions says what --history's states are; add "
+                                            "--history STATES"),
+    (["home", "--history", "10", "--history-of", "words"], "invalid choice: 'words'"),
     (["reaching", "--critic-warmup", "512"], "--critic-warmup 512 ends before PPO's first update, after one rollout "
                                              "of"),
 ])

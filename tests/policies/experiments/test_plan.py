@@ -122,6 +122,10 @@ ppo = 100
     ("[train]\ncritic_warmup = 50", "run ppo-seed0: 'critic_warmup' = 50 ends before PPO's first update, after one "
                                     "rollout of 100 decisions; ask for 100 or more"),
     ("[train]\nsafe_from = \"clone\"", "'safe_from = \"clone\"' makes the warm start's clone the KL term's pi_safe"),
+    ("[train]\nhistory_of = \"decisions\"", "run ppo-seed0: 'history_of' says what the history's states are; "
+                                            "set history to their number"),
+    ("[train]\nhistory = 10\nhistory_of = \"words\"", "field 'train.history_of' must be one of 'ticks', "
+                                                        "'decisions', got 'words'"),
     ("[train]\nsafe_from = \"scripted\"", "field 'train.safe_from' must be one of 'demonstrations', 'clone', "
                                          "got 'scripted'"),
 ])
