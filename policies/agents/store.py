@@ -24,7 +24,7 @@ from typing import Any
 import torch
 
 from policies.agents.common.automaton import CounterexampleAutomaton
-from policies.agents.common.context import AgentContext, View
+from policies.agents.common.context import HISTORY_OF, AgentContext, View
 from policies.agents.common.safety import ClonedSafePolicy, SafePolicy
 from policies.agents.common.view import make_context
 from policies.agents.ppo.ppo import IntentPPO
@@ -87,6 +87,8 @@ class AgentInfo:
             raise TwinError(f"{folder} is not a trained agent (no {AGENT_FILE}; see twin train)") from None
         except (TypeError, ValueError) as error:
             raise TwinError(f"{path} is broken: {error}") from None
+        if info.history_of not in HISTORY_OF:
+            raise TwinError(f"{path} is broken: history_of is one of {', '.join(HISTORY_OF)}, got {info.history_of!r}")
         if info.state_version != STATE_VERSION:
             raise TwinError(f"{folder} was trained on state version {info.state_version}; this twin gives agents "
                             f"state version {STATE_VERSION}: train it again")

@@ -27,7 +27,7 @@ from tqdm import tqdm
 
 from policies.agents.common.automaton import CounterexampleAutomaton
 from policies.agents.common.callbacks import ProgressBar, ProgressFile, StopFile, write_phase
-from policies.agents.common.context import HISTORY_OF, View
+from policies.agents.common.context import View
 from policies.agents.common.demonstrations import demonstrations
 from policies.agents.common.entropy import EntropySchedule, default_target
 from policies.agents.common.features import IntentFeatures
@@ -298,8 +298,7 @@ def _check_warm_start(options: TrainOptions) -> None:
 def _check(options: TrainOptions, task) -> Path:
     _check_algorithm(options, task)
     _check_warm_start(options)
-    if options.history_of not in HISTORY_OF:
-        raise TwinError(f"--history-of is one of {', '.join(HISTORY_OF)}, got {options.history_of!r}")
+    _view(options)  # refuses a history_of it does not know before any work is done
     if options.history_of != "ticks" and not options.history:
         raise TwinError(f"--history-of {options.history_of} says what --history's states are; add --history STATES")
     out = Path(options.out or f"runs/{options.scenario}-{options.algo}{'' if options.intent else '-no-intent'}")

@@ -37,10 +37,11 @@ class View:
     has what encodes the intent removed (Task.without_intent; agents saved before that was so, True).
     history: the interaction history of section 3.1, the last `history` states (oldest first, zeros before
     the episode's first), for a GRU encoder (policies.agents.common.features); 0: none. The study: 10.
-    history_of: what the history's states are: "ticks", one a control step (the current one last), so 10 span
-    a second; or "decisions", the state at each of the agent's last decisions (not the current one), the
-    study's window of interactions ("At each interaction, the system receives ... behavioral history"), so
-    that a request heard seconds ago is still in view after the person falls silent.
+    history_of: what the history's states are: "ticks", one a control step (the current one last), so 10
+    span a second at the default 0.1 s step; or "decisions", the state at each of the agent's last decisions
+    (not the current one), the study's window of interactions ("At each interaction, the system receives
+    ... behavioral history"), so that a request heard seconds ago is still in view after the person falls
+    silent.
     previous_action: the agent's previous decision as a one-hot (per dimension, concatenated; zeros before
     the first), which the features embed as ψ(a) = W_a · one_hot(a) (eq. 1); discrete actions only.
     long_term: the last `long_term` sub-trajectories of the episode (SEGMENT states each, oldest first, all

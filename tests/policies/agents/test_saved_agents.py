@@ -46,3 +46,15 @@ def test_an_agent_of_another_state_version_is_refused(tmp_path):
     assert result.stderr.strip().splitlines()[-1] == (
         f"twin: error: {folder} was trained on state version 0; this twin gives agents state version 1: "
         f"train it again")
+
+
+def test_an_agent_whose_history_is_of_something_unknown_is_refused(tmp_path):
+    folder = tmp_path / "edited"
+    shutil.copytree(FIXTURES / "home-ppo", folder)
+    info = json.loads((folder / "agent.json").read_text())
+    assert "history_of" not in info  # saved before the field: it loads as a history of ticks (test above)
+    (folder / "agent.json").write_text(json.dumps({**info, "history_of": "words"}))
+    result = run_twin("run", "home", "--steps", "10", "--policy", str(folder))
+    assert result.returncode == 1
+    assert result.stderr.strip().splitlines()[-1] == (
+        f"twin: error: {folder / 'agent.json'} is broken: history_of is one of ticks, decisions, got 'words'")
