@@ -54,8 +54,8 @@ HEARING = {"speech_dropout": 0.0, "semantic_dropout": 0.0, "semantic_noise": 0.0
 
 
 class WaitingBaseline(HomeBaseline):
-    """The scripted robot that, asked nothing and holding nothing, goes to `room`'s service point and waits
-    (None: where it is, as the scripted robot does)."""
+    """The scripted robot that, asked nothing and holding nothing, drives to `room` (its service point) when
+    it is in another room, and waits (None: waits where it is, as the scripted robot does)."""
 
     def __init__(self, config, room: int | None) -> None:
         super().__init__(config)
@@ -120,10 +120,19 @@ def play(policy: str, keys: dict, sparsity: str, episodes: int, path: str) -> st
         config.write_text(text)
         tomllib.loads(text)  # still a configuration
     runs = episodes_of("home", policy, str(config), episodes, EVAL_SEED, {"sparsity": sparsity}, progress=False)
-    keep = ("tasks_requested", "tasks_completed", "intent_change_latencies_s")
+    keep = ("tasks_requested", "tasks_completed", "intent_change_latencies_s", "policy_decisions")
     Path(path).write_text(json.dumps({"policy": policy, "keys": keys, "sparsity": sparsity, "seed": EVAL_SEED,
                                       "summaries": [{k: r[k] for k in keep} for r in runs]}) + "\n")
     return path
+
+
+def _current(path: Path, policy: str, keys: dict, args) -> bool:
+    """Whether the cell at path was played as asked (policy, configuration keys, sparsity, episodes)."""
+    if not path.is_file():
+        return False
+    cell = json.loads(path.read_text())
+    return ((cell["policy"], cell["keys"], cell["sparsity"], len(cell["summaries"]))
+            == (policy, keys, args.sparsity, args.episodes))
 
 
 def rates(cell: dict) -> list[float | None]:
@@ -141,8 +150,7 @@ def main() -> None:
     folder = HERE / "headroom" / args.sparsity
     folder.mkdir(parents=True, exist_ok=True)
     paths = {name: folder / f"{re.sub('[^a-z_]+', '-', name)}.json" for name in variants()}
-    todo = {name: spec for name, spec in variants().items()
-            if not paths[name].is_file() or len(json.loads(paths[name].read_text())["summaries"]) != args.episodes}
+    todo = {name: spec for name, spec in variants().items() if not _current(paths[name], *spec, args)}
     with ProcessPoolExecutor(args.workers) as pool:
         jobs = [pool.submit(play, policy, keys, args.sparsity, args.episodes, str(paths[name]))
                 for name, (policy, keys) in todo.items()]
@@ -158,17 +166,20 @@ def main() -> None:
         latencies = [x for s in cell["summaries"] for v in s["intent_change_latencies_s"].values() for x in v]
         table[name] = {"completion": mean_ci(own), "paired_points": mean_ci(pairs) if name != "scripted" else None,
                        "by_task": {t: mean_ci(episode_rates(cell["summaries"], t)) for t in TASKS},
-                       "median_response_s": float(np.median(latencies)) if latencies else None}
+                       "median_latency_s": float(np.median(latencies)) if latencies else None,
+                       "decisions_per_episode": mean_ci([s["policy_decisions"] for s in cell["summaries"]])}
     (folder.parent / f"{args.sparsity}.json").write_text(json.dumps(
         {"sparsity": args.sparsity, "episodes": args.episodes, "seed": EVAL_SEED, "variants": table}, indent=2) + "\n")
 
     print(f"| robot ({args.sparsity} sparsity, {args.episodes} episodes) | completion (95 % CI) | "
-          f"paired with scripted (points) | {' | '.join(TASKS)} | median response |")
-    print("|---|---|---|---|---|---|---|")
+          f"paired with scripted (points) | {' | '.join(TASKS)} | median intent-change latency | decisions an "
+          f"episode |")
+    print("|---|---|---|---|---|---|---|---|")
     for name, row in table.items():
         tasks = " | ".join(f"{100 * row['by_task'][t]['mean']:.1f} %" for t in TASKS)
-        print(f"| {name} | {percent(row['completion'])} | {_points(row['paired_points'])} | {tasks} | "
-              f"{row['median_response_s']:.2f} s |")
+        latency = "-" if row["median_latency_s"] is None else f"{row['median_latency_s']:.2f} s"
+        print(f"| {name} | {percent(row['completion'])} | {_points(row['paired_points'])} | {tasks} | {latency} | "
+              f"{row['decisions_per_episode']['mean']:.0f} |")
     _plot(table, folder.parent / f"{args.sparsity}.png", args)
 
 
