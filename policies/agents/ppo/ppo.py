@@ -32,6 +32,7 @@ from policies.agents.common.discount import ConsistencyRolloutBuffer
 from policies.agents.common.entropy import EntropySchedule
 from policies.agents.common.masking import MaskedPolicy
 from policies.agents.common.safety import ClonedSafePolicy, SafePolicy
+from twin.errors import TwinError
 
 
 class IntentPPO(PPO):
@@ -75,6 +76,10 @@ class IntentPPO(PPO):
         return float(np.mean(entropies))
 
     def train(self) -> None:
+        if self.safe_policy is None and "kl_weight" in getattr(self.observation_space, "spaces", {}):
+            # an agent made with the KL term that lost its π_safe would learn without eq. (8), and say nothing
+            raise TwinError("this agent learns with the KL term of eq. (8) (its observation has kl_weight) but has "
+                            "no pi_safe: attach it (agents.store.load_safe_policy) before it learns")
         if self.entropy_schedule is not None:
             entropy = self.rollout_entropy()
             self.ent_coef = self.entropy_schedule.update(entropy)

@@ -222,6 +222,25 @@ class _Env(gymnasium.Env):
         return self.observation_space.sample(), 0.0, False, False, {}
 
 
+class _KLEnv(_Env):
+    """An agent's env with the KL term's weight in its observation (AgentContext with a DeviationSignal)."""
+
+    def __init__(self, action_space):
+        super().__init__(action_space)
+        self.observation_space = gymnasium.spaces.Dict({**self.observation_space.spaces,
+                                                        "kl_weight": Box(0, np.inf, (1,), np.float32)})
+
+
+def test_an_agent_with_the_kl_term_but_no_safe_policy_refuses_to_learn():
+    from policies.agents.ppo.ppo import IntentPPO
+    from twin.errors import TwinError
+
+    model = IntentPPO(env=_KLEnv(gymnasium.spaces.Discrete(5)), n_steps=32, batch_size=32, seed=0, device="cpu",
+                      policy_kwargs={"features_extractor_class": IntentFeatures})
+    with pytest.raises(TwinError, match="learns with the KL term of eq. \\(8\\) .* but has no pi_safe"):
+        model.learn(32)
+
+
 def _ppo(action_space):
     from policies.agents.ppo.ppo import IntentPPO
 
