@@ -36,6 +36,7 @@ from pathlib import Path
 
 import matplotlib
 import numpy as np
+from paired import rates  # beside this script (python puts the script's folder first on sys.path)
 
 from policies.experiments.analysis import mean_ci
 from policies.experiments.home import EVAL_SEED, SPARSITIES, episode_rates, percent
@@ -135,10 +136,6 @@ def _current(path: Path, policy: str, keys: dict, args) -> bool:
             == (policy, keys, args.sparsity, args.episodes))
 
 
-def rates(cell: dict) -> list[float | None]:
-    return [(episode_rates([s], None) or [None])[0] for s in cell["summaries"]]
-
-
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--sparsity", choices=SPARSITIES, default="heavy")
@@ -158,10 +155,10 @@ def main() -> None:
             print(f"played {Path(job.result()).name} ({n} of {len(jobs)})", file=sys.stderr)
 
     cells = {name: json.loads(path.read_text()) for name, path in paths.items()}
-    scripted = rates(cells["scripted"])
+    scripted = rates(paths["scripted"])
     table = {}
     for name, cell in cells.items():
-        own = rates(cell)
+        own = rates(paths[name])
         pairs = [100 * (a - s) for a, s in zip(own, scripted) if a is not None and s is not None]
         latencies = [x for s in cell["summaries"] for v in s["intent_change_latencies_s"].values() for x in v]
         table[name] = {"completion": mean_ci(own), "paired_points": mean_ci(pairs) if name != "scripted" else None,
