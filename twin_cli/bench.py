@@ -72,7 +72,8 @@ def bench(scenario: str, steps: int, seed: int = 0, train: list[str] | tuple = (
     rates[f"{scenarios.get(scenario).env_id} (random actions, {decisions} decisions"
           + (f", {env_rate * decisions / steps:.1f} decisions/s)" if decisions_differ else ")")] = env_rate
     if train:
-        from policies.agents.train import default_envs, training_rate
+        from policies.agents.options import default_envs
+        from policies.agents.train import training_rate
 
         for algo in train:
             for envs in sorted({1, default_envs()}):

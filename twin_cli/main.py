@@ -312,8 +312,6 @@ def _cmd_belief_fit(args) -> int:
 
 
 def _cmd_train(args) -> int:
-    from policies.agents.train import TrainOptions, default_envs, resume, train
-
     if args.resume:
         # A resumed agent goes on as it was trained (its agent.json): any other option would be ignored.
         given = [flag for name, (default, flag) in args.train_options.items()
@@ -321,11 +319,15 @@ def _cmd_train(args) -> int:
         if given:
             raise TwinError(f"--resume continues an agent as it was trained; only --steps applies, drop "
                             f"{', '.join(given)}")
+        from policies.agents.train import resume
+
         folder = resume(Path(args.resume), args.steps)
     else:
+        from policies.agents.options import TrainOptions, check, default_envs
+
         if not args.scenario:
             raise TwinError("name a scenario to train (or --resume DIR)")
-        folder = train(TrainOptions(
+        options = TrainOptions(
             scenario=args.scenario, algo=args.algo, intent=not args.no_intent, steps=args.steps or 100_000,
             seed=args.seed, out=args.out, envs=args.envs or default_envs(args.env_processes),
             processes=args.env_processes, train_freq=args.train_freq, gradient_steps=args.gradient_steps,
@@ -340,7 +342,11 @@ def _cmd_train(args) -> int:
             history=args.history, history_of=args.history_of, action_embedding=args.action_embedding,
             long_term=args.long_term,
             automaton=args.automaton, automaton_every=args.automaton_every,
-            eval_every=args.eval_every, eval_episodes=args.eval_episodes, checkpoint_every=args.checkpoint_every))
+            eval_every=args.eval_every, eval_episodes=args.eval_episodes, checkpoint_every=args.checkpoint_every)
+        check(options)  # before the learners' imports (torch): a refused request is refused in a second
+        from policies.agents.train import train
+
+        folder = train(options)
     from policies.agents.store import AgentInfo
 
     info = AgentInfo.load(folder)

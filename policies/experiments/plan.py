@@ -56,6 +56,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
+from policies.agents.options import SAFE_FROM, ppo_rollout
 from policies.scripted import can_label
 from twin import config as configuration
 from twin import scenarios
@@ -142,8 +143,6 @@ def _tau_or_off(value, where):
 
 
 def _safe_from(value, where):
-    from policies.agents.train import SAFE_FROM  # here, not at the top: a plan without it needs no torch
-
     if value not in SAFE_FROM:
         raise PlanError(f"{where} must be one of {', '.join(map(repr, SAFE_FROM))}, got {value!r}")
     return value
@@ -163,7 +162,7 @@ def _net(value, where):
     return [_whole(1, 4096)(size, f"{where}[{i}]") for i, size in enumerate(value)]
 
 
-# The `twin train` options a plan may set or sweep, with their checks (policies.agents.train.TrainOptions).
+# The `twin train` options a plan may set or sweep, with their checks (policies.agents.options.TrainOptions).
 TRAIN_OPTIONS: dict[str, Callable] = {
     "intent": _bool, "warm_start": _bool, "masking": _bool, "entropy_schedule": _bool,
     "consistency_discount": _discount, "safe_kl": _positive_or_off, "safe_from": _safe_from,
@@ -592,8 +591,6 @@ def from_mapping(data: dict[str, Any], source: str = "plan", text: str = "") -> 
             raise PlanError(f"{source}: run {run.name}: 'critic_warmup' holds PPO's policy still for {warmup} of "
                             f"its {run.steps} steps; it needs a run longer than that")
         if warmup:
-            from policies.agents.train import ppo_rollout  # here, not at the top: a plan without it needs no torch
-
             rollout = ppo_rollout(scenarios.get(scenario).task.defaults["ppo"]["n_steps"], envs, run.steps)
             if warmup < rollout:
                 raise PlanError(f"{source}: run {run.name}: 'critic_warmup' = {warmup} ends before PPO's first "

@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy import stats
 
 
 def accuracy(truth: np.ndarray, predicted: np.ndarray) -> float:
@@ -44,5 +43,7 @@ def across_folds(values) -> dict:
     mean = float(values.mean())
     if len(values) < 2:
         return {"mean": mean, "low": mean, "high": mean, "folds": values.tolist()}
+    from scipy import stats  # here, not at the top: scipy.stats costs a second, and a plan check needs none
+
     half = float(stats.t.ppf(0.975, len(values) - 1) * values.std(ddof=1) / np.sqrt(len(values)))
     return {"mean": mean, "low": mean - half, "high": mean + half, "folds": values.tolist()}

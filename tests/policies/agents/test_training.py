@@ -141,7 +141,7 @@ def test_a_home_agent_with_the_studys_mechanisms_and_interruptible_actions_train
 
 
 def test_the_learning_rate_is_the_scenarios_unless_asked():
-    from policies.agents.train import TrainOptions, hyperparameters
+    from policies.agents.options import TrainOptions, hyperparameters
     from twin import scenarios
 
     cls = scenarios.get("home")
