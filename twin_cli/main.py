@@ -591,10 +591,16 @@ def _cmd_report(args) -> int:
 
 
 def _cmd_experiment_run(args) -> int:
-    from policies.experiments import engine, writeup
     from policies.experiments import plan as plans
 
-    plan = plans.load(args.plan)
+    if args.jobs and args.address:
+        raise TwinError(f"--jobs is the CPUs of a local Ray; the cluster at --address {args.address} has its own")
+    plan = plans.load(args.plan)  # before the engine's imports (torch, scipy): a broken plan is refused in a second
+    if args.jobs and args.jobs < plan.cpus_per_run:  # Ray would hold its runs forever
+        raise TwinError(f"--jobs {args.jobs} is fewer CPUs than one run of {plan.name} takes (cpus_per_run = "
+                        f"{plan.cpus_per_run:g})")
+    from policies.experiments import engine, writeup
+
     if args.dry_run:
         rates = dict(args.rate) if args.rate else engine.measure_rates(plan)
         missing = [a for a in plan.algorithms if a not in rates]
@@ -618,7 +624,7 @@ def _cmd_experiment_run(args) -> int:
               + "; nothing was run (--dry-run)")
         return 0
     out = Path(args.out or f"experiments/{plan.name}")
-    with engine.one_ray():
+    with engine.one_ray(args.jobs):
         if plan.analysis == "hallway":  # seed 001's demonstrations, reward and IRL come before the runs train
             from policies.experiments import hallway
 
@@ -1015,6 +1021,8 @@ def build_parser() -> argparse.ArgumentParser:
     run_plan.add_argument("--out", default=None, help="folder of the experiment (default experiments/NAME)")
     run_plan.add_argument("--address", default=None, help="an existing Ray cluster's head (HOST:PORT); default: a "
                                                           "local Ray on 127.0.0.1")
+    run_plan.add_argument("--jobs", type=_positive_int, default=None, help="CPUs of the local Ray the runs share "
+                                                                           "(default: every CPU of this machine)")
     run_plan.add_argument("--resume", action="store_true", help="continue the experiment in --out, keeping its "
                                                                 "finished runs")
     run_plan.add_argument("--dry-run", action="store_true", help="print the run count and the core-hours at this "

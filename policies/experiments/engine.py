@@ -50,7 +50,8 @@ def _train_run(run: Run, scenario: str, envs: int, cpus: float, curriculum: dict
     import ray
     import torch
 
-    from policies.agents.train import TrainOptions, resume, train
+    from policies.agents.options import TrainOptions
+    from policies.agents.train import resume, train
 
     torch.set_num_threads(max(1, int(cpus)))
     folder_path = Path(folder)
@@ -173,6 +174,7 @@ def start_ray(address: str | None, cpus: int | None = None):
 
 
 _held = 0  # how many `one_ray` blocks are open: inside one, a session's Ray outlives the session
+_cpus: int | None = None  # the CPUs of the local Ray the first session inside `one_ray` starts (None: all)
 
 
 @contextmanager
@@ -185,7 +187,7 @@ def ray_session(address: str | None = None, cpus: int | None = None):
     if ray.is_initialized():
         yield
         return
-    start_ray(address, cpus)
+    start_ray(address, cpus or _cpus)
     try:
         yield
     finally:
@@ -194,17 +196,19 @@ def ray_session(address: str | None = None, cpus: int | None = None):
 
 
 @contextmanager
-def one_ray():
+def one_ray(cpus: int | None = None):
     """One Ray for the stages of one command (a hallway plan's recording, runs and evaluations): the
-    first `ray_session` inside starts it, the later ones join it, and it is shut down at the end. A local
-    Ray's start costs about 10 s here, with its workers' imports; a command whose stages are all done
-    already starts none."""
-    global _held
+    first `ray_session` inside starts it (a local one with `cpus` CPUs, default all), the later ones join
+    it, and it is shut down at the end. A local Ray's start costs about 10 s here, with its workers'
+    imports; a command whose stages are all done already starts none."""
+    global _held, _cpus
     _held += 1
+    _cpus = cpus
     try:
         yield
     finally:
         _held -= 1
+        _cpus = None
         if not _held and "ray" in sys.modules:
             import ray
 

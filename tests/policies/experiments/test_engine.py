@@ -63,12 +63,12 @@ def test_the_ci_plan_runs_end_to_end_and_is_analysed(tmp_path):
 
 @pytest.mark.slow
 def test_ctrl_c_keeps_what_is_done_and_resume_finishes_without_redoing_it(tmp_path):
-    # One run at a time (each takes every CPU) and one seed: a PPO run finishes, the other is under way and
-    # the two SAC runs are queued when Ctrl-C comes; half the training of two seeds' runs two at a time.
-    plan = _plan(tmp_path, **{"ppo = 600": "ppo = 5000", "sac = 300": "sac = 200", "seeds = 2": "seeds = 1",
-                              "cpus_per_run = 1": f"cpus_per_run = {os.cpu_count()}"})
+    # One run at a time (a local Ray of one CPU, --jobs 1) and one seed: a PPO run finishes, the other is under
+    # way and the two SAC runs are queued when Ctrl-C comes.
+    plan = _plan(tmp_path, **{"ppo = 600": "ppo = 5000", "sac = 300": "sac = 200", "seeds = 2": "seeds = 1"})
     out = tmp_path / "exp"
-    process = subprocess.Popen([sys.executable, "-m", "twin_cli", "experiment", "run", plan, "--out", str(out)],
+    process = subprocess.Popen([sys.executable, "-m", "twin_cli", "experiment", "run", plan, "--out", str(out),
+                                "--jobs", "1"],
                                cwd=REPO, start_new_session=True, preexec_fn=_as_in_a_terminal,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
@@ -97,7 +97,7 @@ def test_ctrl_c_keeps_what_is_done_and_resume_finishes_without_redoing_it(tmp_pa
     steps = {f.name: json.loads((f / "agent.json").read_text())["steps"] for f in stopped}
     assert max(steps.values()) > 1000 and min(steps.values()) < 5000  # saved on the way out, where they were
     assert all((f / "model.zip").is_file() and not (f / "stop").exists() for f in stopped)  # stop file taken
-    run_twin("experiment", "run", plan, "--out", str(out), "--resume", timeout=900, check=True)
+    run_twin("experiment", "run", plan, "--out", str(out), "--resume", "--jobs", "1", timeout=900, check=True)
     record = json.loads((out / "experiment.json").read_text())
     assert len(record["runs"]) == 4
     for name, result in finished.items():
@@ -179,6 +179,19 @@ def test_an_unreachable_address_is_one_line(tmp_path):
     assert result.returncode == 1
     assert result.stderr.strip() == ("twin: error: --address 127.0.0.1:1: no Ray cluster answers there "
                                      "(Connection refused)")
+
+
+def test_jobs_are_the_local_rays_and_refused_with_a_cluster(tmp_path):
+    result = run_twin("experiment", "run", str(CI_PLAN), "--out", str(tmp_path / "exp"), "--address",
+                      "127.0.0.1:1", "--jobs", "1")
+    assert result.returncode == 1 and not (tmp_path / "exp").exists()
+    assert result.stderr.strip() == ("twin: error: --jobs is the CPUs of a local Ray; the cluster at --address "
+                                     "127.0.0.1:1 has its own")
+    plan = _plan(tmp_path, **{"cpus_per_run = 1": "cpus_per_run = 2"})
+    result = run_twin("experiment", "run", plan, "--out", str(tmp_path / "exp"), "--jobs", "1")
+    assert result.returncode == 1 and not (tmp_path / "exp").exists()
+    assert result.stderr.strip() == ("twin: error: --jobs 1 is fewer CPUs than one run of reaching-centering-ci "
+                                     "takes (cpus_per_run = 2)")
 
 
 def test_a_folder_of_another_plan_is_refused_and_left_alone(tmp_path):
