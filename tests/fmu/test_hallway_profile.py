@@ -154,11 +154,10 @@ def test_blocking_people_step_aside_with_the_configured_probability(fmu):
     for seed in range(300):
         slave = hallway(fmu, seed=seed, hallway__step_aside_probability=0.35)
         for n in range(400):  # drive up to the first block, ask once
-            o = fmu.outputs(slave)
-            if o["hallway.event"] != 1:
+            if fmu.get(slave, "hallway.event") != 1:
                 x = 1.0 + 0.6 * n * H
                 fmu.set(slave, "hallway.robot_x", x)
-            if o["hallway.person0.state"] == BLOCKING:
+            if fmu.get(slave, "hallway.person0.state") == BLOCKING:
                 fmu.set(slave, "hallway.sound", SOUND["request_assistance"])
                 slave.doStep(n * H, H)
                 trials += 1

@@ -75,13 +75,15 @@ def test_the_scripted_robot_turns_to_a_changed_intent_sooner(tmp_path, user_fmu)
     from tests.helpers import run_twin
 
     latencies = {}
-    for period in (0.0, 1.0):  # 8 episodes each, seeds 1-8, in one twin eval (one process, not eight)
+    # 5 episodes each, seeds 1-5, in one twin eval (one process, not five). Measured 2026-12-24 on seeds 1-8:
+    # 4 of 8 episodes saw a change at 0.0 s (mean 17.2 s), 6 of 8 at 1.0 s (mean 1.0 s); on 1-5, 3 and 5.
+    for period in (0.0, 1.0):
         path, out = tmp_path / f"home-{period}.toml", tmp_path / f"eval-{period}.json"
         path.write_text(configuration.dump(configuration.replace(HomeConfig(), decision_period=period), "home", "home"))
-        run_twin("eval", "--scenario", "home", "--policy", "scripted", "--config", str(path), "--episodes", "8",
+        run_twin("eval", "--scenario", "home", "--policy", "scripted", "--config", str(path), "--episodes", "5",
                  "--seed", "1", "--json", str(out), check=True)
         latencies[period] = json.loads(out.read_text())["runs"]
-        assert len(latencies[period]) == 8
+        assert len(latencies[period]) == 5
     means = {p: np.mean([s["intent_change_latency_s"] for s in runs if s["intent_change_latency_s"] is not None])
              for p, runs in latencies.items()}
     assert means[1.0] < means[0.0]

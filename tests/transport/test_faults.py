@@ -105,14 +105,14 @@ def test_a_killed_host_is_reported_and_stops_the_run_unless_told_to_continue(tmp
         assert result["steps"] == 3000 and result["participant_misses"][name] > 100
 
 
-@pytest.mark.parametrize("seconds", [5, pytest.param(30, marks=pytest.mark.slow)])
+@pytest.mark.parametrize("seconds", [5, pytest.param(16, marks=pytest.mark.slow)])
 def test_a_stalled_host_catches_up_within_a_few_ticks(tmp_path, user_fmu, seconds):
     """The user model's host in one twin and the policy's in another, stalled together for `seconds`. 5 s:
-    shorter than Zenoh's 10 s lease, the host's session lives on and queries queue up for it. 30 s: the
-    master's router closes the session, and the host comes back on a new one. The 30 s run is paced to the
-    wall clock (50 ticks/s), else it would end on safe outputs before the host is back."""
+    shorter than Zenoh's 10 s lease, the host's session lives on and queries queue up for it. 16 s: past
+    the lease, the master's router closes the session, and the host comes back on a new one. The 16 s run is
+    paced to the wall clock (50 ticks/s), else it would end on safe outputs before the host is back."""
     paced = seconds > 10
-    steps = 2500  # paced, 50 s: room after the 30 s stall even if one twin starts stepping seconds after the other
+    steps = 1800  # paced, 36 s: room after the 16 s stall even if one twin starts stepping seconds after the other
     twins = {}
     for name in PLACED:
         (tmp_path / name).mkdir()

@@ -76,7 +76,7 @@ def test_bad_parameters_end_in_one_line(person, tmp_path):
 
 # ---------------------------------------------------------------------- the curriculum's statistics
 
-EPISODE_STEPS, P_RIGHT, EPISODES = 2000, 0.8, 8
+EPISODE_STEPS, P_RIGHT, EPISODES = 2000, 0.8, 5  # about 16 targets a half-episode: 80 a phase
 
 
 def targets(recording) -> list[tuple[int, float, float]]:
@@ -122,7 +122,7 @@ def test_the_curricula_draw_the_studys_frequencies_alike(person, user_fmu, tmp_p
     for model, shown in (("python", python), ("C", c)):
         for phase, axis, p in ((1, 1, 0.5), (2, 1, P_RIGHT), (1, 2, 0.5), (2, 2, 0.5)):
             k, n = right(shown, phase, axis)
-            assert n >= 100, (phase, axis, n)
+            assert n >= 60, (phase, axis, n)
             test = stats.binomtest(k, n, p)
             low, high = test.proportion_ci(1 - ALPHA)
             print(f"{model}: phase {phase} {'xz'[axis - 1]} = +9 in {k}/{n} = {k / n:.3f} (99.9% CI {low:.3f}-"

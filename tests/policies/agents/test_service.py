@@ -109,7 +109,7 @@ def test_a_twin_outlives_its_policy_service_and_picks_up_a_restarted_one(tmp_pat
     service = serve(hallway_agent, listen, "flaky")
     summary = tmp_path / "summary.json"
     twin = subprocess.Popen([sys.executable, "-m", "twin_cli", "run", "hallway", "--seed", "5", "--realtime", "--speed",
-                             "2", "--policy", "service:flaky", "--service-endpoint", listen, "--step-timeout", "1",
+                             "4", "--policy", "service:flaky", "--service-endpoint", listen, "--step-timeout", "1",
                              "--summary-json", str(summary)], cwd=REPO, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     try:
