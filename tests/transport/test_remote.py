@@ -109,6 +109,29 @@ def test_nobody_there_is_a_clear_error(sessions):
         proxy.wait_until_present(0.3)
 
 
+def test_a_process_that_dies_answering_init_is_named_dead_though_its_token_is_still_seen(sessions):
+    """Its socket closes (ending the query unanswered) a moment before its parent can reap it and before
+    its liveliness token's end arrives: here its token stays and no queryable answers, and its death shows
+    0.3 s after the query ended. Its death is the error, not a timeout of init."""
+    master_session, host_session = sessions
+    token = host_session.liveliness().declare_token(protocol.participant_key(TWIN, "dying", "alive"))
+    ended: list[float] = []
+
+    def death():
+        ended[:] = ended or [time.monotonic()]
+        return "SIGBUS while loading the binary" if time.monotonic() - ended[0] > 0.3 else None
+
+    try:
+        proxy = remote(master_session, "dying", init_timeout=30.0, death=death)
+        started = time.monotonic()
+        with pytest.raises(ParticipantError, match="^participant 'dying' died in init: SIGBUS while loading the "
+                                                   "binary$"):
+            proxy.initialize(Clock(100_000_000))
+        assert time.monotonic() - started < 10.0  # not init's 30 s
+    finally:
+        token.undeclare()
+
+
 def test_protocol_rejects_other_versions_and_non_json():
     with pytest.raises(protocol.ProtocolError, match="unsupported protocol version 2"):
         protocol.decode(b'{"v": 2, "type": "step"}', "step")

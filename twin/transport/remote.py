@@ -37,6 +37,9 @@ class ParticipantLost(TwinError):
     """A participant in another process died, or stayed away longer than its grace."""
 
 
+DEATH_SHOWS_S = 2.0  # how long a query that ended unanswered waits to learn whether the process died
+
+
 class RemoteParticipant(Participant):
     """Proxy for a participant that answers over Zenoh.
 
@@ -119,7 +122,9 @@ class RemoteParticipant(Participant):
             try:
                 reply = replies.try_recv()
             except zenoh.ZError:  # no more replies: timed out, or the participant vanished
-                self._raise_if_dead(operation, wait=0.0 if self._present.is_set() else 2.0)
+                # A process that died closed its socket (ending the query) a moment before its parent can
+                # reap it, and before its liveliness token's end arrives: give the death a moment to show.
+                self._raise_if_dead(operation, wait=DEATH_SHOWS_S)
                 return None
             if reply is not None:
                 message = self._first([reply], operation)
