@@ -203,12 +203,13 @@ def one_ray(cpus: int | None = None):
     imports; a command whose stages are all done already starts none."""
     global _held, _cpus
     _held += 1
-    _cpus = cpus
+    _cpus = _cpus if cpus is None else cpus
     try:
         yield
     finally:
         _held -= 1
-        _cpus = None
+        if not _held:
+            _cpus = None
         if not _held and "ray" in sys.modules:
             import ray
 
