@@ -17,9 +17,10 @@ from tests.helpers import run_twin
 
 # scenario -> training flags, evaluation episodes, the episode-return margin over random. One env (not
 # twin train's default 8): at these budgets 8 envs get rollouts too short to learn from. Measured on this
-# machine, 2026-12-14: reaching (warm-started) 23.1 vs -0.96 (1 episode; 24 vs 0 targets touched).
+# machine, 2026-12-14: reaching (warm-started) 23.1 vs -0.96 (1 episode; 24 vs 0 targets touched); cloned from
+# one demonstration instead of two, 27.0 vs -0.96 (28 vs 0 targets; 2026-12-24).
 RACES = {
-    "reaching": (["--warm-start", "--demo-episodes", "2", "--steps", "4096", "--belief-episodes", "1", "--envs", "1"],
+    "reaching": (["--warm-start", "--demo-episodes", "1", "--steps", "4096", "--belief-episodes", "1", "--envs", "1"],
                  1, 5.0),
 }
 # Hallway left the race with commit 2b139b2, in which a guide stops suddenly only while walking, so just ahead
