@@ -4,18 +4,21 @@
 The output folder:
 
     plan.toml          the plan as given
-    experiment.json    the plan's fingerprint, its wall time over every invocation and, per finished run,
-                       the node it ran on, its steps and wall time
+    experiment.json    the plan's fingerprint and seeds, its wall time over every invocation and, per
+                       finished run, the node it ran on, its steps and wall time
     runs/NAME/         each run's agent folder (policies.agents.store), measures.csv and progress.json in it
     results.json       the analysis' numbers;  results.md and *.png  its write-up
 
 Runs write their folders themselves, so on a cluster --out must be a folder every node sees at the same
 path (a shared file system), as Ray Tune's storage path is. A stopped experiment (Ctrl-C, a lost node)
 continues with --resume: finished runs are kept, a run stopped half-way continues from its last save.
+So does one whose plan has gained seeds (the seeds are the one part of a design that may grow): --resume
+trains the new seeds' runs, and the analysis covers every seed.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import shutil
@@ -103,21 +106,44 @@ def prepare(plan: Plan, out: Path, resume: bool) -> dict[str, Any]:
             record = json.loads(record_path.read_text())
         except ValueError:
             raise ExperimentError(f"{record_path} is broken; pick another --out") from None
-        if record.get("fingerprint") != plan.fingerprint():
+        seeds = _seeds_of(out, record)
+        same = record.get("fingerprint") == plan.fingerprint()
+        grown = not same and record.get("fingerprint") == dataclasses.replace(plan, seeds=seeds).fingerprint()
+        if not same and not grown:
             raise ExperimentError(f"{out} holds the runs of another plan ({record.get('plan', '?')}); pick another "
                                   f"--out (nothing was changed there)")
+        if grown and not set(seeds) <= set(plan.seeds):
+            raise ExperimentError(f"{out} holds runs of seeds {_listed(sorted(set(seeds) - set(plan.seeds)))} that "
+                                  f"the plan no longer lists; list them again, or pick another --out")
         if not resume:
             raise ExperimentError(f"{out} holds this plan's runs already; continue them with --resume, or pick "
                                   f"another --out")
+        if grown:  # seeds added to the plan: the folder is the plan's now, its finished runs kept
+            (out / "plan.toml").write_text(plan.source)
+        record.update(fingerprint=plan.fingerprint(), seeds=list(plan.seeds))
+        _save(out, record)
         return record
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise ExperimentError(f"{out} is not an experiment's folder and not empty; pick another --out")
     out.mkdir(parents=True, exist_ok=True)
     (out / "runs").mkdir()
     (out / "plan.toml").write_text(plan.source)
-    record = {"plan": plan.name, "fingerprint": plan.fingerprint(), "runs": {}}
+    record = {"plan": plan.name, "fingerprint": plan.fingerprint(), "seeds": list(plan.seeds), "runs": {}}
     record_path.write_text(json.dumps(record, indent=2) + "\n")
     return record
+
+
+def _seeds_of(out: Path, record: dict[str, Any]) -> tuple[int, ...]:
+    """The seeds the folder's plan listed: recorded, or (a folder from before they were) those of its runs,
+    finished or begun."""
+    if "seeds" in record:
+        return tuple(record["seeds"])
+    names = set(record.get("runs", {})) | {p.name for p in (out / "runs").glob("*-seed*")}
+    return tuple(sorted({int(n.rpartition("-seed")[2]) for n in names if n.rpartition("-seed")[2].isdigit()}))
+
+
+def _listed(seeds: list[int]) -> str:
+    return ", ".join(map(str, seeds))
 
 
 def _save(out: Path, record: dict[str, Any]) -> None:

@@ -256,3 +256,36 @@ def test_ctrl_c_stops_the_running_jobs_once_and_drops_the_queued_ones(tmp_path):
     assert process.returncode != 0 and "KeyboardInterrupt" in stderr
     started = sorted(p.stem for p in tmp_path.glob("*.started"))
     assert len(started) == 2 and sorted(p.stem for p in tmp_path.glob("*.saved")) == started
+
+
+def test_seeds_added_to_a_plan_continue_its_folder_with_resume_and_seeds_dropped_are_refused(tmp_path):
+    from policies.experiments import plan as plans
+    from policies.experiments.engine import ExperimentError, prepare
+
+    out = tmp_path / "exp"
+    two = plans.load(CI_PLAN)
+    four = plans.load(_plan(tmp_path, **{"seeds = 2": "seeds = 4"}))
+    record = prepare(two, out, resume=False)
+    assert record["seeds"] == [0, 1]
+    record["runs"]["ppo-p_right=0.0-seed0"] = {"steps": 600}  # a finished run
+    (out / "experiment.json").write_text(json.dumps(record))
+    with pytest.raises(ExperimentError, match="holds this plan's runs already; continue them with --resume"):
+        prepare(four, out, resume=False)
+    assert (out / "plan.toml").read_text() == two.source  # refused: nothing changed
+    grown = prepare(four, out, resume=True)
+    assert grown["runs"] == {"ppo-p_right=0.0-seed0": {"steps": 600}} and grown["seeds"] == [0, 1, 2, 3]
+    assert grown["fingerprint"] == four.fingerprint() != two.fingerprint()
+    assert (out / "plan.toml").read_text() == four.source
+    assert json.loads((out / "experiment.json").read_text()) == grown
+    assert prepare(four, out, resume=True) == grown  # the grown folder is the plan's
+    with pytest.raises(ExperimentError, match=r"holds runs of seeds 2, 3 that the plan no longer lists"):
+        prepare(two, out, resume=True)
+    # a folder from before the seeds were recorded: its seeds are its runs', finished or begun
+    del grown["seeds"]
+    grown["fingerprint"] = two.fingerprint()
+    (out / "experiment.json").write_text(json.dumps(grown))
+    (out / "runs" / "sac-p_right=1.0-seed1").mkdir()
+    assert prepare(four, out, resume=True)["seeds"] == [0, 1, 2, 3]
+    other = plans.load(_plan(tmp_path, **{"seeds = 2": "seeds = 4", "cpus_per_run = 1": "cpus_per_run = 2"}))
+    with pytest.raises(ExperimentError, match="holds the runs of another plan"):
+        prepare(other, out, resume=True)
