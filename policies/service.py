@@ -46,7 +46,8 @@ import numpy as np
 import zenoh
 
 from policies.agents.common.inference import BATCH, act
-from policies.agents.store import AgentInfo, agent_context, belief_file, load_model
+from policies.agents.info import AgentInfo
+from policies.agents.store import agent_context, belief_file, load_model
 from policies.belief.model import IntentBelief
 from twin import scenarios
 from twin.errors import TwinError

@@ -347,7 +347,7 @@ def _cmd_train(args) -> int:
         from policies.agents.train import train
 
         folder = train(options)
-    from policies.agents.store import AgentInfo
+    from policies.agents.info import AgentInfo
 
     info = AgentInfo.load(folder)
     print(f"{folder}: {info.scenario} {info.algo.upper()}{'' if info.intent else ' without intent'}, "
@@ -599,7 +599,7 @@ def _cmd_experiment_run(args) -> int:
     if args.jobs and args.jobs < plan.cpus_per_run:  # Ray would hold its runs forever
         raise TwinError(f"--jobs {args.jobs} is fewer CPUs than one run of {plan.name} takes (cpus_per_run = "
                         f"{plan.cpus_per_run:g})")
-    from policies.experiments import engine, writeup
+    from policies.experiments import engine
 
     if args.dry_run:
         rates = dict(args.rate) if args.rate else engine.measure_rates(plan)
@@ -632,6 +632,8 @@ def _cmd_experiment_run(args) -> int:
             hallway.prepare(plan, out, address=args.address)
         record = engine.run(plan, out, address=args.address, resume=args.resume or plan.analysis == "hallway",
                             progress=True)
+        from policies.experiments import writeup  # after the folder is checked: scipy's import takes seconds
+
         if plan.analysis in writeup.STUDIES:  # their figures come from evaluation episodes of every trained agent
             writeup.STUDIES[plan.analysis].evaluate(plan, out, address=args.address)
     path = writeup.write(plan, out, record)

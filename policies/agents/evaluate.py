@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 from tqdm import tqdm
 
-from policies.agents.store import AgentInfo
+from policies.agents.info import AgentInfo
 from twin.scenarios.run import RunOptions, run_scenario
 
 SKIP = {"trajectory_sha256", "participant_misses", "wall_time_s", "real_time_factor", "steps_per_second"}

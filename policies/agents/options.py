@@ -19,6 +19,7 @@ from twin.errors import TwinError
 # Where π_safe of the KL term comes from: the study's MLP cloned from the scripted policy's demonstrations,
 # or the agent itself as its warm start (and DAgger) left it, frozen (common.safety.ClonedSafePolicy)
 SAFE_FROM = ("demonstrations", "clone")
+HISTORY_OF = ("ticks", "decisions")  # what --history's states are (common.context.View)
 
 
 @dataclass

@@ -34,19 +34,9 @@ from policies.agents.common.long_term import MultiTimescalePolicy
 from policies.agents.common.safety import ClonedSafePolicy, fit_safe_policy
 from policies.agents.common.view import agent_env
 from policies.agents.common.warm_start import EPOCHS, warm_start
+from policies.agents.info import AUTOMATON_FILE, BELIEF_FILE, STOP_FILE, AgentInfo, is_agent
 from policies.agents.options import TrainOptions, check, check_algorithm, hyperparameters
-from policies.agents.store import (
-    AUTOMATON_FILE,
-    BELIEF_FILE,
-    STOP_FILE,
-    AgentInfo,
-    algorithm,
-    belief_file,
-    is_agent,
-    load_model,
-    load_safe_policy,
-    save_safe_policy,
-)
+from policies.agents.store import algorithm, belief_file, load_model, load_safe_policy, save_safe_policy
 from policies.belief.fit import fit_belief
 from policies.belief.model import IntentBelief
 from twin import config as configuration

@@ -11,7 +11,8 @@ from pathlib import Path
 from statistics import fmean, pstdev
 
 from policies.agents.common.inference import act
-from policies.agents.store import AgentInfo, agent_context, is_agent, load_model
+from policies.agents.info import AgentInfo, is_agent
+from policies.agents.store import agent_context, load_model
 from policies.irl import reward as irl_reward
 from twin.errors import TwinError
 from twin.policy.controller import Controller

@@ -31,7 +31,7 @@ from typing import Any, Callable
 
 from tqdm import tqdm
 
-from policies.agents.store import STOP_FILE, AgentInfo, is_agent
+from policies.agents.info import STOP_FILE, AgentInfo, is_agent
 from policies.experiments.plan import Plan, Run
 from twin import config as configuration
 from twin import scenarios

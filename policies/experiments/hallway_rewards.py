@@ -42,7 +42,7 @@ def train_dqn(study: dict[str, Any], out: Path, k: int, agent: Path, steps: int,
     that fit while it learns with [reward] supervised. One of
     `steps` there already is kept; it has no saves to continue from, so a stopped one trains again."""
     from policies.agents.dqn.sound import train
-    from policies.agents.store import AgentInfo, is_agent
+    from policies.agents.info import AgentInfo, is_agent
 
     if is_agent(agent) and AgentInfo.load(agent).steps >= steps:
         return

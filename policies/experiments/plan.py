@@ -56,7 +56,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
-from policies.agents.options import SAFE_FROM, ppo_rollout
+from policies.agents.options import HISTORY_OF, SAFE_FROM, ppo_rollout
 from policies.scripted import can_label
 from twin import config as configuration
 from twin import scenarios
@@ -149,8 +149,6 @@ def _safe_from(value, where):
 
 
 def _history_of(value, where):
-    from policies.agents.common.context import HISTORY_OF  # here, not at the top: a plan without it needs no torch
-
     if value not in HISTORY_OF:
         raise PlanError(f"{where} must be one of {', '.join(map(repr, HISTORY_OF))}, got {value!r}")
     return value

@@ -26,7 +26,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from policies.agents.store import BELIEF_FILE, AgentInfo
+from policies.agents.info import BELIEF_FILE, AgentInfo
 from policies.experiments import plan as plans
 from policies.experiments.engine import map_calls, ray_session, run_plans
 from policies.experiments.figures import number, pyplot, save_figure

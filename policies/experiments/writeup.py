@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from policies.agents.store import AgentInfo
+from policies.agents.info import AgentInfo
 from policies.agents.train import episodes
 from policies.experiments import hallway, home
 from policies.experiments.analysis import anova, mean_ci, regression, welch

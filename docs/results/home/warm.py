@@ -30,7 +30,7 @@ import matplotlib
 import numpy as np
 
 from policies.agents.common.automaton import CounterexampleAutomaton
-from policies.agents.store import AUTOMATON_FILE, AgentInfo
+from policies.agents.info import AUTOMATON_FILE, AgentInfo
 from policies.experiments import plan as plans
 from policies.experiments.home import (
     BASELINES,

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from policies.agents.store import AgentInfo
+from policies.agents.info import AgentInfo
 from policies.irl import dataset
 from policies.irl.cloning import ClonedSounds
 from policies.irl.folds import copies, oversample

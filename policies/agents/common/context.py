@@ -18,6 +18,7 @@ import numpy as np
 from policies.agents.common.automaton import CounterexampleAutomaton
 from policies.agents.common.long_term import SEGMENT
 from policies.agents.common.safety import DeviationSignal
+from policies.agents.options import HISTORY_OF
 from policies.belief.model import IntentBelief
 from twin.errors import TwinError
 from twin.policy.core import Observation
@@ -25,8 +26,6 @@ from twin.scenarios.task import Task
 
 Box = gymnasium.spaces.Box
 
-
-HISTORY_OF = ("ticks", "decisions")
 
 
 @dataclass(frozen=True)

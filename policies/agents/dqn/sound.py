@@ -34,7 +34,7 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
 from policies.agents.common.callbacks import ProgressBar, ProgressFile, StopFile
-from policies.agents.store import STOP_FILE, AgentInfo
+from policies.agents.info import STOP_FILE, AgentInfo
 from policies.irl import reward as irl_reward
 from policies.scripted.hallway import HallwayBaseline
 from twin import config as configuration

@@ -364,7 +364,8 @@ def test_dagger_keeps_every_state_the_agent_drove_to_labelled_by_the_scripted_ro
     from policies.agents.common.demonstrations import demonstrations
     from policies.agents.common.inference import act
     from policies.agents.common.view import agent_env
-    from policies.agents.store import AgentInfo, belief_file, load_model, view_of
+    from policies.agents.info import AgentInfo
+    from policies.agents.store import belief_file, load_model, view_of
     from policies.scripted import baseline
     from twin import scenarios
 

@@ -11,7 +11,7 @@ import pytest
 import torch
 
 from policies.agents.dqn.sound import IrlSoundEnv, SupervisedTerm, _fit_rows, standardised, train, warm_start
-from policies.agents.store import STOP_FILE, AgentInfo
+from policies.agents.info import STOP_FILE, AgentInfo
 from policies.irl import dataset, reward
 from tests.helpers import run_summary, run_twin
 from tests.policies.irl.test_reward import hand_made
