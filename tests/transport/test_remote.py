@@ -132,6 +132,21 @@ def test_a_process_that_dies_answering_init_is_named_dead_though_its_token_is_st
         token.undeclare()
 
 
+def test_an_init_query_that_ends_unanswered_early_says_so_not_that_init_timed_out(sessions):
+    """A token seen but no queryable (a host on another machine that left): the query ends at once."""
+    master_session, host_session = sessions
+    token = host_session.liveliness().declare_token(protocol.participant_key(TWIN, "gone", "alive"))
+    try:
+        proxy = remote(master_session, "gone", init_timeout=30.0, death=lambda: None)
+        started = time.monotonic()
+        with pytest.raises(TwinError, match=r"^participant 'gone' ended init unanswered after \d+\.\d s: nothing "
+                                            r"answers on twin/test/participant/gone/init$"):
+            proxy.initialize(Clock(100_000_000))
+        assert time.monotonic() - started < 10.0  # not init's 30 s
+    finally:
+        token.undeclare()
+
+
 def test_protocol_rejects_other_versions_and_non_json():
     with pytest.raises(protocol.ProtocolError, match="unsupported protocol version 2"):
         protocol.decode(b'{"v": 2, "type": "step"}', "step")

@@ -173,8 +173,13 @@ class RemoteParticipant(Participant):
         self._clock = clock
         payload = protocol.encode("init", twin=self.twin_id, run=self.run_id, step_ns=clock.step_ns,
                                   spec=self.spec.to_json() if self.spec else None)
+        started = time.monotonic()
         reply = self._call("init", payload, self.init_timeout)
         if reply is None:
+            waited = time.monotonic() - started
+            if waited < self.init_timeout:  # the query ended early: nothing there answers it (a host that left)
+                raise TwinError(f"participant '{self.name}' ended init unanswered after {waited:.1f} s: nothing "
+                                f"answers on {protocol.participant_key(self.twin_id, self.name, 'init')}")
             raise TwinError(f"participant '{self.name}' did not answer init within {self.init_timeout:g} s")
         self._initialized = True
         return reply["outputs"]
