@@ -124,7 +124,7 @@ def _positive_or_off(value, where):
     """A positive number, or false for none (TOML has no null)."""
     if value is False:
         return None
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or value <= 0:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value < float("inf"):
         raise PlanError(f"{where} must be a positive number or false, got {value!r}")
     return float(value)
 
