@@ -243,7 +243,8 @@ class Plan:
     def fingerprint(self) -> str:
         """What makes two plans the same experiment: everything but the name, the description, the
         deviations, the comments and the evaluation episodes, which change what is played after training,
-        not what is trained (a folder of runs belongs to one fingerprint)."""
+        not what is trained (a folder of runs belongs to one fingerprint; engine.prepare lets a plan given
+        more seeds continue its folder)."""
         data = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
                 if f.name not in ("name", "description", "deviations", "source", "evaluation")}
         for name in ("variants", "study"):  # a plan without them keeps the fingerprint it had before them
