@@ -9,6 +9,8 @@ OUT is the plan's folder after `twin experiment run configs/experiments/PLAN.tom
 runs' checkpoints at DECISIONS as warm.py played them (warm/PLAN/RUN@DECISIONS.json) instead of the final
 agents. --against clone pairs them with each run's own clone as warm.py played it (warm/PLAN/RUN.json):
 what PPO changed. An episode in which either robot was asked nothing has no completion rate and drops out of the pairs.
+After the runs, a line per cell of several seeds: the mean of its runs' differences with the t interval over
+seeds (one value a run), and over episodes (on each evaluation seed, the runs' mean difference).
 """
 
 from __future__ import annotations
@@ -30,6 +32,12 @@ def rates(path: Path) -> list[float | None]:
             (episode_rates([summary], None) for summary in json.loads(path.read_text())["summaries"])]
 
 
+def points(c: dict) -> str:
+    """A difference's mean ± its 95 % interval's half-width, in points."""
+    half = (c["ci"][1] - c["ci"][0]) / 2 if c["ci"] else float("nan")
+    return f"{c['mean']:+.1f} ± {half:.1f}"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("out", type=Path, help="the plan's folder")
@@ -38,6 +46,8 @@ def main() -> None:
                         help="the scripted robot (default) or each run's clone")
     args = parser.parse_args()
     plan = plans.load(args.out / "plan.toml")
+    whom = "the scripted robot" if args.against == "scripted" else "its clone"
+    cells: dict[str, list[list[float | None]]] = {}
     for run in plan.runs():
         played = HERE / "warm" / plan.name / f"{run.name}@{args.at}.json" if args.at else \
             evaluations_folder(args.out) / f"{run.name}.json"
@@ -47,11 +57,17 @@ def main() -> None:
             evaluations_folder(args.out) / f"scripted-sparsity={sparsity_of(run)}.json"
         if not other.is_file():
             raise SystemExit(f"paired.py: {other} is missing (warm.py {args.out} plays it)")
-        differences = [100 * (a - s) for a, s in zip(rates(played), rates(other)) if a is not None and s is not None]
-        c = mean_ci(differences)
-        half = (c["ci"][1] - c["ci"][0]) / 2 if c["ci"] else float("nan")
-        whom = "the scripted robot" if args.against == "scripted" else "its clone"
-        print(f"{run.name}: {c['mean']:+.1f} ± {half:.1f} points from {whom} over {c['n']} paired episodes")
+        by_episode = [100 * (a - s) if a is not None and s is not None else None
+                      for a, s in zip(rates(played), rates(other))]
+        c = mean_ci(by_episode)
+        print(f"{run.name}: {points(c)} points from {whom} over {c['n']} paired episodes")
+        cells.setdefault(run.name.rpartition("-seed")[0], []).append(by_episode)
+    for cell, runs in cells.items():
+        if len(runs) > 1:
+            seeds = mean_ci([mean_ci(r)["mean"] for r in runs])
+            episodes = mean_ci([mean_ci(e)["mean"] for e in zip(*runs) if any(d is not None for d in e)])
+            print(f"{cell}, {len(runs)} seeds: {points(seeds)} points from {whom} over seeds, "
+                  f"{points(episodes)} over {episodes['n']} episodes (each the seeds' mean)")
 
 
 if __name__ == "__main__":
