@@ -106,21 +106,26 @@ def prepare(plan: Plan, out: Path, resume: bool) -> dict[str, Any]:
             record = json.loads(record_path.read_text())
         except ValueError:
             raise ExperimentError(f"{record_path} is broken; pick another --out") from None
-        seeds = _seeds_of(out, record)
-        same = record.get("fingerprint") == plan.fingerprint()
-        grown = not same and record.get("fingerprint") == dataclasses.replace(plan, seeds=seeds).fingerprint()
-        if not same and not grown:
+        ran = _seeds_run(out, record)
+        listed = record.get("seeds") or [s for s in plan.seeds if s in ran] + sorted(ran - set(plan.seeds))
+        recorded = record.get("fingerprint")
+        same = recorded == plan.fingerprint()
+        reseeded = not same and recorded == dataclasses.replace(plan, seeds=tuple(listed)).fingerprint()
+        if not same and not reseeded:
             raise ExperimentError(f"{out} holds the runs of another plan ({record.get('plan', '?')}); pick another "
                                   f"--out (nothing was changed there)")
-        if grown and not set(seeds) <= set(plan.seeds):
-            raise ExperimentError(f"{out} holds runs of seeds {_listed(sorted(set(seeds) - set(plan.seeds)))} that "
-                                  f"the plan no longer lists; list them again, or pick another --out")
+        dropped = sorted(ran - set(plan.seeds))
+        if dropped:
+            raise ExperimentError(f"{out} holds runs of seeds {', '.join(map(str, dropped))} that the plan no longer "
+                                  f"lists; list them again, or pick another --out")
         if not resume:
-            raise ExperimentError(f"{out} holds this plan's runs already; continue them with --resume, or pick "
-                                  f"another --out")
-        if grown:  # seeds added to the plan: the folder is the plan's now, its finished runs kept
+            other = f" with seeds {', '.join(map(str, listed))}" if reseeded else ""
+            raise ExperimentError(f"{out} holds this plan's runs{other} already; continue them with --resume, or "
+                                  f"pick another --out")
+        if reseeded:  # the plan's seeds changed: the folder is the plan's now, its finished runs kept
             (out / "plan.toml").write_text(plan.source)
-        record.update(fingerprint=plan.fingerprint(), seeds=list(plan.seeds))
+        record.update(plan=plan.name if reseeded else record.get("plan", plan.name), fingerprint=plan.fingerprint(),
+                      seeds=list(plan.seeds))
         _save(out, record)
         return record
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
@@ -133,17 +138,10 @@ def prepare(plan: Plan, out: Path, resume: bool) -> dict[str, Any]:
     return record
 
 
-def _seeds_of(out: Path, record: dict[str, Any]) -> tuple[int, ...]:
-    """The seeds the folder's plan listed: recorded, or (a folder from before they were) those of its runs,
-    finished or begun."""
-    if "seeds" in record:
-        return tuple(record["seeds"])
+def _seeds_run(out: Path, record: dict[str, Any]) -> set[int]:
+    """The seeds of the folder's runs, finished or begun."""
     names = set(record.get("runs", {})) | {p.name for p in (out / "runs").glob("*-seed*")}
-    return tuple(sorted({int(n.rpartition("-seed")[2]) for n in names if n.rpartition("-seed")[2].isdigit()}))
-
-
-def _listed(seeds: list[int]) -> str:
-    return ", ".join(map(str, seeds))
+    return {int(n.rpartition("-seed")[2]) for n in names if n.rpartition("-seed")[2].isdigit()}
 
 
 def _save(out: Path, record: dict[str, Any]) -> None:

@@ -139,8 +139,9 @@ def test_an_init_query_that_ends_unanswered_early_says_so_not_that_init_timed_ou
     try:
         proxy = remote(master_session, "gone", init_timeout=30.0, death=lambda: None)
         started = time.monotonic()
-        with pytest.raises(TwinError, match=r"^participant 'gone' ended init unanswered after \d+\.\d s: nothing "
-                                            r"answers on twin/test/participant/gone/init$"):
+        with pytest.raises(TwinError, match=r"^participant 'gone' ended init unanswered after 0\.\d s: nothing on "
+                                            r"twin/test/participant/gone/init answered it \(a host that left, or "
+                                            r"one serving another run\)$"):
             proxy.initialize(Clock(100_000_000))
         assert time.monotonic() - started < 10.0  # not init's 30 s
     finally:

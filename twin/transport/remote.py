@@ -113,8 +113,10 @@ class RemoteParticipant(Participant):
             if not still_starting():
                 raise TwinError(f"participant '{self.name}' stopped before it was ready")
 
-    def _call(self, operation: str, payload: bytes, timeout: float) -> dict[str, Any] | None:
-        """A query's first reply of this run, waited for while the participant's process lives."""
+    def _call(self, operation: str, payload: bytes, timeout: float) -> tuple[dict[str, Any] | None, float]:
+        """A query's first reply of this run, waited for while the participant's process lives (None if none
+        came), and the seconds after which its replies ended."""
+        started = time.monotonic()
         replies = self._session.get(protocol.participant_key(self.twin_id, self.name, operation), payload=payload,
                                     encoding=protocol.ENCODING, timeout=timeout, target=zenoh.QueryTarget.ALL,
                                     consolidation=zenoh.ConsolidationMode.NONE)
@@ -122,14 +124,15 @@ class RemoteParticipant(Participant):
             try:
                 reply = replies.try_recv()
             except zenoh.ZError:  # no more replies: timed out, or the participant vanished
+                ended = time.monotonic() - started
                 # A process that died closed its socket (ending the query) a moment before its parent can
                 # reap it, and before its liveliness token's end arrives: give the death a moment to show.
                 self._raise_if_dead(operation, wait=DEATH_SHOWS_S)
-                return None
+                return None, ended
             if reply is not None:
                 message = self._first([reply], operation)
                 if message is not None:
-                    return message
+                    return message, time.monotonic() - started
             else:
                 self._raise_if_dead(operation)
                 time.sleep(0.01)
@@ -173,13 +176,16 @@ class RemoteParticipant(Participant):
         self._clock = clock
         payload = protocol.encode("init", twin=self.twin_id, run=self.run_id, step_ns=clock.step_ns,
                                   spec=self.spec.to_json() if self.spec else None)
-        started = time.monotonic()
-        reply = self._call("init", payload, self.init_timeout)
+        foreign = self.foreign_messages
+        reply, ended = self._call("init", payload, self.init_timeout)
         if reply is None:
-            waited = time.monotonic() - started
-            if waited < self.init_timeout:  # the query ended early: nothing there answers it (a host that left)
-                raise TwinError(f"participant '{self.name}' ended init unanswered after {waited:.1f} s: nothing "
-                                f"answers on {protocol.participant_key(self.twin_id, self.name, 'init')}")
+            key = protocol.participant_key(self.twin_id, self.name, "init")
+            if self.foreign_messages > foreign:
+                raise TwinError(f"participant '{self.name}' did not answer init: only another run's participant "
+                                f"on {key} did ({self.foreign_messages - foreign} replies)")
+            if ended < 0.9 * self.init_timeout:  # the query ended early: nothing there answers (a host that left)
+                raise TwinError(f"participant '{self.name}' ended init unanswered after {ended:.1f} s: nothing "
+                                f"on {key} answered it (a host that left, or one serving another run)")
             raise TwinError(f"participant '{self.name}' did not answer init within {self.init_timeout:g} s")
         self._initialized = True
         return reply["outputs"]
@@ -219,7 +225,7 @@ class RemoteParticipant(Participant):
         try:
             if not self._present.is_set():
                 return {}
-            reply = self._call("terminate", protocol.encode("terminate", run=self.run_id), self.init_timeout)
+            reply, _ = self._call("terminate", protocol.encode("terminate", run=self.run_id), self.init_timeout)
             report = dict(reply.get("report", {})) if reply else {}
             self.stale_queries = int(report.pop("stale_queries", 0))
             self.foreign_messages += int(report.pop("foreign_queries", 0))

@@ -27,7 +27,6 @@ from twin.scenarios.task import Task
 Box = gymnasium.spaces.Box
 
 
-
 @dataclass(frozen=True)
 class View:
     """How an agent sees a scenario besides its belief and KL weight.

@@ -269,7 +269,8 @@ def test_seeds_added_to_a_plan_continue_its_folder_with_resume_and_seeds_dropped
     assert record["seeds"] == [0, 1]
     record["runs"]["ppo-p_right=0.0-seed0"] = {"steps": 600}  # a finished run
     (out / "experiment.json").write_text(json.dumps(record))
-    with pytest.raises(ExperimentError, match="holds this plan's runs already; continue them with --resume"):
+    with pytest.raises(ExperimentError, match="holds this plan's runs with seeds 0, 1 already; continue them with "
+                                              "--resume"):
         prepare(four, out, resume=False)
     assert (out / "plan.toml").read_text() == two.source  # refused: nothing changed
     grown = prepare(four, out, resume=True)
@@ -278,8 +279,12 @@ def test_seeds_added_to_a_plan_continue_its_folder_with_resume_and_seeds_dropped
     assert (out / "plan.toml").read_text() == four.source
     assert json.loads((out / "experiment.json").read_text()) == grown
     assert prepare(four, out, resume=True) == grown  # the grown folder is the plan's
-    with pytest.raises(ExperimentError, match=r"holds runs of seeds 2, 3 that the plan no longer lists"):
+    assert prepare(two, out, resume=True)["seeds"] == [0, 1]  # seeds 2 and 3 have no runs: they may go again
+    prepare(four, out, resume=True)
+    (out / "runs" / "sac-p_right=1.0-seed3").mkdir()  # a run begun
+    with pytest.raises(ExperimentError, match=r"holds runs of seeds 3 that the plan no longer lists"):
         prepare(two, out, resume=True)
+    (out / "runs" / "sac-p_right=1.0-seed3").rmdir()
     # a folder from before the seeds were recorded: its seeds are its runs', finished or begun
     del grown["seeds"]
     grown["fingerprint"] = two.fingerprint()
@@ -289,3 +294,11 @@ def test_seeds_added_to_a_plan_continue_its_folder_with_resume_and_seeds_dropped
     other = plans.load(_plan(tmp_path, **{"seeds = 2": "seeds = 4", "cpus_per_run = 1": "cpus_per_run = 2"}))
     with pytest.raises(ExperimentError, match="holds the runs of another plan"):
         prepare(other, out, resume=True)
+
+
+def test_a_folder_is_checked_without_the_learners_imports():
+    """So a refused --out, or a plan already done, answers in about a second (torch and scipy take seconds)."""
+    loaded = subprocess.run([sys.executable, "-c", "import sys; from policies.experiments import engine, plan; "
+                             "print(sorted({'torch', 'scipy', 'ray'} & set(sys.modules)))"],
+                            capture_output=True, text=True, check=True, cwd=REPO)
+    assert loaded.stdout.strip() == "[]"
