@@ -319,6 +319,9 @@ def _cmd_train(args) -> int:
         if given:
             raise TwinError(f"--resume continues an agent as it was trained; only --steps applies, drop "
                             f"{', '.join(given)}")
+        from policies.agents.info import resumable
+
+        resumable(Path(args.resume), args.steps)  # before the learners' imports: a refused resume takes a second
         from policies.agents.train import resume
 
         folder = resume(Path(args.resume), args.steps)
@@ -375,6 +378,9 @@ def _cmd_eval(args) -> int:
 
 
 def _cmd_policy_serve(args) -> int:
+    from policies.agents.info import AgentInfo, check_learner
+
+    check_learner(AgentInfo.load(Path(args.folder)).algo)  # before the learners' imports: refused in a second
     from policies.service import PolicyServer
 
     server = PolicyServer(Path(args.folder), args.name, args.listen, args.window_ms / 1000.0,

@@ -78,3 +78,23 @@ class AgentInfo:
 
 def is_agent(folder) -> bool:
     return (Path(folder) / AGENT_FILE).is_file()
+
+
+def check_learner(algo: str) -> None:
+    """Refuses, in one line, an agent twin train did not make (a `twin dqn` or `twin bc` agent)."""
+    if algo not in ("ppo", "sac"):
+        raise TwinError(f"a {algo.upper()} agent (twin {algo}) is not one twin train resumes or twin policy serve "
+                        "serves; it runs with twin run --policy DIR and twin eval DIR")
+
+
+def resumable(folder: Path, steps: int | None) -> AgentInfo:
+    """The record of the agent in `folder` that `twin train --resume` may continue to `steps` in all
+    (None: the steps it was started for); refuses the rest in one line, before any learner is imported."""
+    folder = Path(folder)
+    if not is_agent(folder):
+        raise TwinError(f"{folder} is not a trained agent (no agent.json)")
+    info = AgentInfo.load(folder)
+    check_learner(info.algo)
+    if (steps or info.target_steps) <= info.steps:
+        raise TwinError(f"{folder} has trained {info.steps} steps already; ask for more with --steps")
+    return info

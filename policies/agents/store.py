@@ -25,7 +25,7 @@ from policies.agents.common.automaton import CounterexampleAutomaton
 from policies.agents.common.context import AgentContext, View
 from policies.agents.common.safety import ClonedSafePolicy, SafePolicy
 from policies.agents.common.view import make_context
-from policies.agents.info import AUTOMATON_FILE, BELIEF_FILE, AgentInfo
+from policies.agents.info import AUTOMATON_FILE, BELIEF_FILE, AgentInfo, check_learner
 from policies.agents.ppo.ppo import IntentPPO
 from policies.agents.sac.sac import IntentSAC
 from twin.errors import TwinError
@@ -51,11 +51,8 @@ def view_of(info: AgentInfo) -> View:
 
 def algorithm(name: str):
     """The learner class of `twin train`'s agents (a `twin dqn` agent is served by twin run and twin eval only)."""
-    try:
-        return {"ppo": IntentPPO, "sac": IntentSAC}[name]
-    except KeyError:
-        raise TwinError(f"a {name.upper()} agent (twin {name}) is not one twin train resumes or twin policy serve "
-                        "serves; it runs with twin run --policy DIR and twin eval DIR") from None
+    check_learner(name)
+    return {"ppo": IntentPPO, "sac": IntentSAC}[name]
 
 
 def save_safe_policy(policy: SafePolicy | ClonedSafePolicy, folder: Path) -> None:

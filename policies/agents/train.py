@@ -34,7 +34,7 @@ from policies.agents.common.long_term import MultiTimescalePolicy
 from policies.agents.common.safety import ClonedSafePolicy, fit_safe_policy
 from policies.agents.common.view import agent_env
 from policies.agents.common.warm_start import EPOCHS, warm_start
-from policies.agents.info import AUTOMATON_FILE, BELIEF_FILE, STOP_FILE, AgentInfo, is_agent
+from policies.agents.info import AUTOMATON_FILE, BELIEF_FILE, STOP_FILE, AgentInfo, resumable
 from policies.agents.options import TrainOptions, check, check_algorithm, hyperparameters
 from policies.agents.store import algorithm, belief_file, load_model, load_safe_policy, save_safe_policy
 from policies.belief.fit import fit_belief
@@ -303,13 +303,8 @@ def resume(folder: Path, steps: int | None = None, progress: bool = True, eval_e
     its curriculum and its schedule of evaluations and checkpoints; eval_episodes: per periodic evaluation
     (0: none; None: as the run was started)."""
     folder = Path(folder)
-    if not is_agent(folder):
-        raise TwinError(f"{folder} is not a trained agent (no agent.json)")
-    info = AgentInfo.load(folder)
-    algorithm(info.algo)  # refuses, in one line, an agent twin train did not make
+    info = resumable(folder, steps)
     target = steps or info.target_steps
-    if target <= info.steps:
-        raise TwinError(f"{folder} has trained {info.steps} steps already; ask for more with --steps")
     config = scenarios.get(info.scenario).configure(folder / "config.toml")
     options = TrainOptions(info.scenario, info.algo, info.intent, target, info.seed, str(folder), info.envs,
                            safe_kl=info.kl_weight, safe_from=info.safe_from, masking=info.masking, progress=progress,
