@@ -359,12 +359,16 @@ def _cmd_train(args) -> int:
 
 
 def _cmd_eval(args) -> int:
-    from policies.agents.evaluate import evaluate, table, write
-
     if not args.folder and not (args.scenario and args.policy):
         raise TwinError("give an agent's folder, or --scenario and --policy")
     if args.folder and (args.scenario or args.config):
         raise TwinError("an agent's folder brings its scenario and configuration; drop --scenario and --config")
+    if args.folder:  # before the learners' imports: a folder that is no agent is refused in a second
+        from policies.agents.info import AgentInfo
+
+        AgentInfo.load(Path(args.folder))
+    from policies.agents.evaluate import evaluate, table, write
+
     overrides = {"sparsity": args.sparsity} if args.sparsity else None
     result = evaluate(Path(args.folder) if args.folder else None, args.episodes, args.seed, args.policy,
                       overrides=overrides, scenario=args.scenario, config=args.config)
