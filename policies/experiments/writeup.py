@@ -86,12 +86,13 @@ def _binned(rows: np.ndarray, steps: int) -> list[float | None]:
 
 def analyse(plan: Plan, out: Path, record: dict[str, Any]) -> dict[str, Any]:
     runs = [r for r in plan.runs() if r.name in record["runs"]]
-    numbers = {r.name: {**run_numbers(plan, r, out / "runs" / r.name), "node": record["runs"][r.name].get("node")}
-               for r in runs}
+    numbers = {r.name: {**run_numbers(plan, r, out / "runs" / r.name), "node": record["runs"][r.name].get("node"),
+                        "host": record["runs"][r.name].get("host")} for r in runs}
     series = sorted({n["series"] for n in numbers.values()})
     results: dict[str, Any] = {"plan": plan.name, "fingerprint": plan.fingerprint(), "budget": plan.budget,
                                "seeds": list(plan.seeds), "runs_planned": len(plan.runs()), "runs_done": len(runs),
-                               "nodes": len({n["node"] for n in numbers.values()}), "runs": numbers, "series": {}}
+                               "nodes": len({n["node"] for n in numbers.values()}),
+                               "hosts": len({n["host"] for n in numbers.values()}), "runs": numbers, "series": {}}
     for s in series:
         mine = [n for n in numbers.values() if n["series"] == s]
         entry: dict[str, Any] = {"final_return": mean_ci([n["final_return"] for n in mine]),
@@ -259,7 +260,8 @@ def markdown(plan: Plan, results: dict[str, Any], at: Path, figures: dict[str, P
     lines = [f"# Experiment `{plan.name}`", "", plan.description.strip(), "",
              f"Plan: `{plan.name}` ({results['runs_done']} of {results['runs_planned']} runs done; budgets {budget}; "
              f"seeds {', '.join(map(str, plan.seeds))}; {conditions} condition(s) per algorithm); "
-             f"ran on {results['nodes']} Ray node(s), {wall_time_s / 60:.1f} min of wall time in all. Every "
+             f"ran on {results.get('hosts', '?')} machine(s) as {results['nodes']} Ray node(s) (a node a Ray "
+             f"session), {wall_time_s / 60:.1f} min of wall time in all. Every "
              f"number below is in [results.json]({rel(figures['json'])}).", ""]
     if plan.analysis == "centering":
         smaller = [f"{a.upper()} {steps:,} steps a run, {steps / STUDY[a]['steps']:.1%} of the study's "

@@ -127,7 +127,9 @@ def test_runs_are_scheduled_across_the_nodes_of_a_two_node_cluster(tmp_path, mon
         record = json.loads((out / "experiment.json").read_text())
         assert len(record["runs"]) == 2
         assert len({run["node"] for run in record["runs"].values()}) == 2  # one run on each node
-        assert json.loads((out / "results.json").read_text())["nodes"] == 2
+        results = json.loads((out / "results.json").read_text())
+        assert results["nodes"] == 2 and results["hosts"] == 1  # both nodes on this machine
+        assert "ran on 1 machine(s) as 2 Ray node(s)" in (out / "results.md").read_text()
     finally:
         cluster.shutdown()
 
