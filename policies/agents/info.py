@@ -90,9 +90,6 @@ def check_learner(algo: str) -> None:
 def resumable(folder: Path, steps: int | None) -> AgentInfo:
     """The record of the agent in `folder` that `twin train --resume` may continue to `steps` in all
     (None: the steps it was started for); refuses the rest in one line, before any learner is imported."""
-    folder = Path(folder)
-    if not is_agent(folder):
-        raise TwinError(f"{folder} is not a trained agent (no agent.json)")
     info = AgentInfo.load(folder)
     check_learner(info.algo)
     if (steps or info.target_steps) <= info.steps:
