@@ -36,7 +36,7 @@ from pathlib import Path
 
 import matplotlib
 import numpy as np
-from paired import rates  # beside this script (python puts the script's folder first on sys.path)
+from paired import points, rates  # beside this script (python puts the script's folder first on sys.path)
 
 from policies.experiments.analysis import mean_ci
 from policies.experiments.home import EVAL_SEED, SPARSITIES, episode_rates, percent
@@ -175,16 +175,10 @@ def main() -> None:
     for name, row in table.items():
         tasks = " | ".join(f"{100 * row['by_task'][t]['mean']:.1f} %" for t in TASKS)
         latency = "-" if row["median_latency_s"] is None else f"{row['median_latency_s']:.2f} s"
-        print(f"| {name} | {percent(row['completion'])} | {_points(row['paired_points'])} | {tasks} | {latency} | "
+        paired = points(row["paired_points"]) if row["paired_points"] else "-"  # the scripted robot's own row
+        print(f"| {name} | {percent(row['completion'])} | {paired} | {tasks} | {latency} | "
               f"{row['decisions_per_episode']['mean']:.0f} |")
     _plot(table, folder.parent / f"{args.sparsity}.png", args)
-
-
-def _points(paired: dict | None) -> str:
-    """A paired difference as mean ± the 95 % interval's half-width."""
-    if not paired or not paired["ci"]:
-        return "-"
-    return f"{paired['mean']:+.1f} ± {(paired['ci'][1] - paired['ci'][0]) / 2:.1f}"
 
 
 def _plot(table: dict, path: Path, args) -> None:
