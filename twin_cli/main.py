@@ -211,6 +211,12 @@ def _cmd_fmu_simulate(args) -> int:
 
 
 def _cmd_run(args) -> int:
+    from policies.agents.info import AgentInfo, check_scenario, is_agent
+    from twin import config as configuration
+
+    scenario = args.scenario or (configuration.scenario_of(args.config) if args.config else None)
+    if is_agent(args.policy) and scenario:  # refused before the learners' imports, in a second
+        check_scenario(args.policy, AgentInfo.load(Path(args.policy)), scenario)
     from twin.scenarios.run import RunOptions, run_scenario
 
     run_scenario(RunOptions.from_args(args))  # writes --summary-json, however the run ends

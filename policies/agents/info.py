@@ -80,6 +80,13 @@ def is_agent(folder) -> bool:
     return (Path(folder) / AGENT_FILE).is_file()
 
 
+def check_scenario(folder, info: AgentInfo, scenario: str) -> None:
+    """Refuses, in one line, an agent made for another scenario than the run it is to serve."""
+    if info.scenario != scenario:
+        made = "cloned" if info.algo == "bc" else "trained"
+        raise TwinError(f"{folder} was {made} for the {info.scenario} scenario, not {scenario}")
+
+
 def check_learner(algo: str) -> None:
     """Refuses, in one line, an agent twin train did not make (a `twin dqn` or `twin bc` agent)."""
     if algo not in ("ppo", "sac"):

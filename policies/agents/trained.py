@@ -11,7 +11,7 @@ from pathlib import Path
 from statistics import fmean, pstdev
 
 from policies.agents.common.inference import act
-from policies.agents.info import AgentInfo, is_agent
+from policies.agents.info import AgentInfo, check_scenario, is_agent
 from policies.agents.store import agent_context, load_model
 from policies.irl import reward as irl_reward
 from twin.errors import TwinError
@@ -27,8 +27,7 @@ class TrainedPolicy(Policy):
     def __init__(self, folder: Path, scenario: str, config, controller: Controller) -> None:
         self.folder = Path(folder)
         self.info = AgentInfo.load(self.folder)
-        if self.info.scenario != scenario:
-            raise TwinError(f"{folder} was trained for the {self.info.scenario} scenario, not {scenario}")
+        check_scenario(folder, self.info, scenario)
         self.controller = controller
         self.context = agent_context(self.folder, self.info, config)
         self.model = load_model(self.folder, self.info, space=self.context.space)
@@ -46,17 +45,14 @@ class TrainedPolicy(Policy):
             raise TwinError(f"unknown policy '{argument}': not scripted, random, external, service:NAME, the "
                             f"folder of a trained agent (twin train --out) or of a reward (twin irl --out)")
         info = AgentInfo.load(Path(argument))
+        check_scenario(argument, info, request.scenario)
         if info.algo == "bc":  # the cloned sound forest (a hallway plan's closed-loop baseline)
             from policies.agents.bc.sound import BcSoundPolicy
 
-            if info.scenario != request.scenario:
-                raise TwinError(f"{argument} was cloned for the {info.scenario} scenario, not {request.scenario}")
             return BcSoundPolicy(Path(argument), request.config)
         if info.algo == "dqn":  # the sound DQN on an IRL reward (twin dqn)
             from policies.agents.dqn.sound import DqnSoundPolicy
 
-            if info.scenario != request.scenario:
-                raise TwinError(f"{argument} was trained for the {info.scenario} scenario, not {request.scenario}")
             return DqnSoundPolicy(Path(argument), request.config)
         return cls(Path(argument), request.scenario, request.config, request.controller)
 

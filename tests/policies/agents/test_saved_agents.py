@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import json
 import shutil
+import subprocess
+import sys
 
 import pytest
 
@@ -58,3 +60,14 @@ def test_an_agent_whose_history_is_of_something_unknown_is_refused(tmp_path):
     assert result.returncode == 1
     assert result.stderr.strip().splitlines()[-1] == (
         f"twin: error: {folder / 'agent.json'} is broken: history_of is one of ticks, decisions, got 'words'")
+
+
+def test_an_agent_of_another_scenario_is_refused_before_the_learners_are_imported():
+    """So `twin run hallway --policy HOME_AGENT` answers in half a second (torch alone takes seconds)."""
+    folder = FIXTURES / "home-ppo"
+    refused = subprocess.run([sys.executable, "-c", "import sys; from twin_cli.main import main; "
+                              f"code = main(['run', 'hallway', '--policy', {str(folder)!r}]); "
+                              "print(code, sorted({'torch', 'stable_baselines3'} & set(sys.modules)))"],
+                             capture_output=True, text=True, cwd=REPO)
+    assert refused.stdout.split("\n")[0] == "1 []"
+    assert refused.stderr.strip() == f"twin: error: {folder} was trained for the home scenario, not hallway"
