@@ -1,5 +1,5 @@
 """The code in the docs a stranger implements a client from is valid: every Python block compiles and
-every JSON example parses (with `…` standing for elided numbers)."""
+every JSON example parses (with `…` standing for elided numbers); every relative link leads to a file."""
 
 import json
 import re
@@ -49,3 +49,14 @@ def test_the_hallway_camera_is_documented_as_the_code_has_it():
     c = PinholeCamera()
     assert f"a {c.width} × {c.height} pinhole (fx = fy = {c.fx:g}," in text and f"cx = {c.cx:g}, cy = {c.cy:g} px" \
         in " ".join(text.split())
+
+
+@pytest.mark.parametrize("doc", ["README.md", *sorted(str(p.relative_to(REPO)) for p in (REPO / "docs").rglob("*.md"))])
+def test_the_relative_links_lead_to_files(doc):
+    """A link to a write-up, figure or script that was never committed (or was renamed) is found here."""
+    text = (REPO / doc).read_text()
+    text = re.sub(r"```.*?```", "", text, flags=re.S)  # code blocks hold commands, not links
+    broken = [target for target in re.findall(r"\]\(([^)\s]+)\)", text)
+              if not re.match(r"[a-z]+:", target) and not target.startswith("#")
+              and not ((REPO / doc).parent / target.split("#")[0]).exists()]
+    assert not broken, f"{doc} links to missing files: {broken}"
