@@ -211,16 +211,19 @@ def _cmd_fmu_simulate(args) -> int:
 
 
 def _cmd_run(args) -> int:
-    from policies.agents.info import AgentInfo, check_scenario, is_agent
-    from twin import config as configuration
-
-    scenario = args.scenario or (configuration.scenario_of(args.config) if args.config else None)
-    if is_agent(args.policy) and scenario:  # refused before the learners' imports, in a second
-        check_scenario(args.policy, AgentInfo.load(Path(args.policy)), scenario)
     from twin.scenarios.run import RunOptions, run_scenario
 
-    run_scenario(RunOptions.from_args(args))  # writes --summary-json, however the run ends
+    run_scenario(RunOptions.from_args(args), preflight=_agent_fits)  # writes --summary-json, however it ends
     return 0
+
+
+def _agent_fits(scenario) -> None:
+    """Refuses `--policy DIR` with an agent made for another scenario before the learners' imports (half a
+    second, not four)."""
+    from policies.agents.info import AgentInfo, check_scenario, is_agent
+
+    if is_agent(scenario.policy):
+        check_scenario(scenario.policy, AgentInfo.load(Path(scenario.policy)), scenario.name)
 
 
 def _cmd_config_show(args) -> int:

@@ -38,8 +38,15 @@ SPARSITIES = ("light", "moderate", "heavy")
 RECOGNITION = {"episodes": 16, "held_out": 8}  # scripted episodes the category belief is fitted and judged on
 RECOGNITION_PER_CLASS = 50  # the study's balanced sample: 50 instances of each of the five categories
 # Seed 000's results (section 5), to print beside ours.
-STUDY_HEAVY_COMPLETION = 0.7814  # the goal of issue 14: the study's completion at heavy sparsity
-STUDY = {"completion": {"light": "87.27-90.08 %", "moderate": "84 %", "heavy": "78.14 %"},
+STUDY_COMPLETION = {"light": (0.8727, 0.9008), "moderate": (0.84, 0.84), "heavy": (0.7814, 0.7814)}  # its range
+STUDY_HEAVY_COMPLETION = STUDY_COMPLETION["heavy"][0]  # the goal of issue 14
+
+
+def _span(low: float, high: float) -> str:
+    return f"{100 * low:g} %" if low == high else f"{100 * low:g}-{100 * high:g} %"
+
+
+STUDY = {"completion": {level: _span(*span) for level, span in STUDY_COMPLETION.items()},
          "latency_s": {"navigation": 1.38, "question": 1.56, "delivery": 1.17}, "latency_median_s": 1.44,
          "score_sd": 0.031, "recall_request_help": 0.90}
 
@@ -280,7 +287,8 @@ def _verdict(results: dict[str, Any]) -> str:
     learnt = {m: by["heavy"]["completion"]["mean"] for m, by in results["cells"].items()
               if m not in BASELINES and by.get("heavy") and by["heavy"]["completion"]["mean"] is not None}
     if not learnt:
-        return "**The study's heavy-sparsity completion:** no learnt method evaluated yet."
+        return ("**The study's heavy-sparsity completion:** no learnt method of this plan was evaluated at heavy "
+                "sparsity.")
     best = max(learnt, key=learnt.get)
     scripted = results["cells"].get("scripted", {}).get("heavy")
     against = f", the scripted robot's {100 * scripted['completion']['mean']:.1f} %" if scripted else ""

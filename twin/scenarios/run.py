@@ -7,7 +7,7 @@ import os
 import time
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 from twin import config as configuration
 from twin import scenarios
@@ -140,10 +140,13 @@ def check_output(path: str | None, flag: str) -> None:
         raise TwinError(f"{flag} {path} cannot be written")
 
 
-def run_scenario(args: RunOptions, quiet: bool = False, observers: Sequence[Observer] = ()) -> dict[str, Any]:
+def run_scenario(args: RunOptions, quiet: bool = False, observers: Sequence[Observer] = (),
+                 preflight: Callable[[Any], None] | None = None) -> dict[str, Any]:
     """Runs a scenario as `twin run` does; prints (unless quiet) and returns the summary.
 
-    observers: more observers of the run (after the built-in ones). However the run ends (completed, on an
+    observers: more observers of the run (after the built-in ones). preflight: called with the configured
+    scenario before anything starts, to refuse what a caller can tell cheaply (the CLI: an agent of another
+    scenario, before its learners' imports). However the run ends (completed, on an
     error, on SIGINT or SIGTERM) its summary so far is written to args.summary_json with its "status", and
     the HTML replay up to that point; the error or the interruption then goes on up.
     """
@@ -155,7 +158,7 @@ def run_scenario(args: RunOptions, quiet: bool = False, observers: Sequence[Obse
     check_output(args.client_config, "--client-config")
     written: list[bool] = []
     try:
-        return _run(args, quiet, observers, written)
+        return _run(args, quiet, observers, written, preflight)
     except BaseException as failure:  # a run that never started says so too, in place of an older summary
         if args.summary_json and not written:
             interrupted = isinstance(failure, KeyboardInterrupt)
@@ -173,8 +176,11 @@ def write_summary(path: str, summary: dict[str, Any]) -> None:
     os.replace(partial, target)
 
 
-def _run(args: RunOptions, quiet: bool, observers: Sequence[Observer], written: list[bool]) -> dict[str, Any]:
+def _run(args: RunOptions, quiet: bool, observers: Sequence[Observer], written: list[bool],
+         preflight: Callable[[Any], None] | None) -> dict[str, Any]:
     scenario = make_scenario(args)
+    if preflight is not None:
+        preflight(scenario)
     if args.fmu:  # an FMU from elsewhere: it must fit the contract, and may crash a child, not this process
         check_user_model(scenario)
         if not args.fmu_process:

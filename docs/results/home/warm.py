@@ -35,6 +35,8 @@ from policies.experiments import plan as plans
 from policies.experiments.home import (
     BASELINES,
     SPARSITIES,
+    STUDY,
+    STUDY_HEAVY_COMPLETION,
     cell_of,
     evaluations_folder,
     method_of,
@@ -109,7 +111,8 @@ def plot_curve(plan, cells: dict, points: list[tuple[int, str]], path: Path) -> 
     ax.axhline(100 * scripted["mean"], color="green", linestyle="--",
                label=f"scripted robot: {percent(scripted)}")
     if level == "heavy":
-        ax.axhline(78.14, color="grey", linestyle=":", label="the study at heavy sparsity: 78.14 %")
+        ax.axhline(100 * STUDY_HEAVY_COMPLETION, color="grey", linestyle=":",
+                   label=f"the study at heavy sparsity: {STUDY['completion']['heavy']}")
     ax.set_xlabel("PPO decisions (512: the clone, before the first update)")
     ax.set_ylabel("task completion per episode (%, 95 % CI)")
     ax.set_title(f"{plan.name}: over training, {level} sparsity", fontsize=9)
@@ -161,7 +164,8 @@ def main() -> None:
         high = np.array([100 * min(1.0, by_level[level]["completion"]["ci"][1]) for level in levels])
         ax.bar(np.arange(len(levels)) + (i - len(cells) / 2 + 0.5) * width, means, width,
                yerr=[means - low, high - means], capsize=2, label=label)
-    ax.axhline(78.14, color="grey", linestyle=":", label="the study at heavy sparsity: 78.14 %")
+    ax.axhline(100 * STUDY_HEAVY_COMPLETION, color="grey", linestyle=":",
+               label=f"the study at heavy sparsity: {STUDY['completion']['heavy']}")
     ax.set_xticks(range(len(levels)), levels)
     ax.set_ylabel("task completion per episode (%, 95 % CI)")
     ax.set_title(f"{plan.name}: cloned from the scripted robot, then PPO", fontsize=9)

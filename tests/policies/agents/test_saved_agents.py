@@ -62,12 +62,15 @@ def test_an_agent_whose_history_is_of_something_unknown_is_refused(tmp_path):
         f"twin: error: {folder / 'agent.json'} is broken: history_of is one of ticks, decisions, got 'words'")
 
 
-def test_an_agent_of_another_scenario_is_refused_before_the_learners_are_imported():
-    """So `twin run hallway --policy HOME_AGENT` answers in half a second (torch alone takes seconds)."""
-    folder = FIXTURES / "home-ppo"
-    refused = subprocess.run([sys.executable, "-c", "import sys; from twin_cli.main import main; "
-                              f"code = main(['run', 'hallway', '--policy', {str(folder)!r}]); "
+def test_an_agent_of_another_scenario_is_refused_before_the_learners_are_imported(tmp_path):
+    """So `twin run hallway --policy HOME_AGENT` answers in half a second (torch alone takes seconds), and its
+    --summary-json says why, as for any run that ends in an error."""
+    folder, summary = FIXTURES / "home-ppo", tmp_path / "summary.json"
+    refused = subprocess.run([sys.executable, "-c", "import sys; from twin_cli.main import main; code = main(["
+                              f"'run', 'hallway', '--policy', {str(folder)!r}, '--summary-json', {str(summary)!r}]); "
                               "print(code, sorted({'torch', 'stable_baselines3'} & set(sys.modules)))"],
                              capture_output=True, text=True, cwd=REPO)
+    line = f"{folder} was trained for the home scenario, not hallway"
     assert refused.stdout.split("\n")[0] == "1 []"
-    assert refused.stderr.strip() == f"twin: error: {folder} was trained for the home scenario, not hallway"
+    assert refused.stderr.strip() == f"twin: error: {line}"
+    assert json.loads(summary.read_text()) == {"status": "error", "error": line, "steps": 0}
