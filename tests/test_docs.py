@@ -3,6 +3,7 @@ every JSON example parses (with `…` standing for elided numbers); every relati
 
 import json
 import re
+from urllib.parse import unquote
 
 import pytest
 
@@ -54,9 +55,13 @@ def test_the_hallway_camera_is_documented_as_the_code_has_it():
 @pytest.mark.parametrize("doc", ["README.md", *sorted(str(p.relative_to(REPO)) for p in (REPO / "docs").rglob("*.md"))])
 def test_the_relative_links_lead_to_files(doc):
     """A link to a write-up, figure or script that was never committed (or was renamed) is found here."""
-    text = (REPO / doc).read_text()
-    text = re.sub(r"```.*?```", "", text, flags=re.S)  # code blocks hold commands, not links
-    broken = [target for target in re.findall(r"\]\(([^)\s]+)\)", text)
-              if not re.match(r"[a-z]+:", target) and not target.startswith("#")
-              and not ((REPO / doc).parent / target.split("#")[0]).exists()]
+    text = re.sub(r"```.*?```", "", (REPO / doc).read_text(), flags=re.S)  # code blocks hold commands, not links
+    broken = []
+    for target in re.findall(r"\]\(<?([^)\s>]+)>?(?:\s+\"[^\"]*\")?\)", text):
+        path = unquote(target.split("#")[0].split("?")[0])
+        if re.match(r"[a-z][a-z0-9+.-]*:", target) or not path:  # a URL, or an anchor in the page itself
+            continue
+        base = REPO if path.startswith("/") else (REPO / doc).parent  # "/..." is the repository's root
+        if not (base / path.lstrip("/")).exists():
+            broken.append(target)
     assert not broken, f"{doc} links to missing files: {broken}"
