@@ -146,9 +146,9 @@ def run_scenario(args: RunOptions, quiet: bool = False, observers: Sequence[Obse
 
     observers: more observers of the run (after the built-in ones). preflight: called with the configured
     scenario before anything starts, to refuse what a caller can tell cheaply (the CLI: an agent of another
-    scenario, before its learners' imports). However the run ends (completed, on an
-    error, on SIGINT or SIGTERM) its summary so far is written to args.summary_json with its "status", and
-    the HTML replay up to that point; the error or the interruption then goes on up.
+    scenario, before its learners' imports). However the run ends (completed, on an error, on SIGINT or
+    SIGTERM) its summary so far is written to args.summary_json with its "status", and the HTML replay up to
+    that point; the error or the interruption then goes on up.
     """
     if args.policy == "external" and (args.policy_process or "policy" in (args.hosted or ())):
         raise TwinError("--policy external already runs outside twin; drop --policy-process and --hosted policy")
