@@ -5,7 +5,7 @@ file names: what the experiment engine and the CLI read of an agent before they 
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import MISSING, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
@@ -63,11 +63,22 @@ class AgentInfo:
     def load(cls, folder: Path) -> "AgentInfo":
         path = Path(folder) / AGENT_FILE
         try:
-            info = cls(**json.loads(path.read_text()))
+            record = json.loads(path.read_text())
         except FileNotFoundError:
             raise TwinError(f"{folder} is not a trained agent (no {AGENT_FILE}; see twin train)") from None
-        except (TypeError, ValueError) as error:
+        except ValueError as error:
             raise TwinError(f"{path} is broken: {error}") from None
+        if not isinstance(record, dict):
+            raise TwinError(f"{path} is broken: not a JSON object")
+        known = {f.name: f for f in fields(cls)}
+        missing = [name for name, f in known.items() if name not in record and f.default is MISSING
+                   and f.default_factory is MISSING]
+        unknown = sorted(set(record) - set(known))
+        problems = [f"{what} {', '.join(names)}" for what, names in (("missing", missing), ("unknown", unknown))
+                    if names]
+        if problems:  # named, rather than as the constructor's TypeError
+            raise TwinError(f"{path} is broken: {'; '.join(problems)}")
+        info = cls(**record)
         if info.history_of not in HISTORY_OF:
             raise TwinError(f"{path} is broken: history_of is one of {', '.join(HISTORY_OF)}, got {info.history_of!r}")
         if info.state_version != STATE_VERSION:

@@ -74,3 +74,17 @@ def test_an_agent_of_another_scenario_is_refused_before_the_learners_are_importe
     assert refused.stdout.split("\n")[0] == "1 []"
     assert refused.stderr.strip() == f"twin: error: {line}"
     assert json.loads(summary.read_text()) == {"status": "error", "error": line, "steps": 0}
+
+
+@pytest.mark.parametrize("record, problem", [
+    ({"scenario": "home", "colour": 1}, "missing algo, intent; unknown colour"),
+    ([1], "not a JSON object"),
+])
+def test_a_broken_agent_record_is_refused_naming_what_is_wrong(tmp_path, record, problem):
+    from policies.agents.info import AgentInfo
+    from twin.errors import TwinError
+
+    (tmp_path / "agent.json").write_text(json.dumps(record))
+    with pytest.raises(TwinError) as refused:
+        AgentInfo.load(tmp_path)
+    assert str(refused.value) == f"{tmp_path / 'agent.json'} is broken: {problem}"
