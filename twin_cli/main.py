@@ -213,17 +213,22 @@ def _cmd_fmu_simulate(args) -> int:
 def _cmd_run(args) -> int:
     from twin.scenarios.run import RunOptions, run_scenario
 
-    run_scenario(RunOptions.from_args(args), preflight=_agent_fits)  # writes --summary-json, however it ends
+    run_scenario(RunOptions.from_args(args), preflight=_policy_fits)  # writes --summary-json, however it ends
     return 0
 
 
-def _agent_fits(scenario) -> None:
-    """Refuses `--policy DIR` with an agent made for another scenario before the learners' imports (half a
-    second, not four)."""
+def _policy_fits(scenario) -> None:
+    """Refuses `--policy DIR` with an agent or a reward made for another scenario before the learners'
+    imports (half a second, not four)."""
+    if not Path(scenario.policy).is_dir():
+        return
     from policies.agents.info import AgentInfo, check_scenario, is_agent
+    from policies.irl import reward
 
     if is_agent(scenario.policy):
         check_scenario(scenario.policy, AgentInfo.load(Path(scenario.policy)), scenario.name)
+    elif reward.is_reward(scenario.policy):
+        reward.check_scenario(scenario.policy, scenario.name)
 
 
 def _cmd_config_show(args) -> int:

@@ -38,8 +38,7 @@ class TrainedPolicy(Policy):
         if not is_agent(argument) and irl_reward.is_reward(argument):  # a twin irl reward: its argmax sound
             from policies.agents.dqn.sound import GreedyRewardPolicy
 
-            if request.scenario != irl_reward.SCENARIO:
-                raise TwinError(f"{argument} is a reward of the {irl_reward.SCENARIO} scenario, not {request.scenario}")
+            irl_reward.check_scenario(argument, request.scenario)
             return GreedyRewardPolicy(Path(argument), request.config)
         if not is_agent(argument):
             raise TwinError(f"unknown policy '{argument}': not scripted, random, external, service:NAME, the "

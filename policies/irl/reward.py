@@ -177,6 +177,12 @@ def is_reward(folder) -> bool:
     return (Path(folder) / REWARD_JSON).is_file()
 
 
+def check_scenario(folder, scenario: str) -> None:
+    """Refuses, in one line, a reward used as the policy of another scenario's run (its argmax is a sound)."""
+    if scenario != SCENARIO:
+        raise TwinError(f"{folder} is a reward of the {SCENARIO} scenario, not {scenario}")
+
+
 def load(folder: Path) -> Reward:
     """The reward `twin irl --out` saved in `folder`; a TwinError naming the problem otherwise."""
     folder = Path(folder)
